@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.25)
+project(bfsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# The executable lands at build/bfsim, as the README promises.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+option(BFSIM_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(BFSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
+set(BFSIM_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
+
+# ---- dependencies: all from Debian's packages -------------------------------
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)   # BT_USE_DOUBLE_PRECISION
+find_package(fcl REQUIRED)          # pulls ccd, Eigen3, octomap through its config
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings are set per target, never globally.
+function(bfsim_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                         -Wno-sign-conversion)
+  if(BFSIM_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
+endfunction()
+
+if(BFSIM_SANITIZE)
+  add_compile_options(-fsanitize=${BFSIM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${BFSIM_SANITIZE})
+endif()
+
+# ---- core library ------------------------------------------------------------
+add_library(bfsim_core
+  src/scenario.cpp
+  src/formation.cpp
+  src/bearing.cpp
+  
+
+
+
+
+
+
+  src/report.cpp
+  src/error.cpp
+)
+add_library(bfsim::core ALIAS bfsim_core)
+target_include_directories(bfsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(bfsim_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::BULLET fcl yaml-cpp Threads::Threads)
+bfsim_warnings(bfsim_core)
+# Third-party headers are system headers: their warnings are not ours.
+target_include_directories(bfsim_core SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+
+add_executable(bfsim src/main.cpp src/cli.cpp)
+target_link_libraries(bfsim PRIVATE bfsim::core CLI11::CLI11 Threads::Threads)
+target_include_directories(bfsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+bfsim_warnings(bfsim)
+
+# ---- tests -------------------------------------------------------------------
+if(BFSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

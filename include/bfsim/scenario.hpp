@@ -1,0 +1,101 @@
+// The scenario file (schema v1): what a user writes, parsed and validated once.
+// A Scenario never changes during a run; everything derived from it lives in Formation.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bfsim/error.hpp"
+
+namespace bfsim {
+
+using Vec3 = Eigen::Vector3d;  // positions and velocities in the world frame W; z = 0 when d = 2
+
+enum class Role { leader, follower };
+enum class Law { finite_time, proportional };
+
+const char* to_string(Role r);
+const char* to_string(Law l);
+
+struct RobotSpec {
+  std::string name;
+  Role role = Role::follower;
+  Vec3 start_W = Vec3::Zero();   // [m] p_i(0)
+  Vec3 target_W = Vec3::Zero();  // [m] p*_i; a leader's target is its start
+  Vec3 S = Vec3::Ones();         // diagonal of the plant S_i, eq. (7); unused axes stay 1
+  Vec3 S_model = Vec3::Ones();   // the controller's belief about S_i (default: S); U_i = S_model^-1
+  double mass = 1.0;             // [kg]
+};
+
+struct ControllerSpec {
+  Law law = Law::finite_time;
+  double a = 0;     // [1/s]-like gain, eq. (9)
+  double b = 0;     // gain on mu_dot/mu, eq. (9)
+  double h = 0;     // exponent of mu, eq. (8)
+  double T = 0;     // [s] user-chosen convergence time
+  double tick = 0;  // [s] controller period (zero-order hold between ticks)
+};
+
+struct CollisionSpec {
+  double gamma = 0;   // [m] centre-to-centre bound of condition (13)
+  double radius = 0;  // [m] robot body radius
+};
+
+struct PhysicsSpec {
+  double step = 1.0 / 200.0;  // [s] Bullet step
+  double max_force = 50.0;    // [N] per axis, velocity-motor saturation
+  double motor_tau = 0.02;    // [s] velocity-motor time constant
+  double height = 0.0;        // [m] cylinder height for d = 2 (0 = 2 * radius)
+};
+
+// Optional pass/fail expectations used by `bfsim test`.
+struct Expectation {
+  std::optional<double> convergence_time_max;
+  std::optional<double> error_at_T_max;
+  std::optional<double> error_final_max;
+  std::optional<double> min_separation_min;
+  std::optional<double> min_clearance_min;
+  std::optional<double> max_control_norm_max;
+  std::optional<long> contacts_max;
+  std::optional<long> gamma_violations_max;
+  bool empty() const;
+};
+
+struct Edge {
+  int i = 0;  // tail: e_k = p_j - p_i, eq. (4)
+  int j = 0;  // head
+};
+
+struct Scenario {
+  std::string source;  // file path the scenario came from (for messages)
+  std::string name;
+  std::string description;
+  int dimension = 2;      // d
+  double duration = 0;    // [s] simulated time
+  ControllerSpec controller;
+  CollisionSpec collision;
+  PhysicsSpec physics;
+  int record_every = 1;        // trajectory.csv stride in control ticks
+  double tolerance = 1e-3;     // [m] convergence tolerance on ||p - p*||
+  bool complete_graph = false; // graph: complete
+  std::vector<Edge> edges;     // undirected, each stored once with the orientation given
+  std::vector<RobotSpec> robots;
+  Expectation expect;
+
+  int n() const { return static_cast<int>(robots.size()); }
+  int ticks_per_step_ratio() const;  // physics steps per control tick
+};
+
+// One command-line override "dotted.path=yaml-value".
+struct Override {
+  std::string text;
+};
+
+// Parse + validate. Throws InputError (one line: FILE:LINE:COL: FIELD: problem).
+Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides = {});
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                        const std::vector<Override>& overrides = {});
+
+}  // namespace bfsim

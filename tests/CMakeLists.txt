@@ -1,0 +1,21 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# Tests mirror src/: one file per unit, plus end-to-end CLI tests that run build/bfsim.
+add_executable(bfsim_tests
+  main.cpp
+  support.cpp
+  test_scenario.cpp
+  test_bearing.cpp
+  test_formation.cpp
+  test_cli.cpp
+)
+target_link_libraries(bfsim_tests PRIVATE bfsim::core Catch2::Catch2)
+target_include_directories(bfsim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(bfsim_tests PRIVATE
+  BFSIM_EXE="$<TARGET_FILE:bfsim>"
+  BFSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(bfsim_tests bfsim)
+bfsim_warnings(bfsim_tests)
+
+catch_discover_tests(bfsim_tests)

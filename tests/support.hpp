@@ -1,0 +1,37 @@
+// Test helpers: run the bfsim executable, make scratch folders and files.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace test {
+
+struct ProcessResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs build/bfsim with the given arguments (no shell), capturing stdout and stderr.
+ProcessResult run_bfsim(const std::vector<std::string>& args);
+ProcessResult run_program(const std::string& exe, const std::vector<std::string>& args);
+
+// A fresh, empty folder under the system temp dir, removed when the object dies.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path write(const std::string& name, const std::string& text) const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string read_text(const std::filesystem::path& p);
+std::string source_path(const std::string& rel);  // path inside the source tree
+
+}  // namespace test

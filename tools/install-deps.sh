@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs, with apt-get, whatever bfsim needs that this Debian 12 machine lacks.
+# Idempotent: packages already present are not touched; nothing is downloaded otherwise.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libbullet-dev            # Bullet 3.24, incl. the double-precision (bullet-float64) build
+  libfcl-dev libccd-dev liboctomap-dev   # FCL 0.7 and what its CMake config requires
+  libeigen3-dev libspectra-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  catch2                   # Catch2 v2.13
+  libosmesa6-dev libegl-dev libgl-dev libstb-dev fonts-dejavu-core   # off-screen renderer
+  ffmpeg                   # MP4 encoding (the ffmpeg program) and ffprobe
+  python3 python3-matplotlib python3-numpy   # plots (run with /usr/bin/python3)
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
