@@ -57,6 +57,13 @@ add_library(bfsim_core
 
   src/report.cpp
   src/error.cpp
+  src/controller.cpp
+  src/motor.cpp
+  src/world.cpp
+  src/clearance.cpp
+  src/simulation.cpp
+  src/recorder.cpp
+  src/expect.cpp
 )
 add_library(bfsim::core ALIAS bfsim_core)
 target_include_directories(bfsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

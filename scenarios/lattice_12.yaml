@@ -51,3 +51,4 @@ robots:
   - {name: F9, role: follower, start: [2.77, 5.35], target: [3, 5.2], S: [2, 1]}
   - {name: F10, role: follower, start: [6.41, 5.00], target: [6, 5.2], S: [0.7, 0.8]}
   - {name: F11, role: follower, start: [8.70, 4.90], target: [9, 5.2], S: [2, 1]}
+expect: {convergence_time_max: 20, error_at_T_max: 1.0e-3, min_separation_min: 0.8, contacts_max: 0, gamma_violations_max: 0}

@@ -21,3 +21,4 @@ robots:
   - {name: L3, role: leader,   start: [2, 3.4641, 0]}
   - {name: F1, role: follower, start: [2.6, 1.6, 2.4],  target: [2, 1.1547, 3],  S: [1, 1.5, 0.8]}
   - {name: F2, role: follower, start: [1.5, 0.8, -2.2], target: [2, 1.1547, -3], S: [2, 1, 1]}
+expect: {convergence_time_max: 10, error_at_T_max: 1.0e-3, min_separation_min: 0.6, contacts_max: 0, gamma_violations_max: 0}

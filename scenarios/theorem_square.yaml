@@ -21,3 +21,4 @@ robots:
   - {name: L2, role: leader,   start: [5, 0]}
   - {name: F1, role: follower, start: [0.2, -3.2],  target: [1, -4], S: [1, 1]}
   - {name: F2, role: follower, start: [5.6, -4.7],  target: [5, -4], S: [2, 2]}
+expect: {convergence_time_max: 10, error_at_T_max: 1.0e-3, min_separation_min: 0.5, contacts_max: 0, gamma_violations_max: 0}

@@ -8,6 +8,7 @@ add_executable(bfsim_tests
   test_scenario.cpp
   test_bearing.cpp
   test_formation.cpp
+  test_clearance.cpp
   test_cli.cpp
 )
 target_link_libraries(bfsim_tests PRIVATE bfsim::core Catch2::Catch2)

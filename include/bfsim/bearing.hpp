@@ -28,3 +28,30 @@ class Bearing {
 };
 
 }  // namespace bfsim
+
+#include <vector>
+
+namespace bfsim {
+
+struct Formation;
+
+// The bearing sensor: turns the physics state into g_ij for every follower and neighbour, in
+// N_i order. When two robots coincide the bearing is undefined; the sensor then holds its last
+// valid reading (at t = 0 starts are validated >= 2 radius apart, so one always exists).
+class BearingSensor {
+ public:
+  explicit BearingSensor(const Formation& f);
+  // Refreshes `readings()` from positions; returns how many bearings were undefined and held.
+  int sense(const std::vector<Vec3>& p_W);
+  // readings()[slot] are the bearings of follower `slot`.
+  const std::vector<std::vector<Bearing>>& readings() const { return readings_; }
+  // (follower robot, neighbour robot) of each undefined bearing in the last sense().
+  const std::vector<std::pair<int, int>>& undefined() const { return undefined_; }
+
+ private:
+  const Formation& f_;
+  std::vector<std::vector<Bearing>> readings_;
+  std::vector<std::pair<int, int>> undefined_;
+};
+
+}  // namespace bfsim
