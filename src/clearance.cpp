@@ -21,6 +21,7 @@ using Manager = fcl::DynamicAABBTreeCollisionManagerd;
 struct ClearanceMonitor::Impl {
   double gamma = 0;
   double radius = 0;
+  double contact_tolerance = 0;
   // Real collision geometry (for clearance) and bounding spheres of radius R = max(gamma, 2r)/2
   // whose AABB overlaps are a superset of the pairs closer than gamma or touching.
   std::vector<std::unique_ptr<Obj>> body, halo;
@@ -66,6 +67,7 @@ ClearanceMonitor::ClearanceMonitor(const Scenario& sc) : impl_(std::make_unique<
   Impl& m = *impl_;
   m.gamma = sc.collision.gamma;
   m.radius = sc.collision.radius;
+  m.contact_tolerance = contact_tolerance(sc.collision.radius);
   const double r = sc.collision.radius;
   std::shared_ptr<fcl::CollisionGeometryd> shape;
   if (sc.dimension == 2) {
@@ -75,7 +77,7 @@ ClearanceMonitor::ClearanceMonitor(const Scenario& sc) : impl_(std::make_unique<
     shape = std::make_shared<fcl::Sphered>(r);
   }
   // A tiny margin keeps pairs exactly at gamma from slipping between AABB tests and the check.
-  const double halo_r = std::max(sc.collision.gamma, 2 * r) / 2 * (1 + 1e-9) + 1e-12;
+  const double halo_r = std::max(sc.collision.gamma, 2 * r + 2 * m.contact_tolerance) / 2 * (1 + 1e-9) + 1e-12;
   auto halo_shape = std::make_shared<fcl::Sphered>(halo_r);
   for (int i = 0; i < sc.n(); ++i) {
     for (auto* set : {&m.body, &m.halo}) {
@@ -94,6 +96,8 @@ ClearanceMonitor::ClearanceMonitor(const Scenario& sc) : impl_(std::make_unique<
   m.body_tree.setup();
   m.halo_tree.setup();
 }
+
+double contact_tolerance(double radius) { return std::max(1e-6, 1e-4 * radius); }
 
 ClearanceMonitor::~ClearanceMonitor() = default;
 ClearanceMonitor::ClearanceMonitor(ClearanceMonitor&&) noexcept = default;
@@ -141,9 +145,9 @@ ClearanceReading ClearanceMonitor::measure(const std::vector<Vec3>& p_W) {
       d->pair = pr;
     }
     if (sep < d->m->gamma) d->out->below_gamma.push_back(pr);
-    if (sep <= 2 * d->m->radius * (1 + 1e-9)) {
+    if (sep <= 2 * d->m->radius + 2 * d->m->contact_tolerance) {
       const double c = d->m->clearance(a, b);
-      if (c <= 0) d->out->contacts.push_back({pr, c});
+      if (c <= d->m->contact_tolerance) d->out->contacts.push_back({pr, c});
     }
     return false;
   });

@@ -8,7 +8,11 @@ add_executable(bfsim_tests
   test_scenario.cpp
   test_bearing.cpp
   test_formation.cpp
+  test_controller.cpp
+  test_motor.cpp
+  test_world.cpp
   test_clearance.cpp
+  test_simulation.cpp
   test_cli.cpp
 )
 target_link_libraries(bfsim_tests PRIVATE bfsim::core Catch2::Catch2)
@@ -20,3 +24,7 @@ add_dependencies(bfsim_tests bfsim)
 bfsim_warnings(bfsim_tests)
 
 catch_discover_tests(bfsim_tests)
+
+# The shipped scenarios are regression tests: every `expect:` block must hold.
+add_test(NAME shipped_scenarios_meet_expectations
+         COMMAND bfsim test ${CMAKE_SOURCE_DIR}/scenarios --jobs 2)

@@ -34,7 +34,7 @@ TEST_CASE("clearance of two robots matches separation - 2 radius", "[clearance]"
       if (sep <= 0.4) CHECK(r.min_clearance <= 1e-6);  // GJK tolerance at touching
       if (sep < 0.4) CHECK(r.min_clearance == Approx(sep - 0.4).margin(1e-6));
       CHECK(r.below_gamma.size() == (sep < 0.5 ? 1u : 0u));
-      CHECK(r.contacts.size() == (sep <= 0.4 - 1e-6 ? 1u : 0u));
+      CHECK(r.contacts.size() == (sep <= 0.4 ? 1u : 0u));  // touching counts
     }
   }
 }

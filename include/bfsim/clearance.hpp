@@ -20,8 +20,14 @@ struct ClearanceReading {
   double min_clearance = 0;    // [m] surface gap of the nearest pair (<= 0: touching/overlapping)
   RobotPair nearest{0, 0};
   std::vector<RobotPair> below_gamma;  // sorted pairs with separation < gamma
-  std::vector<std::pair<RobotPair, double>> contacts;  // sorted pairs with clearance <= 0
+  // Sorted pairs in contact: clearance <= contact_tolerance(radius). Bullet resolves a contact
+  // to bodies just touching, and FCL's GJK measures that as a gap of ~1e-7..1e-6 m, so "<= 0"
+  // would miss real contacts.
+  std::vector<std::pair<RobotPair, double>> contacts;
 };
+
+// [m] max(1e-6, 1e-4 radius): touching within FCL's distance accuracy.
+double contact_tolerance(double radius);
 
 class ClearanceMonitor {
  public:
