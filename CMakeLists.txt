@@ -24,6 +24,13 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+# Off-screen GL: OSMesa (removed from Mesa 25.1) and/or EGL on Mesa; at least one.
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL IMPORTED_TARGET egl)
+if(NOT OSMESA_FOUND AND NOT EGL_FOUND)
+  message(FATAL_ERROR "Neither OSMesa (libosmesa6-dev) nor EGL (libegl-dev) found")
+endif()
+find_path(STB_INCLUDE_DIR stb/stb_truetype.h REQUIRED)   # libstb-dev
 
 # Warnings are set per target, never globally.
 function(bfsim_warnings target)
@@ -75,8 +82,29 @@ bfsim_warnings(bfsim_core)
 # Third-party headers are system headers: their warnings are not ours.
 target_include_directories(bfsim_core SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 
+# ---- renderer (OpenGL off-screen, video) ------------------------------------------
+add_library(bfsim_render src/renderer.cpp src/video.cpp src/gl_context.cpp)
+add_library(bfsim::render ALIAS bfsim_render)
+target_link_libraries(bfsim_render PUBLIC bfsim::core PRIVATE stb_impl)
+target_include_directories(bfsim_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(bfsim_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+if(OSMESA_FOUND)
+  target_link_libraries(bfsim_render PRIVATE PkgConfig::OSMESA)
+  target_compile_definitions(bfsim_render PRIVATE BFSIM_HAVE_OSMESA=1)
+endif()
+if(EGL_FOUND)
+  target_link_libraries(bfsim_render PRIVATE PkgConfig::EGL)
+  target_compile_definitions(bfsim_render PRIVATE BFSIM_HAVE_EGL=1)
+endif()
+bfsim_warnings(bfsim_render)
+# stb's implementation TU: third-party code, compiled without our warning set.
+add_library(stb_impl STATIC src/stb_impl.cpp)
+target_include_directories(stb_impl SYSTEM PUBLIC ${STB_INCLUDE_DIR})
+set_target_properties(stb_impl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_executable(bfsim src/main.cpp src/cli.cpp)
-target_link_libraries(bfsim PRIVATE bfsim::core CLI11::CLI11 Threads::Threads)
+target_link_libraries(bfsim PRIVATE bfsim::core bfsim::render CLI11::CLI11 Threads::Threads)
+target_compile_definitions(bfsim PRIVATE BFSIM_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
 target_include_directories(bfsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 bfsim_warnings(bfsim)
 
@@ -85,3 +113,9 @@ if(BFSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# ---- benchmarks (run them from a Release build) -------------------------------------
+add_executable(bench_render tools/bench_render.cpp)
+target_link_libraries(bench_render PRIVATE bfsim::core bfsim::render)
+target_compile_definitions(bench_render PRIVATE BFSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+bfsim_warnings(bench_render)

@@ -75,6 +75,19 @@ nlohmann::json summary_json(const Model& m, const Summary& s) {
   j["assumption1"] = check["assumption1"];
   j["condition13"] = check["condition13"];
   j["condition14"] = check["condition14"];
+  json team = json::array();
+  for (int i = 0; i < f.n; ++i) {
+    const RobotSpec& r = sc.robots[i];
+    team.push_back({{"name", r.name},
+                    {"role", to_string(r.role)},
+                    {"start", {r.start_W.x(), r.start_W.y(), r.start_W.z()}},
+                    {"target", {r.target_W.x(), r.target_W.y(), r.target_W.z()}}});
+  }
+  j["team"] = team;
+  json edges = json::array();
+  for (const Edge& e : f.edges) edges.push_back({name(e.i), name(e.j)});
+  j["graph_edges"] = edges;
+  j["radius"] = sc.collision.radius;
   j["wall_seconds"] = s.wall_seconds;
   j["real_time_factor"] = s.real_time_factor;
   j["status"] = s.status;
@@ -106,7 +119,7 @@ Recorder::Recorder(const Model& m, fs::path dir) : dir_(std::move(dir)) {
   traj_ = open_csv("trajectory.csv", "t,robot,x,y,z,vx,vy,vz,ux,uy,uz\n");
   metrics_ = open_csv("metrics.csv", "t,error,min_separation,min_clearance\n");
   events_ = open_csv("events.csv", "t,kind,robot_a,robot_b,value\n");
-  (void)m;
+  write_file_atomically(dir_ / "scenario.yaml", scenario_yaml(m.scenario));
 }
 
 Recorder::~Recorder() {

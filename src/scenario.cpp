@@ -636,6 +636,83 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   }
 }
 
+std::string scenario_yaml(const Scenario& sc) {
+  YAML::Emitter y;
+  y.SetDoublePrecision(17);
+  const int d = sc.dimension;
+  auto vec = [&](const Vec3& v) {
+    y << YAML::Flow << YAML::BeginSeq;
+    for (int k = 0; k < d; ++k) y << v[k];
+    y << YAML::EndSeq;
+  };
+  y << YAML::BeginMap;
+  y << YAML::Key << "name" << YAML::Value << sc.name;
+  if (!sc.description.empty()) y << YAML::Key << "description" << YAML::Value << sc.description;
+  y << YAML::Key << "dimension" << YAML::Value << d;
+  y << YAML::Key << "duration" << YAML::Value << sc.duration;
+  const ControllerSpec& c = sc.controller;
+  y << YAML::Key << "controller" << YAML::Value << YAML::BeginMap << YAML::Key << "law"
+    << YAML::Value << to_string(c.law) << YAML::Key << "a" << YAML::Value << c.a << YAML::Key
+    << "b" << YAML::Value << c.b << YAML::Key << "h" << YAML::Value << c.h << YAML::Key << "T"
+    << YAML::Value << c.T << YAML::Key << "tick" << YAML::Value << c.tick << YAML::EndMap;
+  y << YAML::Key << "collision" << YAML::Value << YAML::BeginMap << YAML::Key << "gamma"
+    << YAML::Value << sc.collision.gamma << YAML::Key << "radius" << YAML::Value
+    << sc.collision.radius << YAML::EndMap;
+  const PhysicsSpec& p = sc.physics;
+  y << YAML::Key << "physics" << YAML::Value << YAML::BeginMap << YAML::Key << "step"
+    << YAML::Value << p.step << YAML::Key << "max_force" << YAML::Value << p.max_force
+    << YAML::Key << "motor_tau" << YAML::Value << p.motor_tau << YAML::Key << "height"
+    << YAML::Value << p.height << YAML::EndMap;
+  y << YAML::Key << "record" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+    << "every" << YAML::Value << sc.record_every << YAML::EndMap;
+  y << YAML::Key << "metrics" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
+    << "tolerance" << YAML::Value << sc.tolerance << YAML::EndMap;
+  y << YAML::Key << "graph" << YAML::Value;
+  if (sc.complete_graph) {
+    y << "complete";
+  } else {
+    y << YAML::BeginMap << YAML::Key << "edges" << YAML::Value << YAML::BeginSeq;
+    for (const Edge& e : sc.edges) {
+      y << YAML::Flow << YAML::BeginSeq << sc.robots[e.i].name << sc.robots[e.j].name << YAML::EndSeq;
+    }
+    y << YAML::EndSeq << YAML::EndMap;
+  }
+  y << YAML::Key << "robots" << YAML::Value << YAML::BeginSeq;
+  for (const RobotSpec& r : sc.robots) {
+    y << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << r.name << YAML::Key
+      << "role" << YAML::Value << to_string(r.role) << YAML::Key << "start" << YAML::Value;
+    vec(r.start_W);
+    if (r.role == Role::follower) {
+      y << YAML::Key << "target" << YAML::Value;
+      vec(r.target_W);
+    }
+    y << YAML::Key << "S" << YAML::Value;
+    vec(r.S);
+    y << YAML::Key << "S_model" << YAML::Value;
+    vec(r.S_model);
+    y << YAML::Key << "mass" << YAML::Value << r.mass << YAML::EndMap;
+  }
+  y << YAML::EndSeq;
+  if (!sc.expect.empty()) {
+    const Expectation& e = sc.expect;
+    y << YAML::Key << "expect" << YAML::Value << YAML::BeginMap;
+    auto put = [&](const char* k, const auto& v) {
+      if (v) y << YAML::Key << k << YAML::Value << *v;
+    };
+    put("convergence_time_max", e.convergence_time_max);
+    put("error_at_T_max", e.error_at_T_max);
+    put("error_final_max", e.error_final_max);
+    put("min_separation_min", e.min_separation_min);
+    put("min_clearance_min", e.min_clearance_min);
+    put("max_control_norm_max", e.max_control_norm_max);
+    put("contacts_max", e.contacts_max);
+    put("gamma_violations_max", e.gamma_violations_max);
+    y << YAML::EndMap;
+  }
+  y << YAML::EndMap;
+  return std::string(y.c_str()) + "\n";
+}
+
 Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {

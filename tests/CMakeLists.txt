@@ -14,8 +14,10 @@ add_executable(bfsim_tests
   test_clearance.cpp
   test_simulation.cpp
   test_cli.cpp
+  test_renderer.cpp
+  test_video.cpp
 )
-target_link_libraries(bfsim_tests PRIVATE bfsim::core Catch2::Catch2)
+target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2)
 target_include_directories(bfsim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(bfsim_tests PRIVATE
   BFSIM_EXE="$<TARGET_FILE:bfsim>"
@@ -28,3 +30,6 @@ catch_discover_tests(bfsim_tests)
 # The shipped scenarios are regression tests: every `expect:` block must hold.
 add_test(NAME shipped_scenarios_meet_expectations
          COMMAND bfsim test ${CMAKE_SOURCE_DIR}/scenarios --jobs 2)
+
+# Benchmarks are not timed tests: CI only proves they run (tiny smoke mode).
+add_test(NAME bench_render_smoke COMMAND bench_render --smoke)

@@ -251,3 +251,28 @@ TEST_CASE("a 3-D scenario reads three coordinates", "[scenario]") {
   CHECK(sc.dimension == 3);
   CHECK(sc.robots[2].target_W == Vec3(0, -4, 2));
 }
+
+TEST_CASE("scenario_yaml round-trips every field", "[scenario]") {
+  const Scenario a = load_scenario(test::source_path("scenarios/lattice_12.yaml"),
+                                   {{"robots.F1.S_model=[2, 3]"}, {"physics.max_force=80"}});
+  const Scenario b = parse_scenario(scenario_yaml(a), "copy.yaml");
+  CHECK(b.name == a.name);
+  CHECK(b.duration == a.duration);
+  CHECK(b.controller.T == a.controller.T);
+  CHECK(b.physics.max_force == 80);
+  CHECK(b.complete_graph == a.complete_graph);
+  REQUIRE(b.edges.size() == a.edges.size());
+  for (std::size_t k = 0; k < a.edges.size(); ++k) {
+    CHECK(b.edges[k].i == a.edges[k].i);
+    CHECK(b.edges[k].j == a.edges[k].j);
+  }
+  REQUIRE(b.n() == a.n());
+  for (int i = 0; i < a.n(); ++i) {
+    CHECK(b.robots[i].start_W == a.robots[i].start_W);  // 17 digits: exact
+    CHECK(b.robots[i].target_W == a.robots[i].target_W);
+    CHECK(b.robots[i].S == a.robots[i].S);
+    CHECK(b.robots[i].S_model == a.robots[i].S_model);
+  }
+  CHECK(b.expect.convergence_time_max == a.expect.convergence_time_max);
+  CHECK(b.expect.contacts_max == a.expect.contacts_max);
+}

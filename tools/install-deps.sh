@@ -10,7 +10,8 @@ PACKAGES=(
   libeigen3-dev libspectra-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   catch2                   # Catch2 v2.13
-  libosmesa6-dev libegl-dev libgl-dev libstb-dev fonts-dejavu-core   # off-screen renderer
+  libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri   # off-screen GL (llvmpipe)
+  libstb-dev fonts-dejavu-core   # text in frames
   ffmpeg                   # MP4 encoding (the ffmpeg program) and ffprobe
   python3 python3-matplotlib python3-numpy   # plots (run with /usr/bin/python3)
 )

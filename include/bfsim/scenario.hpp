@@ -98,4 +98,8 @@ Scenario load_scenario(const std::string& path, const std::vector<Override>& ove
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                         const std::vector<Override>& overrides = {});
 
+// The scenario as a schema-v1 file, every field explicit (overrides applied): a run folder keeps
+// it as scenario.yaml so renders and reruns never depend on the original file.
+std::string scenario_yaml(const Scenario& sc);
+
 }  // namespace bfsim
