@@ -71,6 +71,7 @@ add_library(bfsim_core
   src/simulation.cpp
   src/recorder.cpp
   src/expect.cpp
+  src/generate.cpp
 )
 add_library(bfsim::core ALIAS bfsim_core)
 target_include_directories(bfsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -119,3 +120,9 @@ add_executable(bench_render tools/bench_render.cpp)
 target_link_libraries(bench_render PRIVATE bfsim::core bfsim::render)
 target_compile_definitions(bench_render PRIVATE BFSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 bfsim_warnings(bench_render)
+
+add_executable(bench_sim tools/bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE bfsim::core PkgConfig::BULLET fcl)
+target_include_directories(bench_sim SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+target_compile_definitions(bench_sim PRIVATE BFSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+bfsim_warnings(bench_sim)

@@ -21,6 +21,7 @@
 #include "bfsim/error.hpp"
 #include "bfsim/expect.hpp"
 #include "bfsim/formation.hpp"
+#include "bfsim/generate.hpp"
 #include "bfsim/recorder.hpp"
 #include "bfsim/renderer.hpp"
 #include "bfsim/report.hpp"
@@ -577,6 +578,18 @@ int main(int argc, char** argv) {
   v->add_option("--set", render.sets, "Override a field of scenario inputs (repeatable)");
   v->add_flag("--allow-nonunique", render.allow_nonunique, "Run non-unique formations too");
 
+  GenerateOptions gen;
+  std::string gen_out;
+  CLI::App* g = app.add_subcommand("generate", "Write a large bearing-rigid lattice scenario");
+  g->add_option("--robots", gen.robots, "Robots")->required()->check(CLI::Range(3, 10000000));
+  g->add_option("--dimension", gen.dimension, "2 or 3")->check(CLI::IsMember({2, 3}));
+  g->add_option("--leaders", gen.leaders, "Leaders (spread by farthest-point sampling)")->check(CLI::Range(2, 10000000));
+  g->add_option("--seed", gen.seed, "Seed of the start offsets");
+  g->add_option("--offset", gen.offset, "Max start offset from the target [m] (default 0.15 spacing)")
+      ->check(CLI::PositiveNumber);
+  g->add_option("--spacing", gen.spacing, "Lattice spacing [m]")->check(CLI::PositiveNumber);
+  g->add_option("--out", gen_out, "Scenario file to write")->required();
+
   std::string plot_dir;
   CLI::App* pl = app.add_subcommand("plot", "PNG plots of a run folder (Fig. 1-3 of the paper and more)");
   pl->add_option("run_dir", plot_dir, "Run folder")->required();
@@ -604,6 +617,17 @@ int main(int argc, char** argv) {
     if (r->parsed()) return cmd_run(run);
     if (t->parsed()) return cmd_test(test);
     if (v->parsed()) return cmd_render(render);
+    if (g->parsed()) {
+      std::string text;
+      try {
+        text = generate_scenario(gen);
+      } catch (const std::invalid_argument& e) {
+        throw InputError({"generate", 0, 0}, "", e.what());
+      }
+      write_file_atomically(gen_out, text);
+      std::cout << "wrote " << gen_out << " (" << gen.robots << " robots, d = " << gen.dimension << ")\n";
+      return 0;
+    }
     if (pl->parsed()) {
       (void)load_run(plot_dir);  // a clear error for a folder that is not a run
       make_plots(plot_dir);

@@ -1,6 +1,7 @@
 #include "bfsim/recorder.hpp"
 
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -116,7 +117,15 @@ Recorder::Recorder(const Model& m, fs::path dir) : dir_(std::move(dir)) {
     throw InputError({dir_.string(), 0, 0}, "--out",
                      "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
   }
-  traj_ = open_csv("trajectory.csv", "t,robot,x,y,z,vx,vy,vz,ux,uy,uz\n");
+  binary_ = m.scenario.record_binary;
+  if (binary_) {
+    traj_ = open_csv("trajectory.bin", "");
+    const std::uint32_t head[2] = {static_cast<std::uint32_t>(m.formation.n), 9};
+    std::fwrite(kTrajectoryMagic, 1, 8, traj_.f);
+    std::fwrite(head, sizeof head, 1, traj_.f);
+  } else {
+    traj_ = open_csv("trajectory.csv", "t,robot,x,y,z,vx,vy,vz,ux,uy,uz\n");
+  }
   metrics_ = open_csv("metrics.csv", "t,error,min_separation,min_clearance\n");
   events_ = open_csv("events.csv", "t,kind,robot_a,robot_b,value\n");
   write_file_atomically(dir_ / "scenario.yaml", scenario_yaml(m.scenario));
@@ -160,7 +169,14 @@ void Recorder::on_tick(const Model& m, const State& s) {
   const long k = s.tick - 1;  // the tick just taken
   const double t = m.tick_time(k);
   const auto& robots = m.scenario.robots;
-  if (k % m.scenario.record_every == 0 || k == m.ticks) {
+  if ((k % m.scenario.record_every == 0 || k == m.ticks) && binary_) {
+    row_.clear();
+    row_.push_back(t);
+    for (int i = 0; i < m.formation.n; ++i) {
+      for (const Vec3* v : {&s.p_W[i], &s.v_W[i], &s.u[i]}) row_.insert(row_.end(), v->data(), v->data() + 3);
+    }
+    std::fwrite(row_.data(), sizeof(double), row_.size(), traj_.f);
+  } else if (k % m.scenario.record_every == 0 || k == m.ticks) {
     for (int i = 0; i < m.formation.n; ++i) {
       line_.clear();
       put(line_, t);

@@ -17,6 +17,7 @@
 
 #include "bfsim/clearance.hpp"
 #include "bfsim/error.hpp"
+#include "bfsim/recorder.hpp"
 #include "gl_context.hpp"
 
 namespace bfsim {
@@ -53,7 +54,8 @@ RecordedRun load_run(const fs::path& dir) {
   RecordedRun run;
   run.dir = dir;
   const fs::path scen = dir / "scenario.yaml";
-  const fs::path traj = dir / "trajectory.csv";
+  const bool binary = fs::exists(dir / "trajectory.bin");
+  const fs::path traj = dir / (binary ? "trajectory.bin" : "trajectory.csv");
   const fs::path metr = dir / "metrics.csv";
   for (const fs::path& f : {scen, traj, metr}) {
     if (!fs::exists(f)) {
@@ -70,7 +72,25 @@ RecordedRun load_run(const fs::path& dir) {
     }
     throw InputError({traj.string(), line, 1}, "robot", "unknown robot '" + name + "'");
   };
-  {
+  if (binary) {
+    std::ifstream in(traj, std::ios::binary);
+    char magic[8];
+    std::uint32_t head[2] = {0, 0};
+    in.read(magic, 8);
+    in.read(reinterpret_cast<char*>(head), sizeof head);
+    if (!in || std::string(magic, 8) != kTrajectoryMagic || head[1] != 9 ||
+        head[0] != static_cast<std::uint32_t>(sc.n())) {
+      throw InputError({traj.string(), 0, 0}, "", "not a bfsim binary trajectory for this scenario");
+    }
+    std::vector<double> rec(1 + 9 * static_cast<std::size_t>(sc.n()));
+    while (in.read(reinterpret_cast<char*>(rec.data()), static_cast<std::streamsize>(rec.size() * sizeof(double)))) {
+      run.t.push_back(rec[0]);
+      auto& frame = run.p_W.emplace_back();
+      for (int i = 0; i < sc.n(); ++i) frame.emplace_back(rec[1 + 9 * i], rec[2 + 9 * i], rec[3 + 9 * i]);
+    }
+    if (in.gcount() != 0) throw InputError({traj.string(), 0, 0}, "", "the last record is incomplete (torn file?)");
+    if (run.t.empty()) throw InputError({traj.string(), 0, 0}, "", "no trajectory records");
+  } else {
     std::ifstream in(traj);
     std::string line;
     std::getline(in, line);

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <numeric>
 #include <set>
+#include <unordered_map>
 #include <sstream>
 
 namespace bfsim {
@@ -488,12 +489,13 @@ void read_graph(const Context& ctx, const YAML::Node& n, Scenario& sc) {
     ctx.fail(edges, "graph.edges", std::string("expected a list of [A, B] pairs, got ") +
                                        kind_name(edges));
   }
+  std::unordered_map<std::string, int> by_name;  // edges of large teams: no O(n) lookups
+  for (int k = 0; k < sc.n(); ++k) by_name.emplace(sc.robots[k].name, k);
   auto index_of = [&](const YAML::Node& e, const std::string& path) {
     const std::string nm = as_string(ctx, e, path);
-    for (int k = 0; k < sc.n(); ++k) {
-      if (sc.robots[k].name == nm) return k;
-    }
-    ctx.fail(e, path, "unknown robot '" + nm + "'");
+    const auto it = by_name.find(nm);
+    if (it == by_name.end()) ctx.fail(e, path, "unknown robot '" + nm + "'");
+    return it->second;
   };
   std::set<std::pair<int, int>> seen;
   for (std::size_t k = 0; k < edges.size(); ++k) {
@@ -573,7 +575,12 @@ Scenario read_root(const Context& ctx, const YAML::Node& root) {
   if (const YAML::Node p = m.optional("physics")) read_physics(ctx, p, sc);
   check_tick_multiple(ctx, root, sc);
   if (const YAML::Node r = m.optional("record")) {
-    const MapReader rm(ctx, r, "record", {"every"});
+    const MapReader rm(ctx, r, "record", {"every", "format"});
+    if (const YAML::Node fm = rm.optional("format")) {
+      const std::string f = as_string(ctx, fm, "record.format");
+      if (f != "csv" && f != "binary") ctx.fail(fm, "record.format", "expected csv or binary, got '" + f + "'");
+      sc.record_binary = f == "binary";
+    }
     if (const YAML::Node ev = rm.optional("every")) {
       const long every = as_integer(ctx, ev, "record.every");
       if (every < 1) ctx.fail(ev, "record.every", "must be >= 1 (a stride in control ticks)");
@@ -664,7 +671,8 @@ std::string scenario_yaml(const Scenario& sc) {
     << YAML::Key << "motor_tau" << YAML::Value << p.motor_tau << YAML::Key << "height"
     << YAML::Value << p.height << YAML::EndMap;
   y << YAML::Key << "record" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
-    << "every" << YAML::Value << sc.record_every << YAML::EndMap;
+    << "every" << YAML::Value << sc.record_every << YAML::Key << "format" << YAML::Value
+    << (sc.record_binary ? "binary" : "csv") << YAML::EndMap;
   y << YAML::Key << "metrics" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
     << "tolerance" << YAML::Value << sc.tolerance << YAML::EndMap;
   y << YAML::Key << "graph" << YAML::Value;

@@ -45,6 +45,7 @@ State::State(const Model& m)
   v_cmd_W.assign(n, Vec3::Zero());
   saturated.assign(n, false);
   saturated_now_.assign(n, false);
+  force_W_.assign(n, Vec3::Zero());
 }
 
 double formation_error(const Model& m, const State& s) {
@@ -65,7 +66,11 @@ std::vector<T> added(const std::vector<T>& now, const std::vector<T>& before) {
 
 }  // namespace
 
-void control_tick(const Model& m, State& s) {
+namespace {
+
+// Control tick, part 1: sense -> law -> commanded velocity, and the motor events of the period
+// that just ended. Needs the positions of this tick only.
+void command_tick(const Model& m, State& s) {
   const Formation& f = m.formation;
   const double t = m.tick_time(s.tick);
   s.events.clear();
@@ -80,8 +85,20 @@ void control_tick(const Model& m, State& s) {
     s.u[i] = u;
     s.v_cmd_W[i] = m.scenario.robots[i].S.cwiseProduct(u);
   }
+  // Motor saturation over the control period that just ended.
+  for (int i : f.followers) {
+    if (s.saturated_now_[i] != s.saturated[i]) {
+      s.events.push_back({t, s.saturated_now_[i] ? "motor_saturated" : "motor_released", i, -1,
+                          s.v_cmd_W[i].norm()});
+    }
+    s.saturated[i] = s.saturated_now_[i];
+    s.saturated_now_[i] = false;
+  }
+}
 
-  // Clearance monitor and its events.
+// Control tick, part 2: the FCL clearance monitor and its events.
+void clearance_tick(const Model& m, State& s) {
+  const double t = m.tick_time(s.tick);
   s.clearance = s.monitor.measure(s.p_W);
   for (const RobotPair& p : added(s.clearance.below_gamma, s.below_gamma_prev_)) {
     s.events.push_back({t, "gamma_enter", p.first, p.second, (s.p_W[p.first] - s.p_W[p.second]).norm()});
@@ -98,28 +115,24 @@ void control_tick(const Model& m, State& s) {
     }
   }
   s.contacts_prev_ = std::move(contacts);
+}
 
-  // Motor saturation over the control period that just ended.
-  for (int i : f.followers) {
-    if (s.saturated_now_[i] != s.saturated[i]) {
-      s.events.push_back({t, s.saturated_now_[i] ? "motor_saturated" : "motor_released", i, -1,
-                          s.v_cmd_W[i].norm()});
-    }
-    s.saturated[i] = s.saturated_now_[i];
-    s.saturated_now_[i] = false;
-  }
+}  // namespace
+
+void control_tick(const Model& m, State& s) {
+  command_tick(m, s);
+  clearance_tick(m, s);
   ++s.tick;
 }
 
 void physics_step(const Model& m, State& s) {
   const int n = m.formation.n;
-  std::vector<Vec3> force(n, Vec3::Zero());
   for (int i : m.formation.followers) {
     const MotorOutput out = motor_force(m.motors[i], s.v_cmd_W[i], s.v_W[i]);
-    force[i] = out.force_W;
+    s.force_W_[i] = out.force_W;
     if (out.saturated) s.saturated_now_[i] = true;
   }
-  s.world.step(force, m.scenario.physics.step);
+  s.world.step(s.force_W_, m.scenario.physics.step);
   ++s.step;
   s.t = static_cast<double>(s.step) * m.scenario.physics.step;
   for (int i = 0; i < n; ++i) {

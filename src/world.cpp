@@ -52,6 +52,7 @@ World::World(const Scenario& sc) : impl_(std::make_unique<Impl>()) {
       body->setActivationState(DISABLE_DEACTIVATION);  // a resting follower must still obey
       body->setLinearFactor(planar ? btVector3(1, 1, 0) : btVector3(1, 1, 1));
       body->setAngularFactor(btVector3(0, 0, 0));
+      body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);  // no rotation
       body->setCcdMotionThreshold(r * 0.5);  // fast motion near T must not tunnel
       body->setCcdSweptSphereRadius(r * 0.5);
     }

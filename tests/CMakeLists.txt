@@ -16,6 +16,7 @@ add_executable(bfsim_tests
   test_cli.cpp
   test_renderer.cpp
   test_video.cpp
+  test_generate.cpp
 )
 target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2)
 target_include_directories(bfsim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
@@ -33,3 +34,4 @@ add_test(NAME shipped_scenarios_meet_expectations
 
 # Benchmarks are not timed tests: CI only proves they run (tiny smoke mode).
 add_test(NAME bench_render_smoke COMMAND bench_render --smoke)
+add_test(NAME bench_sim_smoke COMMAND bench_sim --smoke)

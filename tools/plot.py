@@ -30,10 +30,24 @@ def load(run):
         with open(os.path.join(run, "summary.json")) as f:
             summary = json.load(f)
         traj = {}
-        with open(os.path.join(run, "trajectory.csv")) as f:
-            for row in csv.DictReader(f):
-                traj.setdefault(row["robot"], []).append(
-                    [float(row[k]) for k in ("t", "x", "y", "z", "ux", "uy", "uz")])
+        binary = os.path.join(run, "trajectory.bin")
+        if os.path.exists(binary):
+            # "BFSIMTR1", uint32 robots, uint32 fields (9), then float64 records (see recorder.hpp)
+            with open(binary, "rb") as f:
+                head = f.read(16)
+                if head[:8] != b"BFSIMTR1":
+                    raise ValueError("trajectory.bin: bad magic")
+                n, fields = np.frombuffer(head[8:], dtype="<u4")
+                data = np.fromfile(f, dtype="<f8")
+            data = data[: data.size - data.size % (1 + n * fields)].reshape(-1, 1 + n * fields)
+            for i, r in enumerate(summary["team"]):
+                cols = data[:, 1 + i * fields: 1 + (i + 1) * fields]
+                traj[r["name"]] = np.column_stack([data[:, 0], cols[:, 0:3], cols[:, 6:9]]).tolist()
+        else:
+            with open(os.path.join(run, "trajectory.csv")) as f:
+                for row in csv.DictReader(f):
+                    traj.setdefault(row["robot"], []).append(
+                        [float(row[k]) for k in ("t", "x", "y", "z", "ux", "uy", "uz")])
         with open(os.path.join(run, "metrics.csv")) as f:
             metrics = np.array([[float(r[k]) for k in ("t", "error", "min_separation")]
                                 for r in csv.DictReader(f)])

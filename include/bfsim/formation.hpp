@@ -76,7 +76,7 @@ struct Formation {
 
 struct FormationOptions {
   // Dense eigen-solvers up to this matrix size; sparse (Spectra) beyond it.
-  int dense_limit = 1500;
+  int dense_limit = 400;
 };
 
 // Throws InputError when two targets coincide (a desired bearing would be undefined).

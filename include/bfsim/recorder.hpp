@@ -1,5 +1,6 @@
 // The recorder: writes what a run measured into its output folder.
 //   trajectory.csv  t,robot,x,y,z,vx,vy,vz,ux,uy,uz   (every record.every ticks, and the last)
+//   trajectory.bin  instead, with record.format: binary (see kTrajectoryMagic)
 //   metrics.csv     t,error,min_separation,min_clearance  (every tick)
 //   events.csv      t,kind,robot_a,robot_b,value
 //   summary.json    see summary_json()
@@ -11,12 +12,19 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "bfsim/simulation.hpp"
 
 namespace bfsim {
 
 nlohmann::json summary_json(const Model& m, const Summary& s);
+
+// trajectory.bin: the 8 bytes "BFSIMTR1", uint32 robots, uint32 fields (= 9), then per record a
+// float64 t followed by robots x (x, y, z, vx, vy, vz, ux, uy, uz) float64, little-endian, robots
+// in scenario order. Fixed 8 bytes a value: no text formatting or parsing, so large teams record
+// and load several times faster than with CSV (sizes are similar).
+inline constexpr char kTrajectoryMagic[9] = "BFSIMTR1";
 
 // Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
@@ -45,7 +53,9 @@ class Recorder {
 
   std::filesystem::path dir_;
   Csv traj_, metrics_, events_;
-  std::string line_;  // reused buffer
+  std::string line_;         // reused buffer
+  std::vector<double> row_;  // reused binary record
+  bool binary_ = false;
   bool finished_ = false;
 };
 

@@ -77,7 +77,8 @@ struct Scenario {
   ControllerSpec controller;
   CollisionSpec collision;
   PhysicsSpec physics;
-  int record_every = 1;        // trajectory.csv stride in control ticks
+  int record_every = 1;        // trajectory stride in control ticks
+  bool record_binary = false;  // record.format: binary -> trajectory.bin instead of .csv
   double tolerance = 1e-3;     // [m] convergence tolerance on ||p - p*||
   bool complete_graph = false; // graph: complete
   std::vector<Edge> edges;     // undirected, each stored once with the orientation given

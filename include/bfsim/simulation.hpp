@@ -63,12 +63,11 @@ struct State {
   ClearanceMonitor monitor;
   BearingSensor sensor;
 
- private:
+  // Bookkeeping of the loop (read-only for callers).
   std::vector<bool> saturated_now_;
+  std::vector<Vec3> force_W_;  // [N] motor forces of the current step (reused: no per-step allocation)
   std::vector<RobotPair> below_gamma_prev_;
   std::vector<RobotPair> contacts_prev_;
-  friend void control_tick(const Model&, State&);
-  friend void physics_step(const Model&, State&);
 };
 
 // Sense, compute every follower's command, measure clearance, emit events.

@@ -1,0 +1,23 @@
+// Large bearing-rigid formations for scale tests and benchmarks: a triangulated lattice in 2-D,
+// a face-centred-cubic (tetrahedra + octahedra) lattice in 3-D, neighbours joined within 1.01
+// spacings, leaders spread by farthest-point sampling, seeded start offsets.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace bfsim {
+
+struct GenerateOptions {
+  int robots = 100;
+  int dimension = 2;
+  int leaders = 3;
+  std::uint64_t seed = 1;
+  double spacing = 2.0;  // [m] lattice spacing
+  double offset = 0.0;   // [m] max start offset from the target; 0: 0.15 spacing
+};
+
+// A schema-v1 scenario (YAML text). Same options -> the same bytes, on any machine.
+std::string generate_scenario(const GenerateOptions& opt);
+
+}  // namespace bfsim
