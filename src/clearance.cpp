@@ -10,6 +10,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 #include <limits>
+#include <optional>
 
 namespace bfsim {
 
@@ -20,17 +21,24 @@ using Manager = fcl::DynamicAABBTreeCollisionManagerd;
 
 double contact_tolerance(double radius) { return std::max(1e-6, 1e-4 * radius); }
 
-// One broadphase serves both queries: every robot is a bounding sphere ("halo") of radius
-// R = max(gamma, 2r + contact tolerance)/2 in FCL's dynamic AABB tree. Halo AABB overlaps are a
-// superset of the pairs closer than gamma or touching; and because every robot has the same
-// radius, the nearest pair by centre distance is the nearest by clearance, which the tree's
-// distance query finds with halo distances (sep - 2R, monotone in sep) for pruning. FCL's
-// narrowphase on the robots' real shapes then measures only the pairs that matter.
+// One broadphase query serves everything: every robot is a bounding sphere ("halo") of radius R
+// in FCL's dynamic AABB tree, and one collide() lists the pairs whose halo boxes overlap — a
+// superset of the pairs with centre distance < 2R. R = max(gamma, 2r + contact tolerance, s)/2,
+// where s is the current separation of the previous tick's nearest pair: the nearest pair now is
+// no farther apart than s, so it is among the candidates, and so is every pair closer than gamma
+// or touching. Because all separations are >= the minimum, a box of side 2R holds a bounded
+// number of centres, so the candidates stay O(n). (The first tick, with no previous pair, uses
+// FCL's distance query instead.) All robots share one radius, so the pair with the closest
+// centres is the pair with the smallest clearance; FCL's narrowphase on the real shapes then
+// measures only that pair and the contacts.
 struct ClearanceMonitor::Impl {
   double gamma = 0;
   double radius = 0;
   double contact_tol = 0;
-  double halo_radius = 0;
+  double halo_radius = 0;      // [m] of the current query
+  double min_halo_radius = 0;  // [m] max(gamma, 2r + contact tolerance) / 2
+  std::shared_ptr<fcl::Sphered> halo_shape;
+  std::optional<RobotPair> last_nearest;
   std::vector<std::unique_ptr<Obj>> body;  // real shapes, outside any manager
   std::vector<std::unique_ptr<Obj>> halo;
   Manager halo_tree;
@@ -87,8 +95,10 @@ ClearanceMonitor::ClearanceMonitor(const Scenario& sc) : impl_(std::make_unique<
     shape = std::make_shared<fcl::Sphered>(r);
   }
   // A tiny margin keeps pairs exactly at gamma from slipping between AABB tests and the check.
-  m.halo_radius = std::max(sc.collision.gamma, 2 * r + 2 * m.contact_tol) / 2 * (1 + 1e-9) + 1e-12;
-  auto halo_shape = std::make_shared<fcl::Sphered>(m.halo_radius);
+  m.min_halo_radius = std::max(sc.collision.gamma, 2 * r + 2 * m.contact_tol) / 2 * (1 + 1e-9) + 1e-12;
+  m.halo_radius = m.min_halo_radius;
+  m.halo_shape = std::make_shared<fcl::Sphered>(m.halo_radius);
+  const auto& halo_shape = m.halo_shape;
   std::vector<Obj*> h;
   for (int i = 0; i < sc.n(); ++i) {
     m.body.push_back(std::make_unique<Obj>(shape));
@@ -110,31 +120,42 @@ ClearanceMonitor& ClearanceMonitor::operator=(ClearanceMonitor&&) noexcept = def
 ClearanceReading ClearanceMonitor::measure(const std::vector<Vec3>& p_W) {
   Impl& m = *impl_;
   m.p = p_W;
+  ClearanceReading out;
+  out.min_separation = std::numeric_limits<double>::infinity();
+  double radius = m.min_halo_radius;
+  if (m.last_nearest) {
+    const auto [a, b] = *m.last_nearest;
+    radius = std::max(radius, (p_W[a] - p_W[b]).norm() / 2 * (1 + 1e-9) + 1e-12);
+  }
+  if (radius != m.halo_radius) {
+    m.halo_radius = radius;
+    m.halo_shape->radius = radius;
+    m.halo_shape->computeLocalAABB();
+  }
   for (std::size_t i = 0; i < p_W.size(); ++i) {
     m.halo[i]->setTranslation(p_W[i]);
     m.halo[i]->computeAABB();
   }
   m.halo_tree.update();
 
-  ClearanceReading out;
-  // Nearest pair by centre distance. `dist` is in halo units (sep - 2R) so that the tree's
-  // AABB-distance pruning, a lower bound of it, stays correct.
-  Impl::NearestData nd{&m};
-  m.halo_tree.distance(&nd, [](Obj* o1, Obj* o2, void* data, double& dist) {
-    auto* d = static_cast<Impl::NearestData*>(data);
-    const int i = Impl::id(o1), j = Impl::id(o2);
-    const double sep = (d->m->p[i] - d->m->p[j]).norm();
-    if (sep < d->best_sep) {
-      d->best_sep = sep;
-      d->pair = {std::min(i, j), std::max(i, j)};
-    }
-    dist = std::max(d->best_sep - 2 * d->m->halo_radius, 0.0);
-    return false;
-  });
-  // With overlapping halos the query stops at distance 0 and may not have seen the closest
-  // pair; every such pair is a collide() candidate below, which completes the search.
-  out.nearest = nd.pair;
-  out.min_separation = nd.best_sep;
+  if (!m.last_nearest) {
+    // First tick: nearest pair by centre distance from FCL's distance query. `dist` is in halo
+    // units (sep - 2R) so that the tree's AABB-distance pruning, a lower bound of it, is correct.
+    Impl::NearestData nd{&m};
+    m.halo_tree.distance(&nd, [](Obj* o1, Obj* o2, void* data, double& dist) {
+      auto* d = static_cast<Impl::NearestData*>(data);
+      const int i = Impl::id(o1), j = Impl::id(o2);
+      const double sep = (d->m->p[i] - d->m->p[j]).norm();
+      if (sep < d->best_sep) {
+        d->best_sep = sep;
+        d->pair = {std::min(i, j), std::max(i, j)};
+      }
+      dist = std::max(d->best_sep - 2 * d->m->halo_radius, 0.0);
+      return false;
+    });
+    out.nearest = nd.pair;
+    out.min_separation = nd.best_sep;
+  }
 
   // Every pair closer than gamma (centre to centre) or touching.
   Impl::HaloData hd{&m, &out};
@@ -154,6 +175,7 @@ ClearanceReading ClearanceMonitor::measure(const std::vector<Vec3>& p_W) {
     }
     return false;
   });
+  m.last_nearest = out.nearest;
   out.min_clearance = m.clearance(out.nearest.first, out.nearest.second);
   std::sort(out.below_gamma.begin(), out.below_gamma.end());
   std::sort(out.contacts.begin(), out.contacts.end());
