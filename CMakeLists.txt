@@ -13,6 +13,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 option(BFSIM_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(BFSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(BFSIM_FUZZ "Build the libFuzzer targets (clang)" OFF)
 set(BFSIM_SANITIZE "" CACHE STRING "Comma-separated sanitizers, e.g. address,undefined")
 
 # ---- dependencies: all from Debian's packages -------------------------------
@@ -45,6 +46,13 @@ function(bfsim_warnings target)
   endif()
 endfunction()
 
+if(BFSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BFSIM_FUZZ needs clang (CXX=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(BFSIM_BUILD_TESTS OFF)
+endif()
 if(BFSIM_SANITIZE)
   add_compile_options(-fsanitize=${BFSIM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${BFSIM_SANITIZE})
@@ -113,6 +121,9 @@ bfsim_warnings(bfsim)
 if(BFSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(BFSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # ---- benchmarks (run them from a Release build) -------------------------------------

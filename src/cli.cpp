@@ -139,6 +139,7 @@ struct RunArgs {
   bool allow_nonunique = false;
   bool quiet = false;
   bool plots = false;
+  bool force = false;
 };
 
 std::string human_summary(const Model& m, const Summary& s, const std::string& dir) {
@@ -176,6 +177,7 @@ std::function<void(double, double)> progress_printer(const std::string& name) {
 int cmd_run(const RunArgs& a) {
   const Model m = make_model(load_scenario(a.scenario, to_overrides(a.sets)), a.allow_nonunique);
   const std::string dir = a.out.empty() ? "runs/" + m.scenario.name : a.out;
+  prepare_output_dir(dir, a.force);
   Recorder rec(m, dir);
   RunControl ctl;
   ctl.stop = &g_stop;
@@ -189,7 +191,13 @@ int cmd_run(const RunArgs& a) {
     make_plots(dir);
     if (!a.quiet) std::cout << "  plots              " << dir << "/fig*.png\n";
   }
-  return s.status == "interrupted" ? interrupted_exit_code() : 0;
+  if (s.status == "interrupted") return interrupted_exit_code();
+  if (s.status != "completed") {
+    std::cerr << "bfsim run: " << m.scenario.source << ": the simulation stopped: " << s.status
+              << " at t = " << s.sim_seconds << " s (see events.csv)\n";
+    return 1;
+  }
+  return 0;
 }
 
 struct TestArgs {
@@ -199,6 +207,7 @@ struct TestArgs {
   std::string junit;
   std::string out;
   bool allow_nonunique = false;
+  bool force = false;
 };
 
 // Scenario files named by the user: files as given, folders searched (recursively) for *.yaml.
@@ -239,6 +248,7 @@ ScenarioOutcome test_one(const std::string& path, const TestArgs& a) {
     ctl.stop = &g_stop;
     std::unique_ptr<Recorder> rec;
     if (!a.out.empty()) {
+      prepare_output_dir(std::filesystem::path(a.out) / m.scenario.name, a.force);
       rec = std::make_unique<Recorder>(m, std::filesystem::path(a.out) / m.scenario.name);
       ctl.on_tick = [&rec](const Model& mm, const State& st) { rec->on_tick(mm, st); };
     }
@@ -318,7 +328,7 @@ struct RenderArgs {
   std::string out;
   int width = 1280, height = 720, fps = 30, jobs = 1;
   double speed = 0, zoom = 1;
-  bool frames = false, allow_nonunique = false;
+  bool frames = false, allow_nonunique = false, force = false;
   std::string gl = "osmesa", view = "auto", preset = "veryfast";
 };
 
@@ -340,6 +350,7 @@ int render_one(const std::string& input, const RenderArgs& a, bool many, int fd)
       run_dir = a.out.empty() ? fs::path("runs") / m.scenario.name
                 : many      ? fs::path(a.out) / m.scenario.name
                             : fs::path(a.out);
+      prepare_output_dir(run_dir, a.force);
       Recorder rec(m, run_dir);
       RunControl ctl;
       ctl.stop = &g_stop;
@@ -366,6 +377,7 @@ int render_one(const std::string& input, const RenderArgs& a, bool many, int fd)
     vo.speed = a.speed;
     vo.frames = a.frames;
     vo.preset = a.preset;
+    if (const char* ff = std::getenv("BFSIM_FFMPEG")) vo.ffmpeg = ff;
     const VideoResult r = render_video(run, vo, out_dir, [&](int done, int total) {
       if (done % 5 == 0 || done == total) say("P " + std::to_string(done) + " " + std::to_string(total));
     }, &g_stop);
@@ -550,6 +562,7 @@ int main(int argc, char** argv) {
   r->add_flag("--allow-nonunique", run.allow_nonunique,
               "Simulate even if the target formation is not unique (Assumption 1 fails)");
   r->add_flag("-q,--quiet", run.quiet, "No progress and no summary on the terminal");
+  r->add_flag("--force", run.force, "Overwrite a previous run in the output folder");
 
   TestArgs test;
   CLI::App* t = app.add_subcommand("test", "Run scenarios with an expect: block as regression tests");
@@ -559,6 +572,7 @@ int main(int argc, char** argv) {
   t->add_option("--out", test.out, "Also write each run's outputs under this folder");
   t->add_option("--set", test.sets, "Override a field in every scenario (repeatable)");
   t->add_flag("--allow-nonunique", test.allow_nonunique, "Run non-unique formations too");
+  t->add_flag("--force", test.force, "Overwrite previous runs under --out");
 
   RenderArgs render;
   CLI::App* v = app.add_subcommand("render", "Render run folders or scenarios to MP4 (or PNG frames)");
@@ -577,6 +591,7 @@ int main(int argc, char** argv) {
   v->add_option("--preset", render.preset, "x264 preset")->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow"}));
   v->add_option("--set", render.sets, "Override a field of scenario inputs (repeatable)");
   v->add_flag("--allow-nonunique", render.allow_nonunique, "Run non-unique formations too");
+  v->add_flag("--force", render.force, "Overwrite previous runs when scenario inputs are run first");
 
   GenerateOptions gen;
   std::string gen_out;

@@ -95,6 +95,21 @@ nlohmann::json summary_json(const Model& m, const Summary& s) {
   return j;
 }
 
+void prepare_output_dir(const fs::path& dir, bool force) {
+  std::error_code ec;
+  if (!fs::exists(dir / "summary.json", ec)) return;
+  if (!force) {
+    throw InputError({dir.string(), 0, 0}, "--out",
+                     "holds a previous run (summary.json); pass --force to overwrite it");
+  }
+  for (const char* f : {"trajectory.csv", "trajectory.bin", "metrics.csv", "events.csv", "summary.json",
+                        "scenario.yaml", "video.mp4", "fig1_trajectories.png", "fig2_controls.png",
+                        "fig3_error.png", "fig4_separation.png"}) {
+    fs::remove(dir / f, ec);
+  }
+  fs::remove_all(dir / "frames", ec);
+}
+
 void write_file_atomically(const fs::path& path, const std::string& text) {
   const fs::path tmp = path.string() + ".tmp";
   {
@@ -169,6 +184,14 @@ void Recorder::on_tick(const Model& m, const State& s) {
   const long k = s.tick - 1;  // the tick just taken
   const double t = m.tick_time(k);
   const auto& robots = m.scenario.robots;
+  const bool failed = !s.events.empty() && s.events.front().kind == "numerical_failure";
+  if (failed) {  // the state of this tick is not finite: only the event is written
+    line_.clear();
+    put(line_, t);
+    line_ += ",numerical_failure,,,0\n";
+    std::fwrite(line_.data(), 1, line_.size(), events_.f);
+    return;
+  }
   if ((k % m.scenario.record_every == 0 || k == m.ticks) && binary_) {
     row_.clear();
     row_.push_back(t);
@@ -205,7 +228,7 @@ void Recorder::on_tick(const Model& m, const State& s) {
   for (const Event& e : s.events) {
     line_.clear();
     put(line_, e.t);
-    line_ += ',' + e.kind + ',' + robots[e.a].name + ',';
+    line_ += ',' + e.kind + ',' + (e.a >= 0 ? robots[e.a].name : std::string()) + ',';
     if (e.b >= 0) line_ += robots[e.b].name;
     line_ += ',';
     put(line_, e.value);

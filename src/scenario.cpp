@@ -187,9 +187,17 @@ std::string as_string(const Context& ctx, const YAML::Node& n, const std::string
   return n.Scalar();
 }
 
-double positive(const Context& ctx, const YAML::Node& n, const std::string& path) {
+// Limits of the simulator: beyond these, double precision in Bullet/FCL stops being meaningful.
+constexpr double kMaxMagnitude = 1e9;   // gains, forces, times, masses, S entries
+constexpr double kMaxCoordinate = 1e6;  // [m] positions
+constexpr double kMinPeriod = 1e-6;     // [s] tick and physics step
+
+double positive(const Context& ctx, const YAML::Node& n, const std::string& path,
+                double hi = kMaxMagnitude, double lo = 0) {
   const double v = as_number(ctx, n, path);
   if (!(v > 0)) ctx.fail(n, path, "must be > 0, got " + fmt_num(v));
+  if (v < lo) ctx.fail(n, path, "must be >= " + fmt_num(lo) + ", got " + fmt_num(v));
+  if (v > hi) ctx.fail(n, path, "must be <= " + fmt_num(hi) + " (simulator limit), got " + fmt_num(v));
   return v;
 }
 
@@ -198,14 +206,15 @@ double number_or(const Context& ctx, const MapReader& m, const std::string& key,
   return n ? as_number(ctx, n, m.path(key)) : dflt;
 }
 
-double positive_or(const Context& ctx, const MapReader& m, const std::string& key, double dflt) {
+double positive_or(const Context& ctx, const MapReader& m, const std::string& key, double dflt,
+                   double hi = kMaxMagnitude, double lo = 0) {
   const YAML::Node n = m.optional(key);
-  return n ? positive(ctx, n, m.path(key)) : dflt;
+  return n ? positive(ctx, n, m.path(key), hi, lo) : dflt;
 }
 
 // A d-vector written as a list [x, y] or [x, y, z]; unused axes are filled with `fill`.
 Vec3 as_vector(const Context& ctx, const YAML::Node& n, const std::string& path, int d,
-               double fill) {
+               double fill, bool coordinates = true) {
   if (!n.IsSequence()) {
     ctx.fail(n, path, "expected a list of " + std::to_string(d) + " numbers, got " + kind_name(n));
   }
@@ -216,18 +225,26 @@ Vec3 as_vector(const Context& ctx, const YAML::Node& n, const std::string& path,
   }
   Vec3 v = Vec3::Constant(fill);
   for (int k = 0; k < d; ++k) {
-    v[k] = as_number(ctx, n[k], path + "[" + std::to_string(k) + "]");
+    const std::string at = path + "[" + std::to_string(k) + "]";
+    v[k] = as_number(ctx, n[k], at);
+    if (coordinates && std::abs(v[k]) > kMaxCoordinate) {
+      ctx.fail(n[k], at, "must be within +-" + fmt_num(kMaxCoordinate) + " (simulator limit), got " + fmt_num(v[k]));
+    }
   }
   return v;
 }
 
 Vec3 as_positive_diagonal(const Context& ctx, const YAML::Node& n, const std::string& path,
                           int d) {
-  const Vec3 v = as_vector(ctx, n, path, d, 1.0);
+  const Vec3 v = as_vector(ctx, n, path, d, 1.0, /*coordinates=*/false);
   for (int k = 0; k < d; ++k) {
     if (!(v[k] > 0)) {
       ctx.fail(n[k], path + "[" + std::to_string(k) + "]",
                "diagonal entries must be > 0, got " + fmt_num(v[k]));
+    }
+    if (v[k] < 1 / kMaxMagnitude || v[k] > kMaxMagnitude) {
+      ctx.fail(n[k], path + "[" + std::to_string(k) + "]",
+               "diagonal entries must be within [1e-9, 1e9] (simulator limit), got " + fmt_num(v[k]));
     }
   }
   return v;
@@ -301,7 +318,8 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
     } else if (cur.IsSequence()) {
       std::size_t idx = cur.size();
       if (std::all_of(seg.begin(), seg.end(), [](unsigned char c) { return std::isdigit(c); })) {
-        idx = std::stoul(seg);
+        // Bounded parse: a 30-digit index must be an error, not an out_of_range exception.
+        idx = seg.size() <= 9 ? std::stoul(seg) : cur.size();
       } else {
         for (std::size_t k = 0; k < cur.size(); ++k) {
           if (cur[k].IsMap() && cur[k]["name"] && cur[k]["name"].IsScalar() &&
@@ -345,14 +363,14 @@ void read_controller(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   c.a = positive(ctx, m.required("a"), m.path("a"));
   if (c.law == Law::finite_time) {
     c.b = positive(ctx, m.required("b"), m.path("b"));
-    c.h = positive(ctx, m.required("h"), m.path("h"));
+    c.h = positive(ctx, m.required("h"), m.path("h"), 1e3);
   } else {
     c.b = positive_or(ctx, m, "b", 1.0);
     c.h = positive_or(ctx, m, "h", 1.0);
   }
   c.T = positive(ctx, m.required("T"), m.path("T"));
   const YAML::Node tick = m.required("tick");
-  c.tick = positive(ctx, tick, m.path("tick"));
+  c.tick = positive(ctx, tick, m.path("tick"), kMaxMagnitude, kMinPeriod);
   if (c.tick > c.T) {
     ctx.fail(tick, m.path("tick"),
              "tick " + fmt_num(c.tick) + " s is longer than T = " + fmt_num(c.T) + " s");
@@ -366,17 +384,22 @@ void read_collision(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   if (sc.collision.gamma < 0) {
     ctx.fail(g, m.path("gamma"), "must be >= 0, got " + fmt_num(sc.collision.gamma));
   }
-  sc.collision.radius = positive(ctx, m.required("radius"), m.path("radius"));
+  sc.collision.radius = positive(ctx, m.required("radius"), m.path("radius"), 1e3);
+  if (sc.collision.gamma > kMaxCoordinate) {
+    ctx.fail(g, m.path("gamma"), "must be <= 1e6 (simulator limit), got " + fmt_num(sc.collision.gamma));
+  }
 }
 
 void read_physics(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   const MapReader m(ctx, n, "physics", {"step", "max_force", "motor_tau", "height"});
   PhysicsSpec& p = sc.physics;
-  p.step = positive_or(ctx, m, "step", p.step);
+  p.step = positive_or(ctx, m, "step", p.step, 1.0, kMinPeriod);
   p.max_force = positive_or(ctx, m, "max_force", p.max_force);
-  p.motor_tau = positive_or(ctx, m, "motor_tau", p.motor_tau);
+  p.motor_tau = positive_or(ctx, m, "motor_tau", p.motor_tau, 1e6);
   p.height = number_or(ctx, m, "height", p.height);
-  if (p.height < 0) ctx.fail(m.optional("height"), m.path("height"), "must be >= 0");
+  if (p.height < 0 || p.height > 1e3) {
+    ctx.fail(m.optional("height"), m.path("height"), "must be within [0, 1000], got " + fmt_num(p.height));
+  }
   if (p.motor_tau < p.step) {
     ctx.fail(m.optional("motor_tau") ? m.optional("motor_tau") : m.optional("step"),
              m.path(m.has("motor_tau") ? "motor_tau" : "step"),
@@ -571,6 +594,10 @@ Scenario read_root(const Context& ctx, const YAML::Node& root) {
   }
   sc.duration = positive(ctx, m.required("duration"), "duration");
   read_controller(ctx, m.required("controller"), sc);
+  if (sc.duration / sc.controller.tick > 1e9) {
+    ctx.fail(m.required("duration"), "duration",
+             "more than 1e9 control ticks (duration / controller.tick); shorten it or lengthen the tick");
+  }
   read_collision(ctx, m.required("collision"), sc);
   if (const YAML::Node p = m.optional("physics")) read_physics(ctx, p, sc);
   check_tick_multiple(ctx, root, sc);
@@ -589,7 +616,7 @@ Scenario read_root(const Context& ctx, const YAML::Node& root) {
   }
   if (const YAML::Node mt = m.optional("metrics")) {
     const MapReader mm(ctx, mt, "metrics", {"tolerance"});
-    sc.tolerance = positive_or(ctx, mm, "tolerance", sc.tolerance);
+    sc.tolerance = positive_or(ctx, mm, "tolerance", sc.tolerance, kMaxCoordinate);
   }
 
   const YAML::Node robots = m.required("robots");

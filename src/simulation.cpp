@@ -148,6 +148,15 @@ void step(const Model& m, State& s) {
 
 namespace {
 
+// Positions within 1e9 m and every position, velocity and command finite.
+bool state_is_sane(const Model& m, const State& s) {
+  for (int i = 0; i < m.formation.n; ++i) {
+    if (!s.p_W[i].allFinite() || !s.v_W[i].allFinite() || !s.u[i].allFinite()) return false;
+    if (s.p_W[i].cwiseAbs().maxCoeff() > 1e9) return false;
+  }
+  return std::isfinite(s.clearance.min_separation) && std::isfinite(s.clearance.min_clearance);
+}
+
 Eigen::VectorXd stacked_u(const Model& m, const State& s) {
   const auto& fl = m.formation.followers;
   Eigen::VectorXd u(3 * fl.size());
@@ -173,6 +182,13 @@ Summary simulate(const Model& m, const RunControl& ctl) {
   double error = 0;
   for (long k = 0; k <= m.ticks; ++k) {
     control_tick(m, s);  // tick k at t_k = k * tick
+    if (!state_is_sane(m, s)) {
+      // Never write a NaN: stop before recording this tick, and say why.
+      s.events.assign(1, {m.tick_time(k), "numerical_failure", -1, -1, 0});
+      sum.status = "numerical_failure";
+      if (ctl.on_tick) ctl.on_tick(m, s);
+      break;
+    }
     const double t = m.tick_time(k);
     error = formation_error(m, s);
     const Eigen::VectorXd u = stacked_u(m, s);

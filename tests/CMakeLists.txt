@@ -17,6 +17,7 @@ add_executable(bfsim_tests
   test_renderer.cpp
   test_video.cpp
   test_generate.cpp
+  test_hardening.cpp
 )
 target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2)
 target_include_directories(bfsim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)

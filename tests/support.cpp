@@ -1,6 +1,7 @@
 #include "support.hpp"
 
 #include <fcntl.h>
+#include <cstdlib>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,7 +14,8 @@ namespace test {
 
 namespace fs = std::filesystem;
 
-ProcessResult run_program(const std::string& exe, const std::vector<std::string>& args) {
+ProcessResult run_program(const std::string& exe, const std::vector<std::string>& args,
+                          const std::vector<std::pair<std::string, std::string>>& env) {
   TempDir tmp;
   const std::string out_path = (tmp.path() / "out").string();
   const std::string err_path = (tmp.path() / "err").string();
@@ -31,6 +33,7 @@ ProcessResult run_program(const std::string& exe, const std::vector<std::string>
     dup2(o, 1);
     dup2(e, 2);
     dup2(in, 0);
+    for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
     execv(exe.c_str(), argv.data());
     _exit(127);
   }
@@ -44,6 +47,30 @@ ProcessResult run_program(const std::string& exe, const std::vector<std::string>
 }
 
 ProcessResult run_bfsim(const std::vector<std::string>& args) { return run_program(BFSIM_EXE, args); }
+
+int spawn_bfsim(const std::vector<std::string>& args) {
+  std::vector<std::string> argv_s{BFSIM_EXE};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = open("/dev/null", O_RDWR);
+    dup2(devnull, 0);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(int pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
 
 TempDir::TempDir() {
   std::random_device rd;

@@ -15,7 +15,12 @@ struct ProcessResult {
 
 // Runs build/bfsim with the given arguments (no shell), capturing stdout and stderr.
 ProcessResult run_bfsim(const std::vector<std::string>& args);
-ProcessResult run_program(const std::string& exe, const std::vector<std::string>& args);
+ProcessResult run_program(const std::string& exe, const std::vector<std::string>& args,
+                          const std::vector<std::pair<std::string, std::string>>& env = {});
+// Starts build/bfsim in the background (stdout/stderr discarded); returns its pid.
+int spawn_bfsim(const std::vector<std::string>& args);
+// Waits for a pid; returns the exit code (128 + signal if killed).
+int wait_exit(int pid);
 
 // A fresh, empty folder under the system temp dir, removed when the object dies.
 class TempDir {

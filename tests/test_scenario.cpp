@@ -276,3 +276,17 @@ TEST_CASE("scenario_yaml round-trips every field", "[scenario]") {
   CHECK(b.expect.convergence_time_max == a.expect.convergence_time_max);
   CHECK(b.expect.contacts_max == a.expect.contacts_max);
 }
+
+TEST_CASE("regression: --set with a 60-digit robot index is an error, not a crash (fuzz_set)", "[scenario][fuzz]") {
+  // Found by fuzz_set: std::stoul threw out_of_range, which escaped as an exception dump.
+  const std::string huge(60, '3');
+  try {
+    parse_scenario(kBase, "base.yaml", {{"robots." + huge + "=[1,1]"}});
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("names no element of 'robots'") != std::string::npos);
+  }
+  const auto r = test::run_bfsim({"check", test::source_path("scenarios/paper_square.yaml"), "--set",
+                                  "robots." + huge + ".S=[2,2]"});
+  CHECK(r.exit_code == 2);
+}

@@ -7,5 +7,5 @@ bash tools/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)" --target bfsim
 ./build/bfsim check scenarios/paper_square.yaml
-./build/bfsim run scenarios/paper_square.yaml --out runs/paper_square --plots
+./build/bfsim run scenarios/paper_square.yaml --out runs/paper_square --plots --force
 ./build/bfsim render runs/paper_square

@@ -26,6 +26,11 @@ nlohmann::json summary_json(const Model& m, const Summary& s);
 // and load several times faster than with CSV (sizes are similar).
 inline constexpr char kTrajectoryMagic[9] = "BFSIMTR1";
 
+// Before a run writes into `dir`: refuses (InputError naming --out) a folder that holds a
+// previous run's summary.json unless `force`, in which case that run's outputs are removed first
+// so the folder never mixes two runs.
+void prepare_output_dir(const std::filesystem::path& dir, bool force);
+
 // Writes `text` to `path` atomically (temporary file in the same folder, then rename).
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 

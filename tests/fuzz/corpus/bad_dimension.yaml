@@ -1,0 +1,2 @@
+name: x
+dimension: 4
