@@ -40,6 +40,11 @@ function(bfsim_warnings target)
   if(BFSIM_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
+  # GCC's flow analysis is unreliable under the sanitizers' instrumentation: std::regex and
+  # std::function give -Wmaybe-uninitialized false positives there (and only there).
+  if(BFSIM_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
   # GCC 12 reports -Wrestrict false positives inside std::string concatenation (GCC bug 105329).
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -Wno-restrict)

@@ -123,7 +123,9 @@ class EglContext final : public Context {
     eglMakeCurrent(dpy_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (ctx_ != EGL_NO_CONTEXT) eglDestroyContext(dpy_, ctx_);
     if (surface_ != EGL_NO_SURFACE) eglDestroySurface(dpy_, surface_);
-    eglTerminate(dpy_);
+    // The display stays initialised for the life of the process (EGL displays are per-process
+    // singletons): eglTerminate would unload Mesa's driver while it still owns allocations, and
+    // a later context would pay for loading it again.
     dpy_ = EGL_NO_DISPLAY;
   }
   EGLDisplay dpy_ = EGL_NO_DISPLAY;
