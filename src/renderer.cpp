@@ -48,6 +48,27 @@ double parse_double(const std::string& text, const fs::path& file, int line, con
   return v;
 }
 
+// Reads a bfsim CSV: checks the header and the column count, calls row(fields, line) per row,
+// returns the last line number.
+template <typename Row>
+int for_each_row(const fs::path& file, const std::string& header, std::size_t columns, Row&& row) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  if (line != header) throw InputError({file.string(), 1, 1}, "", "unexpected header (not a bfsim file)");
+  int ln = 1;
+  while (std::getline(in, line)) {
+    ++ln;
+    if (line.empty()) continue;
+    const auto f = split_csv(line);
+    if (f.size() != columns) {
+      throw InputError({file.string(), ln, 1}, "", "expected " + std::to_string(columns) + " columns");
+    }
+    row(f, ln);
+  }
+  return ln;
+}
+
 }  // namespace
 
 RecordedRun load_run(const fs::path& dir) {
@@ -91,59 +112,34 @@ RecordedRun load_run(const fs::path& dir) {
     if (in.gcount() != 0) throw InputError({traj.string(), 0, 0}, "", "the last record is incomplete (torn file?)");
     if (run.t.empty()) throw InputError({traj.string(), 0, 0}, "", "no trajectory records");
   } else {
-    std::ifstream in(traj);
-    std::string line;
-    std::getline(in, line);
-    if (line != "t,robot,x,y,z,vx,vy,vz,ux,uy,uz") {
-      throw InputError({traj.string(), 1, 1}, "", "unexpected header (not a bfsim trajectory)");
-    }
-    int ln = 1;
-    while (std::getline(in, line)) {
-      ++ln;
-      if (line.empty()) continue;
-      const auto f = split_csv(line);
-      if (f.size() != 11) throw InputError({traj.string(), ln, 1}, "", "expected 11 columns");
-      const double t = parse_double(f[0], traj, ln, "t");
+    const int ln = for_each_row(traj, "t,robot,x,y,z,vx,vy,vz,ux,uy,uz", 11, [&](const auto& f, int line) {
+      const double t = parse_double(f[0], traj, line, "t");
       if (run.t.empty() || t > run.t.back()) {
         if (!run.t.empty() && run.p_W.back().size() != static_cast<std::size_t>(sc.n())) {
-          throw InputError({traj.string(), ln, 1}, "t", "the previous time has rows missing");
+          throw InputError({traj.string(), line, 1}, "t", "the previous time has rows missing");
         }
         run.t.push_back(t);
-        run.p_W.emplace_back();
-        run.p_W.back().reserve(sc.n());
+        run.p_W.emplace_back().reserve(sc.n());
       }
-      const int i = robot_index(f[1], ln);
+      const int i = robot_index(f[1], line);
       if (i != static_cast<int>(run.p_W.back().size())) {
-        throw InputError({traj.string(), ln, 1}, "robot", "rows out of robot order");
+        throw InputError({traj.string(), line, 1}, "robot", "rows out of robot order");
       }
-      run.p_W.back().emplace_back(parse_double(f[2], traj, ln, "x"), parse_double(f[3], traj, ln, "y"),
-                                  parse_double(f[4], traj, ln, "z"));
-    }
+      run.p_W.back().emplace_back(parse_double(f[2], traj, line, "x"), parse_double(f[3], traj, line, "y"),
+                                  parse_double(f[4], traj, line, "z"));
+    });
     if (run.t.empty()) throw InputError({traj.string(), 0, 0}, "", "no trajectory rows");
     if (run.p_W.back().size() != static_cast<std::size_t>(sc.n())) {
       throw InputError({traj.string(), ln, 1}, "", "the last time has rows missing (torn file?)");
     }
   }
-  {
-    std::ifstream in(metr);
-    std::string line;
-    std::getline(in, line);
-    if (line != "t,error,min_separation,min_clearance") {
-      throw InputError({metr.string(), 1, 1}, "", "unexpected header (not bfsim metrics)");
-    }
-    int ln = 1;
-    while (std::getline(in, line)) {
-      ++ln;
-      if (line.empty()) continue;
-      const auto f = split_csv(line);
-      if (f.size() != 4) throw InputError({metr.string(), ln, 1}, "", "expected 4 columns");
-      run.metric_t.push_back(parse_double(f[0], metr, ln, "t"));
-      run.error.push_back(parse_double(f[1], metr, ln, "error"));
-      run.min_separation.push_back(parse_double(f[2], metr, ln, "min_separation"));
-      run.min_clearance.push_back(parse_double(f[3], metr, ln, "min_clearance"));
-    }
-    if (run.metric_t.empty()) throw InputError({metr.string(), 0, 0}, "", "no metrics rows");
-  }
+  for_each_row(metr, "t,error,min_separation,min_clearance", 4, [&](const auto& f, int line) {
+    run.metric_t.push_back(parse_double(f[0], metr, line, "t"));
+    run.error.push_back(parse_double(f[1], metr, line, "error"));
+    run.min_separation.push_back(parse_double(f[2], metr, line, "min_separation"));
+    run.min_clearance.push_back(parse_double(f[3], metr, line, "min_clearance"));
+  });
+  if (run.metric_t.empty()) throw InputError({metr.string(), 0, 0}, "", "no metrics rows");
   return run;
 }
 

@@ -22,8 +22,13 @@ const char* to_string(Role r) { return r == Role::leader ? "leader" : "follower"
 const char* to_string(Law l) { return l == Law::finite_time ? "finite_time" : "proportional"; }
 
 bool Expectation::empty() const {
-  return !convergence_time_max && !error_at_T_max && !error_final_max && !min_separation_min &&
-         !min_clearance_min && !max_control_norm_max && !contacts_max && !gamma_violations_max;
+  for (const auto& n : kNumbers) {
+    if (this->*n.field) return false;
+  }
+  for (const auto& c : kCounts) {
+    if (this->*c.field) return false;
+  }
+  return true;
 }
 
 int Scenario::ticks_per_step_ratio() const {
@@ -540,28 +545,20 @@ void read_graph(const Context& ctx, const YAML::Node& n, Scenario& sc) {
 }
 
 void read_expect(const Context& ctx, const YAML::Node& n, Scenario& sc) {
-  const MapReader m(ctx, n, "expect",
-                    {"convergence_time_max", "error_at_T_max", "error_final_max",
-                     "min_separation_min", "min_clearance_min", "max_control_norm_max",
-                     "contacts_max", "gamma_violations_max"});
+  std::vector<std::string> keys;
+  for (const auto& f : Expectation::kNumbers) keys.emplace_back(f.key);
+  for (const auto& f : Expectation::kCounts) keys.emplace_back(f.key);
+  const MapReader m(ctx, n, "expect", keys);
   Expectation& e = sc.expect;
-  auto num = [&](const char* key, std::optional<double>& out) {
-    if (const YAML::Node v = m.optional(key)) out = as_number(ctx, v, m.path(key));
-  };
-  auto count = [&](const char* key, std::optional<long>& out) {
-    if (const YAML::Node v = m.optional(key)) {
-      out = as_integer(ctx, v, m.path(key));
-      if (*out < 0) ctx.fail(v, m.path(key), "must be >= 0");
+  for (const auto& f : Expectation::kNumbers) {
+    if (const YAML::Node v = m.optional(f.key)) e.*f.field = as_number(ctx, v, m.path(f.key));
+  }
+  for (const auto& f : Expectation::kCounts) {
+    if (const YAML::Node v = m.optional(f.key)) {
+      e.*f.field = as_integer(ctx, v, m.path(f.key));
+      if (*(e.*f.field) < 0) ctx.fail(v, m.path(f.key), "must be >= 0");
     }
-  };
-  num("convergence_time_max", e.convergence_time_max);
-  num("error_at_T_max", e.error_at_T_max);
-  num("error_final_max", e.error_final_max);
-  num("min_separation_min", e.min_separation_min);
-  num("min_clearance_min", e.min_clearance_min);
-  num("max_control_norm_max", e.max_control_norm_max);
-  count("contacts_max", e.contacts_max);
-  count("gamma_violations_max", e.gamma_violations_max);
+  }
   if (e.empty()) ctx.fail(n, "expect", "an expect block needs at least one check");
 }
 
@@ -731,17 +728,12 @@ std::string scenario_yaml(const Scenario& sc) {
   if (!sc.expect.empty()) {
     const Expectation& e = sc.expect;
     y << YAML::Key << "expect" << YAML::Value << YAML::BeginMap;
-    auto put = [&](const char* k, const auto& v) {
-      if (v) y << YAML::Key << k << YAML::Value << *v;
-    };
-    put("convergence_time_max", e.convergence_time_max);
-    put("error_at_T_max", e.error_at_T_max);
-    put("error_final_max", e.error_final_max);
-    put("min_separation_min", e.min_separation_min);
-    put("min_clearance_min", e.min_clearance_min);
-    put("max_control_norm_max", e.max_control_norm_max);
-    put("contacts_max", e.contacts_max);
-    put("gamma_violations_max", e.gamma_violations_max);
+    for (const auto& f : Expectation::kNumbers) {
+      if (e.*f.field) y << YAML::Key << f.key << YAML::Value << *(e.*f.field);
+    }
+    for (const auto& f : Expectation::kCounts) {
+      if (e.*f.field) y << YAML::Key << f.key << YAML::Value << *(e.*f.field);
+    }
     y << YAML::EndMap;
   }
   y << YAML::EndMap;

@@ -14,16 +14,26 @@ namespace test {
 
 namespace fs = std::filesystem;
 
+namespace {
+// exe + args as an execv() argument vector; the strings live in `storage`.
+std::vector<char*> argv_of(const std::string& exe, const std::vector<std::string>& args,
+                           std::vector<std::string>& storage) {
+  storage = {exe};
+  storage.insert(storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : storage) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  return argv;
+}
+}  // namespace
+
 ProcessResult run_program(const std::string& exe, const std::vector<std::string>& args,
                           const std::vector<std::pair<std::string, std::string>>& env) {
   TempDir tmp;
   const std::string out_path = (tmp.path() / "out").string();
   const std::string err_path = (tmp.path() / "err").string();
-  std::vector<std::string> argv_s{exe};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : argv_s) argv.push_back(s.data());
-  argv.push_back(nullptr);
+  std::vector<std::string> storage;
+  std::vector<char*> argv = argv_of(exe, args, storage);
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -49,11 +59,8 @@ ProcessResult run_program(const std::string& exe, const std::vector<std::string>
 ProcessResult run_bfsim(const std::vector<std::string>& args) { return run_program(BFSIM_EXE, args); }
 
 int spawn_bfsim(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_s{BFSIM_EXE};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
+  std::vector<std::string> storage;
+  std::vector<char*> argv = argv_of(BFSIM_EXE, args, storage);
   const pid_t pid = fork();
   if (pid == 0) {
     const int devnull = open("/dev/null", O_RDWR);

@@ -157,7 +157,7 @@ TEST_CASE("SIGINT during a run stops cleanly with consistent outputs", "[cli][in
     _exit(127);
   }
   // Wait until the run is under way (the partial metrics file exists), then interrupt it.
-  for (int k = 0; k < 200 && !std::filesystem::exists(out / "metrics.csv.partial"); ++k) {
+  for (int k = 0; k < 3000 && !std::filesystem::exists(out / "metrics.csv.partial"); ++k) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));

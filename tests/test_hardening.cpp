@@ -31,7 +31,7 @@ nlohmann::json stable_summary(const fs::path& dir) {
 }
 
 void wait_for(const fs::path& p) {
-  for (int k = 0; k < 500 && !fs::exists(p); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int k = 0; k < 3000 && !fs::exists(p); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 }
 
 bool has_non_finite_text(const std::string& csv) {
@@ -121,13 +121,19 @@ TEST_CASE("SIGINT during render stops cleanly: a playable shorter video, no part
   CHECK(probe.out == "h264\n");
 }
 
-TEST_CASE("SIGTERM during a test batch stops it with exit 143", "[interrupt]") {
+TEST_CASE("SIGTERM during a test batch stops it with exit 143 and an interrupted summary", "[interrupt]") {
   test::TempDir dir;
-  const auto slow = dir.write("slow.yaml", test::read_text(paper) + "");
-  const int pid = test::spawn_bfsim({"test", slow.string(), "--set", "duration=1e6", "--set", "controller.T=5e5"});
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const fs::path out = dir.path() / "out";
+  const int pid = test::spawn_bfsim(
+      {"test", paper, "--set", "duration=1e6", "--set", "controller.T=5e5", "--out", out.string()});
+  // Signal only once the run is under way (its handler is installed by then).
+  wait_for(out / "paper_square" / "metrics.csv.partial");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   kill(pid, SIGTERM);
   CHECK(test::wait_exit(pid) == 143);
+  const auto j = nlohmann::json::parse(test::read_text(out / "paper_square" / "summary.json"));
+  CHECK(j["status"] == "interrupted");
+  CHECK_FALSE(fs::exists(out / "paper_square" / "metrics.csv.partial"));
 }
 
 TEST_CASE("missing external tools are named with the package to install", "[cli][tools]") {

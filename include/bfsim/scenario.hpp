@@ -61,6 +61,24 @@ struct Expectation {
   std::optional<long> contacts_max;
   std::optional<long> gamma_violations_max;
   bool empty() const;
+
+  // The checks by their schema names: one table for reading, writing and evaluating.
+  struct Number {
+    const char* key;
+    std::optional<double> Expectation::*field;
+  };
+  struct Count {
+    const char* key;
+    std::optional<long> Expectation::*field;
+  };
+  static constexpr Number kNumbers[] = {{"convergence_time_max", &Expectation::convergence_time_max},
+                                        {"error_at_T_max", &Expectation::error_at_T_max},
+                                        {"error_final_max", &Expectation::error_final_max},
+                                        {"min_separation_min", &Expectation::min_separation_min},
+                                        {"min_clearance_min", &Expectation::min_clearance_min},
+                                        {"max_control_norm_max", &Expectation::max_control_norm_max}};
+  static constexpr Count kCounts[] = {{"contacts_max", &Expectation::contacts_max},
+                                      {"gamma_violations_max", &Expectation::gamma_violations_max}};
 };
 
 struct Edge {
