@@ -60,6 +60,8 @@ nlohmann::json summary_json(const Model& m, const Summary& s) {
   j["min_separation_pair"] = {name(s.min_separation_pair.first), name(s.min_separation_pair.second)};
   j["min_separation_time"] = s.min_separation_time;
   j["min_clearance"] = s.min_clearance;
+  j["min_clearance_pair"] = {name(s.min_clearance_pair.first), name(s.min_clearance_pair.second)};
+  j["min_clearance_time"] = s.min_clearance_time;
   j["gamma"] = sc.collision.gamma;
   j["gamma_violations"] = s.gamma_violations;
   j["contacts"] = s.contacts;

@@ -197,7 +197,6 @@ Summary simulate(const Model& m, const RunControl& ctl) {
     if (k == 0) {
       sum.error_initial = error;
       sum.min_separation = s.clearance.min_separation + 1;  // replaced just below
-      sum.min_clearance = s.clearance.min_clearance;
     }
     if (error > tol) last_above_tol = k;
     if (s.clearance.min_separation < sum.min_separation) {
@@ -205,7 +204,11 @@ Summary simulate(const Model& m, const RunControl& ctl) {
       sum.min_separation_pair = s.clearance.nearest;
       sum.min_separation_time = t;
     }
-    sum.min_clearance = std::min(sum.min_clearance, s.clearance.min_clearance);
+    if (k == 0 || s.clearance.min_clearance < sum.min_clearance) {
+      sum.min_clearance = s.clearance.min_clearance;
+      sum.min_clearance_pair = s.clearance.nearest;
+      sum.min_clearance_time = t;
+    }
     for (const Event& e : s.events) {
       if (e.kind == "gamma_enter") ++sum.gamma_violations;
       if (e.kind == "contact") ++sum.contacts;

@@ -98,7 +98,8 @@ TEST_CASE("bfsim run writes the documented outputs", "[cli][recorder]") {
   for (const char* key :
        {"scenario", "law", "dimension", "robots", "ticks", "steps", "sim_seconds", "error_initial",
         "error_final", "error_at_T", "tolerance", "convergence_time", "min_separation",
-        "min_separation_pair", "min_separation_time", "min_clearance", "gamma", "gamma_violations",
+        "min_separation_pair", "min_separation_time", "min_clearance", "min_clearance_pair",
+        "min_clearance_time", "gamma", "gamma_violations",
         "contacts", "max_control_norm", "control_jump_at_T", "condition13", "condition14",
         "wall_seconds", "real_time_factor", "status"}) {
     INFO(key);

@@ -90,7 +90,8 @@ struct Summary {
   std::optional<double> convergence_time;
   double min_separation = 0, min_separation_time = 0;
   RobotPair min_separation_pair{0, 0};
-  double min_clearance = 0;
+  double min_clearance = 0, min_clearance_time = 0;
+  RobotPair min_clearance_pair{0, 0};
   long gamma_violations = 0;  // gamma_enter events
   long contacts = 0;          // contact onsets
   long saturation_events = 0;
