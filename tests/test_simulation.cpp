@@ -225,3 +225,17 @@ TEST_CASE("the tick after T uses gain a: u is finite and continuous there", "[si
   CHECK(r.summary.ticks == 6000);
   CHECK(r.summary.steps == 12000);
 }
+
+TEST_CASE("step(model, state) drives the same loop as simulate()", "[simulation]") {
+  const Model m = make_model(paper({{"duration=1"}}));
+  State s(m);
+  const long steps = m.ticks * m.steps_per_tick;
+  for (long k = 0; k < steps; ++k) step(m, s);
+  control_tick(m, s);  // the tick at t = 1 s
+  const Recording r = record(m);
+  REQUIRE(r.p.size() == static_cast<std::size_t>(m.ticks + 1));
+  CHECK(s.t == Approx(1.0));
+  CHECK(s.tick == m.ticks + 1);
+  CHECK(max_gap(s.p_W, r.p.back()) == 0.0);  // bit for bit
+  CHECK((s.u[2] - r.u.back()[2]).norm() == 0.0);
+}
