@@ -75,7 +75,9 @@ def main():
     roles = {r["name"]: r["role"] for r in team}
     followers = [r["name"] for r in team if r["role"] == "follower"]
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    plt.rcParams.update({"figure.dpi": 110, "font.size": 10})
+    style = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "assets", "bfsim.mplstyle")
+    if os.path.exists(style):
+        plt.style.use(style)
 
     # Fig. 1: trajectories with the formation at t = 0, an intermediate time and T.
     fig, ax = plt.subplots(figsize=(7, 6))
