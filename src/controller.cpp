@@ -19,9 +19,6 @@ double mu_dot_over_mu(const ControllerSpec& c, double t) {
   return c.h / (c.T - t);
 }
 
-FiniteTimeLaw::FiniteTimeLaw(ControllerSpec spec, std::vector<FollowerDesign> design)
-    : spec_(spec), design_(std::move(design)) {}
-
 double FiniteTimeLaw::gain(double t) const { return spec_.a + spec_.b * mu_dot_over_mu(spec_, t); }
 
 Vec3 FiniteTimeLaw::command(int slot, std::span<const Bearing> g_ij, double t) const {
@@ -31,9 +28,6 @@ Vec3 FiniteTimeLaw::command(int slot, std::span<const Bearing> g_ij, double t) c
   for (std::size_t k = 0; k < g_ij.size(); ++k) sum += g_ij[k].g() - d.g_star[k].g();
   return gain(t) * d.U.cwiseProduct(sum);  // eq. (9)
 }
-
-ProportionalLaw::ProportionalLaw(ControllerSpec spec, std::vector<FollowerDesign> design)
-    : spec_(spec), design_(std::move(design)) {}
 
 double ProportionalLaw::gain(double) const { return spec_.a; }
 

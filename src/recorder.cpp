@@ -220,7 +220,7 @@ void Recorder::on_tick(const Model& m, const State& s) {
   line_.clear();
   put(line_, t);
   line_ += ',';
-  put(line_, formation_error(m, s));
+  put(line_, s.error);
   line_ += ',';
   put(line_, s.clearance.min_separation);
   line_ += ',';

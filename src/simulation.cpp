@@ -122,6 +122,7 @@ void clearance_tick(const Model& m, State& s) {
 void control_tick(const Model& m, State& s) {
   command_tick(m, s);
   clearance_tick(m, s);
+  s.error = formation_error(m, s);
   ++s.tick;
 }
 
@@ -190,7 +191,7 @@ Summary simulate(const Model& m, const RunControl& ctl) {
       break;
     }
     const double t = m.tick_time(k);
-    error = formation_error(m, s);
+    error = s.error;
     const Eigen::VectorXd u = stacked_u(m, s);
     const double u_norm = u.norm();
 

@@ -36,28 +36,31 @@ double mu(const ControllerSpec& c, double t);
 // 1e-9 T of T count as T, so a tick meant to land on T never sees a near-infinite gain.
 double mu_dot_over_mu(const ControllerSpec& c, double t);
 
-// Eq. (9): u_i = (a + b mu_dot/mu) U_i sum_j (g_ij - g*_ij).
-class FiniteTimeLaw final : public ControlLaw {
+// What both laws are made of: the gains and each follower's design.
+class DesignedLaw : public ControlLaw {
  public:
-  FiniteTimeLaw(ControllerSpec spec, std::vector<FollowerDesign> design);
-  Vec3 command(int slot, std::span<const Bearing> g_ij, double t) const override;
-  double gain(double t) const override;
+  DesignedLaw(ControllerSpec spec, std::vector<FollowerDesign> design)
+      : spec_(spec), design_(std::move(design)) {}
 
- private:
+ protected:
   ControllerSpec spec_;
   std::vector<FollowerDesign> design_;
 };
 
-// Zhao & Zelazo (2016): u_i = -a U_i sum_j P_{g_ij} g*_ij; converges asymptotically.
-class ProportionalLaw final : public ControlLaw {
+// Eq. (9): u_i = (a + b mu_dot/mu) U_i sum_j (g_ij - g*_ij).
+class FiniteTimeLaw final : public DesignedLaw {
  public:
-  ProportionalLaw(ControllerSpec spec, std::vector<FollowerDesign> design);
+  using DesignedLaw::DesignedLaw;
   Vec3 command(int slot, std::span<const Bearing> g_ij, double t) const override;
   double gain(double t) const override;
+};
 
- private:
-  ControllerSpec spec_;
-  std::vector<FollowerDesign> design_;
+// Zhao & Zelazo (2016): u_i = -a U_i sum_j P_{g_ij} g*_ij; converges asymptotically.
+class ProportionalLaw final : public DesignedLaw {
+ public:
+  using DesignedLaw::DesignedLaw;
+  Vec3 command(int slot, std::span<const Bearing> g_ij, double t) const override;
+  double gain(double t) const override;
 };
 
 std::vector<FollowerDesign> follower_designs(const Scenario& sc, const Formation& f);

@@ -57,6 +57,7 @@ struct State {
   std::vector<Vec3> v_cmd_W;   // [m/s] commanded velocity S_i u_i
   std::vector<bool> saturated;  // motor hit max_force during the last control period
   ClearanceReading clearance;   // at the last tick
+  double error = 0;             // [m] ||p - p*|| at the last tick
   std::vector<Event> events;    // produced by the last tick
 
   World world;
