@@ -63,11 +63,7 @@ void install_signal_handlers() {
 
 int interrupted_exit_code() { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); }
 
-std::string fmt(double v, int prec = 4) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-  return buf;
-}
+std::string fmt(double v, int prec = 4) { return format_g(v, prec); }
 
 std::string fmt_opt(const std::optional<double>& v, const char* unit = "") {
   return v ? fmt(*v) + unit : std::string("n/a");

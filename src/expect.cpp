@@ -1,5 +1,7 @@
 #include "bfsim/expect.hpp"
 
+#include "bfsim/report.hpp"
+
 #include <cstdio>
 #include <sstream>
 
@@ -7,11 +9,7 @@ namespace bfsim {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return format_g(v, 6); }
 
 std::string xml_escape(const std::string& s) {
   std::string o;

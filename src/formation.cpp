@@ -48,12 +48,11 @@ double lambda_min_psd(const SpMat& A, int dense_limit) {
   // Shift-invert just below 0: A - sigma I is positive definite even when A is singular, and the
   // eigenvalue nearest sigma is lambda_min because A >= 0.
   // Scale from Gershgorin's bound (max absolute row sum >= lambda_max): no second eigensolve.
-  double scale = 0;
   Eigen::VectorXd row_sum = Eigen::VectorXd::Zero(A.rows());
   for (int col = 0; col < A.outerSize(); ++col) {
     for (SpMat::InnerIterator it(A, col); it; ++it) row_sum[it.row()] += std::abs(it.value());
   }
-  scale = row_sum.maxCoeff();
+  const double scale = row_sum.maxCoeff();
   const double sigma = -1e-3 * std::max(scale, 1e-300);
   Spectra::SparseSymShiftSolve<double> op(A);
   Spectra::SymEigsShiftSolver<Spectra::SparseSymShiftSolve<double>> eigs(

@@ -44,12 +44,14 @@ nlohmann::json check_json(const Scenario& sc, const Formation& f) {
   return j;
 }
 
-namespace {
-std::string num(double v, int prec = 4) {
+std::string format_g(double v, int significant) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", prec, v);
+  std::snprintf(buf, sizeof buf, "%.*g", significant, v);
   return buf;
 }
+
+namespace {
+std::string num(double v, int prec = 4) { return format_g(v, prec); }
 }  // namespace
 
 std::string check_text(const Scenario& sc, const Formation& f) {

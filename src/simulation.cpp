@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <sstream>
 
 #include "bfsim/error.hpp"
@@ -172,6 +173,7 @@ Summary simulate(const Model& m, const RunControl& ctl) {
   const auto wall0 = clock::now();
   auto last_progress = wall0;
   Summary sum;
+  sum.min_separation = std::numeric_limits<double>::infinity();  // the first tick replaces it
   State s(m);
   const ControllerSpec& c = m.scenario.controller;
   const double tol = m.scenario.tolerance;
@@ -195,10 +197,7 @@ Summary simulate(const Model& m, const RunControl& ctl) {
     const Eigen::VectorXd u = stacked_u(m, s);
     const double u_norm = u.norm();
 
-    if (k == 0) {
-      sum.error_initial = error;
-      sum.min_separation = s.clearance.min_separation + 1;  // replaced just below
-    }
+    if (k == 0) sum.error_initial = error;
     if (error > tol) last_above_tol = k;
     if (s.clearance.min_separation < sum.min_separation) {
       sum.min_separation = s.clearance.min_separation;

@@ -76,13 +76,5 @@ void World::step(const std::vector<Vec3>& force_W, double dt) {
 
 Vec3 World::position(int i) const { return eig(impl_->bodies[i]->getWorldTransform().getOrigin()); }
 Vec3 World::velocity(int i) const { return eig(impl_->bodies[i]->getLinearVelocity()); }
-int World::robots() const { return static_cast<int>(impl_->bodies.size()); }
-
-int World::contact_points() const {
-  int n = 0;
-  btDispatcher* d = impl_->world.getDispatcher();
-  for (int k = 0; k < d->getNumManifolds(); ++k) n += d->getManifoldByIndexInternal(k)->getNumContacts();
-  return n;
-}
 
 }  // namespace bfsim

@@ -42,11 +42,13 @@ int main(int argc, char** argv) {
   vo.speed = run.end_time() * 30 / (frames - 1);  // exactly `frames` frames
   vo.fps = 30;
 
+  bool msaa = false;
   double render_s = 0, video_s = 0;
   int video_frames = 0;
   for (int rep = 0; rep < 2; ++rep) {  // alternate, keep the faster of each
     {
       Renderer r(run, vo.render);
+      msaa = r.multisampled();
       const auto t0 = std::chrono::steady_clock::now();
       std::size_t sum = 0;
       for (int k = 0; k < frames; ++k) sum += r.draw(k * vo.speed / vo.fps)[k % 100];
@@ -60,7 +62,8 @@ int main(int argc, char** argv) {
       video_frames = v.frames;
     }
   }
-  std::printf("bench_render: %dx%d, %s, %d frames, LP_NUM_THREADS=%s\n", width, height, gl.c_str(), frames,
+  std::printf("bench_render: %dx%d, %s%s, %d frames, LP_NUM_THREADS=%s\n", width, height, gl.c_str(),
+              msaa ? " (4x MSAA)" : "", frames,
               std::getenv("LP_NUM_THREADS") ? std::getenv("LP_NUM_THREADS") : "(llvmpipe default)");
   std::printf("  render only      %8.1f fps\n", frames / render_s);
   std::printf("  render + encode  %8.1f fps  (%d frames, H.264 veryfast)\n", video_frames / video_s, video_frames);

@@ -15,4 +15,7 @@ std::string check_text(const Scenario& sc, const Formation& f);
 // JSON number, or null for values that are not finite (JSON has no NaN).
 nlohmann::json json_number(double v);
 
+// printf's %g with `significant` digits: the one number format of bfsim's terminal reports.
+std::string format_g(double v, int significant = 4);
+
 }  // namespace bfsim

@@ -26,9 +26,6 @@ class World {
 
   Vec3 position(int i) const;  // [m] centre, world frame
   Vec3 velocity(int i) const;  // [m/s]
-  int robots() const;
-  // Contact points Bullet is currently resolving between robots (for diagnostics).
-  int contact_points() const;
 
  private:
   struct Impl;
