@@ -63,43 +63,70 @@ if(BFSIM_SANITIZE)
   add_link_options(-fsanitize=${BFSIM_SANITIZE})
 endif()
 
-# ---- core library ------------------------------------------------------------
-add_library(bfsim_core
-  src/scenario.cpp
-  src/formation.cpp
-  src/bearing.cpp
-  
+# ---- version: one number, from project(VERSION) ----------------------------------------------
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/include/bfsim/version.hpp @ONLY)
 
+include(GNUInstallDirs)
+# Data files the programs find relative to themselves (never a source-tree path): the build tree
+# keeps them in build/share/bfsim, an install in PREFIX/share/bfsim.
+set(BFSIM_DATA_FILES tools/plot.py assets/bfsim.mplstyle)
+foreach(f ${BFSIM_DATA_FILES})
+  get_filename_component(name ${f} NAME)
+  configure_file(${f} ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/bfsim/${name} COPYONLY)
+endforeach()
 
-
-
-
-
-  src/report.cpp
-  src/error.cpp
-  src/controller.cpp
-  src/motor.cpp
-  src/world.cpp
-  src/clearance.cpp
-  src/simulation.cpp
-  src/recorder.cpp
-  src/expect.cpp
-  src/generate.cpp
+# ---- core library: spec -> model -> physics -> sensing -> control -> sim -> io -> app ----------
+add_library(bfsim_core STATIC
+  src/spec/error.cpp
+  src/spec/scenario.cpp
+  src/spec/validate.cpp
+  src/model/bearing.cpp
+  src/model/formation.cpp
+  src/model/model.cpp
+  src/physics/motor.cpp
+  src/physics/world.cpp
+  src/sensing/sensor.cpp
+  src/control/law.cpp
+  src/control/registry.cpp
+  src/sim/random.cpp
+  src/sim/events.cpp
+  src/sim/clearance.cpp
+  src/sim/state.cpp
+  src/sim/step.cpp
+  src/sim/simulate.cpp
+  src/io/files.cpp
+  src/io/formats.cpp
+  src/io/summary.cpp
+  src/io/recorder.cpp
+  src/io/run_folder.cpp
+  src/app/report.cpp
+  src/app/expect.cpp
+  src/app/run.cpp
+  src/app/batch.cpp
+  src/app/generate.cpp
 )
 add_library(bfsim::core ALIAS bfsim_core)
-target_include_directories(bfsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set_target_properties(bfsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core
+                                            OUTPUT_NAME bfsim_core)
+target_include_directories(bfsim_core
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(bfsim_core PUBLIC cxx_std_20)
 target_link_libraries(bfsim_core
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE PkgConfig::BULLET fcl yaml-cpp Threads::Threads)
+  PUBLIC Eigen3::Eigen
+  PRIVATE PkgConfig::BULLET fcl yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 bfsim_warnings(bfsim_core)
 # Third-party headers are system headers: their warnings are not ours.
 target_include_directories(bfsim_core SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 
 # ---- renderer (OpenGL off-screen, video) ------------------------------------------
-add_library(bfsim_render src/renderer.cpp src/video.cpp src/gl_context.cpp)
+add_library(bfsim_render STATIC src/render/renderer.cpp src/render/video.cpp src/render/gl_context.cpp
+                                src/render/stb_impl.cpp)
 add_library(bfsim::render ALIAS bfsim_render)
-target_link_libraries(bfsim_render PUBLIC bfsim::core PRIVATE stb_impl)
+set_target_properties(bfsim_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)
+target_link_libraries(bfsim_render PUBLIC bfsim_core PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(bfsim_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(bfsim_render SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 if(OSMESA_FOUND)
@@ -111,16 +138,43 @@ if(EGL_FOUND)
   target_compile_definitions(bfsim_render PRIVATE BFSIM_HAVE_EGL=1)
 endif()
 bfsim_warnings(bfsim_render)
-# stb's implementation TU: third-party code, compiled without our warning set.
-add_library(stb_impl STATIC src/stb_impl.cpp)
-target_include_directories(stb_impl SYSTEM PUBLIC ${STB_INCLUDE_DIR})
-set_target_properties(stb_impl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# stb's implementation is third-party code: compiled without our warning set.
+set_source_files_properties(src/render/stb_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 
-add_executable(bfsim src/main.cpp src/cli.cpp)
-target_link_libraries(bfsim PRIVATE bfsim::core bfsim::render CLI11::CLI11 Threads::Threads)
-target_compile_definitions(bfsim PRIVATE BFSIM_TOOLS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tools")
+# ---- the command-line program: one file per command --------------------------------------
+add_executable(bfsim
+  src/cli/main.cpp
+  src/cli/cli.cpp
+  src/cli/common.cpp
+  src/cli/check.cpp
+  src/cli/run.cpp
+  src/cli/test.cpp
+  src/cli/render.cpp
+  src/cli/generate.cpp
+  src/cli/plot.cpp
+)
+target_link_libraries(bfsim PRIVATE bfsim::core bfsim::render CLI11::CLI11 nlohmann_json::nlohmann_json
+                                    Threads::Threads)
 target_include_directories(bfsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 bfsim_warnings(bfsim)
+
+# ---- install: headers, libraries, the program, its data, and a CMake package ------------------
+install(TARGETS bfsim_core bfsim_render EXPORT bfsimTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS bfsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/bfsim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_BINARY_DIR}/include/bfsim/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bfsim)
+install(FILES ${BFSIM_DATA_FILES} DESTINATION ${CMAKE_INSTALL_DATADIR}/bfsim)
+include(CMakePackageConfigHelpers)
+set(BFSIM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/bfsim)
+install(EXPORT bfsimTargets NAMESPACE bfsim:: DESTINATION ${BFSIM_CMAKE_DIR})
+configure_package_config_file(cmake/bfsimConfig.cmake.in ${CMAKE_BINARY_DIR}/bfsimConfig.cmake
+                              INSTALL_DESTINATION ${BFSIM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/bfsimConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/bfsimConfig.cmake ${CMAKE_BINARY_DIR}/bfsimConfigVersion.cmake
+        DESTINATION ${BFSIM_CMAKE_DIR})
 
 # ---- tests -------------------------------------------------------------------
 if(BFSIM_BUILD_TESTS)

@@ -1,26 +1,28 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# Tests mirror src/: one file per unit, plus end-to-end CLI tests that run build/bfsim.
+# Tests mirror src/ (spec, model, physics, sensing, control, sim, io, app, render, cli): one
+# file per unit, plus end-to-end CLI tests that run build/bfsim.
 add_executable(bfsim_tests
   main.cpp
   support.cpp
-  test_scenario.cpp
-  test_bearing.cpp
-  test_formation.cpp
-  test_controller.cpp
-  test_motor.cpp
-  test_world.cpp
-  test_clearance.cpp
-  test_simulation.cpp
-  test_cli.cpp
-  test_renderer.cpp
-  test_video.cpp
-  test_generate.cpp
-  test_hardening.cpp
+  spec/test_scenario.cpp
+  model/test_bearing.cpp
+  model/test_formation.cpp
+  physics/test_motor.cpp
+  physics/test_world.cpp
+  sensing/test_sensor.cpp
+  control/test_law.cpp
+  sim/test_clearance.cpp
+  sim/test_simulation.cpp
+  app/test_generate.cpp
+  render/test_renderer.cpp
+  render/test_video.cpp
+  cli/test_cli.cpp
+  cli/test_hardening.cpp
 )
-target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2)
-target_include_directories(bfsim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2 nlohmann_json::nlohmann_json)
+target_include_directories(bfsim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bfsim_tests PRIVATE
   BFSIM_EXE="$<TARGET_FILE:bfsim>"
   BFSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

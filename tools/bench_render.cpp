@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <string>
 
-#include "bfsim/recorder.hpp"
-#include "bfsim/renderer.hpp"
-#include "bfsim/simulation.hpp"
-#include "bfsim/video.hpp"
+#include "bfsim/io/recorder.hpp"
+#include "bfsim/render/renderer.hpp"
+#include "bfsim/sim/simulate.hpp"
+#include "bfsim/render/video.hpp"
 
 using namespace bfsim;
 namespace fs = std::filesystem;

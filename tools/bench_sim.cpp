@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "bfsim/generate.hpp"
-#include "bfsim/simulation.hpp"
+#include "bfsim/app/generate.hpp"
+#include "bfsim/sim/simulate.hpp"
 
 using namespace bfsim;
 using Clock = std::chrono::steady_clock;
@@ -57,7 +57,7 @@ long rss_kb() {
 // The same bodies and queries as bfsim, written directly against Bullet and FCL: a proportional
 // velocity servo toward each target, Bullet stepped at the physics rate, and at every control tick
 // the FCL tree updated, a nearest-pair query and a halo collide.
-double bare_loop(const Scenario& sc, long ticks, int steps_per_tick) {
+double bare_loop(const Scenario& sc, long ticks, long steps_per_tick) {
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher(&config);
   btDbvtBroadphase broadphase;

@@ -75,9 +75,12 @@ def main():
     roles = {r["name"]: r["role"] for r in team}
     followers = [r["name"] for r in team if r["role"] == "follower"]
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    style = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "assets", "bfsim.mplstyle")
-    if os.path.exists(style):
-        plt.style.use(style)
+    here = os.path.dirname(os.path.abspath(__file__))
+    # Installed (share/bfsim/) the style sits beside this script; in the source tree, in assets/.
+    for style in (os.path.join(here, "bfsim.mplstyle"), os.path.join(here, "..", "assets", "bfsim.mplstyle")):
+        if os.path.exists(style):
+            plt.style.use(style)
+            break
 
     # Fig. 1: trajectories with the formation at t = 0, an intermediate time and T.
     fig, ax = plt.subplots(figsize=(7, 6))

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "bfsim/simulation.hpp"
+#include "bfsim/sim/simulate.hpp"
 
 namespace {
 struct Bytes {

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "bfsim/scenario.hpp"
+#include "bfsim/spec/scenario.hpp"
 
 namespace {
 const char* kBase = R"(name: paper_square

@@ -1,0 +1,19 @@
+// What `bfsim check` reports: the formation model's verdicts, for people and for tools.
+#pragma once
+
+#include <string>
+
+#include "bfsim/model/formation.hpp"
+#include "bfsim/spec/scenario.hpp"
+
+namespace bfsim {
+
+// One JSON object (the keys of `check --json`), indented by `indent` spaces.
+std::string check_json(const Scenario& sc, const Formation& f, int indent = 2);
+std::string check_text(const Scenario& sc, const Formation& f);
+
+
+// printf's %g with `significant` digits: the one number format of bfsim's terminal reports.
+std::string format_g(double v, int significant = 4);
+
+}  // namespace bfsim

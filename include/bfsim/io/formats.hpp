@@ -1,0 +1,48 @@
+// The run folder's file formats, each a writer and a reader in one place (src/io/formats.cpp):
+//   trajectory.csv  t,robot,x,y,z,vx,vy,vz,ux,uy,uz   one row per robot per recorded tick
+//   trajectory.bin  "BFSIMTR1", uint32 robots, uint32 fields (= 9), then per record float64 t
+//                   and robots x (x, y, z, vx, vy, vz, ux, uy, uz) float64, little-endian
+//   metrics.csv     t,error,min_separation,min_clearance   every tick
+//   events.csv      t,kind,robot_a,robot_b,value
+// Numbers are written as the shortest text that reads back to the same double.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bfsim/spec/scenario.hpp"
+
+namespace bfsim {
+
+inline constexpr char kTrajectoryMagic[9] = "BFSIMTR1";
+inline constexpr int kTrajectoryFields = 9;
+inline constexpr const char* kTrajectoryHeader = "t,robot,x,y,z,vx,vy,vz,ux,uy,uz";
+inline constexpr const char* kMetricsHeader = "t,error,min_separation,min_clearance";
+inline constexpr const char* kEventsHeader = "t,kind,robot_a,robot_b,value";
+
+// ---- writers: append to a buffer ----
+void put_number(std::string& out, double v);  // shortest round-trip text; -0 and non-finite as 0
+// One CSV row per robot at time t.
+void append_trajectory_csv(std::string& out, double t, const Scenario& sc, const std::vector<Vec3>& p_W,
+                           const std::vector<Vec3>& v_W, const std::vector<Vec3>& u);
+// One binary record (t, then 9 values per robot).
+void append_trajectory_bin(std::vector<double>& out, double t, const std::vector<Vec3>& p_W,
+                           const std::vector<Vec3>& v_W, const std::vector<Vec3>& u);
+std::string trajectory_bin_header(int robots);  // the 16 header bytes
+
+// ---- readers: throw InputError naming the file and line ----
+struct TrajectoryData {
+  std::vector<double> t;               // [s] recorded times, increasing
+  std::vector<std::vector<Vec3>> p_W;  // [record][robot] positions
+};
+// Both formats get the same checks: header, robot count and order, finite numbers, increasing
+// times, no torn last record.
+TrajectoryData read_trajectory(const std::filesystem::path& file, const Scenario& sc);
+
+struct MetricsData {
+  std::vector<double> t, error, min_separation, min_clearance;
+};
+MetricsData read_metrics(const std::filesystem::path& file);
+
+}  // namespace bfsim

@@ -1,0 +1,29 @@
+// Reading a run folder back (renderer, plots, Python): the resolved scenario, the trajectory
+// (CSV or binary, through io/formats.hpp) and the metrics.
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "bfsim/spec/scenario.hpp"
+
+namespace bfsim {
+
+// What a run folder holds, loaded for drawing and plotting.
+struct RecordedRun {
+  std::filesystem::path dir;
+  Scenario scenario;                   // from scenario.yaml (the resolved scenario of the run)
+  std::vector<double> t;               // [s] recorded times (trajectory.csv)
+  std::vector<std::vector<Vec3>> p_W;  // [record][robot] positions
+  std::vector<double> metric_t, error, min_separation, min_clearance;  // metrics.csv, per tick
+  double end_time() const { return t.empty() ? 0.0 : t.back(); }
+  // Positions at time t, linearly interpolated between records.
+  std::vector<Vec3> positions_at(double time) const;
+  // Index of the last metrics row at or before t.
+  std::size_t metric_index(double time) const;
+};
+
+// Throws InputError naming the file when the folder is not a complete bfsim run.
+RecordedRun load_run(const std::filesystem::path& dir);
+
+}  // namespace bfsim

@@ -1,0 +1,92 @@
+// The formation model of the paper, Sections II-III, built once from a Scenario and never
+// changed during a run: graph, incidence matrix, desired bearings, bearing Laplacian and the
+// sufficient conditions of Theorem 1.
+#pragma once
+
+#include <Eigen/SparseCore>
+#include <optional>
+#include <vector>
+
+#include "bfsim/model/bearing.hpp"
+#include "bfsim/spec/scenario.hpp"
+
+namespace bfsim {
+
+struct Neighbor {
+  int j = 0;     // neighbour's robot index
+  int edge = 0;  // oriented edge k with e_k = p_head - p_tail
+};
+
+// Assumption 1 / Lemma 1: p* is unique iff B_ff is non-singular.
+struct Uniqueness {
+  bool holds = false;
+  double lambda_min_Bff = 0;  // smallest eigenvalue of B_ff (B_ff >= 0)
+  double lambda_max_Bff = 0;
+  double threshold = 0;       // lambda_min <= threshold counts as singular (relative to lambda_max)
+};
+
+// Condition (13): ||delta(0)|| <= (min_ij ||p*_i - p*_j|| - gamma) / sqrt(n), gamma in (0, min sep).
+struct Condition13 {
+  bool holds = false;
+  double delta0 = 0;                 // [m] ||p(0) - p*||
+  double bound = 0;                  // [m] right-hand side for the scenario's gamma
+  double gamma = 0;                  // [m]
+  std::optional<double> gamma_max;   // [m] largest gamma for which (13) holds, if any
+};
+
+// Condition (14): b h lambda_min(B_ff) > 2 ||H_bar|| (||delta(0)|| + ||p~*||).
+struct Condition14 {
+  bool holds = false;
+  double lhs = 0;
+  double rhs = 0;
+};
+
+struct Formation {
+  int n = 0;  // robots
+  int d = 0;  // dimension
+  int m = 0;  // undirected edges
+  std::vector<int> leaders, followers;  // robot indices
+  std::vector<int> follower_slot;       // robot index -> position in `followers`, or -1
+  std::vector<Edge> edges;              // oriented edge k: tail i -> head j
+  std::vector<std::vector<Neighbor>> neighbors;  // N_i for every robot, in edge order
+
+  std::vector<Vec3> p_star_W;  // [m] targets
+  std::vector<Vec3> p0_W;      // [m] starts
+  std::vector<Bearing> g_star;  // desired bearing of oriented edge k, g*_k = g*_ij
+
+  Eigen::SparseMatrix<double> B;     // bearing Laplacian, dn x dn, eq. (5)
+  Eigen::SparseMatrix<double> B_ff;  // follower block, d n_f x d n_f, eq. (6)
+
+  double H_norm = 0;       // ||H_bar|| = ||H|| (spectral), = sqrt(lambda_max(H^T H))
+  double ptilde_norm = 0;  // [m] ||p* - 1 (x) centroid||
+  double min_target_separation = 0;  // [m] min over pairs ||p*_i - p*_j||
+  std::pair<int, int> min_target_pair{0, 0};
+
+  Uniqueness uniqueness;
+  Condition13 condition13;
+  Condition14 condition14;
+  // Rates of the Lyapunov inequality (20): V_dot <= -a_bar V - b_bar (mu_dot/mu) V.
+  double a_bar = 0, b_bar = 0;
+
+  // Desired bearing from robot i to neighbour nb.j, oriented for i.
+  Bearing g_star_from(int i, const Neighbor& nb) const {
+    return edges[nb.edge].i == i ? g_star[nb.edge] : g_star[nb.edge].reversed();
+  }
+};
+
+struct FormationOptions {
+  // Dense eigen-solvers up to this matrix size; sparse (Spectra) beyond it.
+  int dense_limit = 400;
+};
+
+// Throws InputError when two targets coincide (a desired bearing would be undefined).
+Formation build_formation(const Scenario& sc, const FormationOptions& opt = {});
+
+// Smallest / largest eigenvalue of a symmetric PSD sparse matrix (dense or Spectra).
+double lambda_min_psd(const Eigen::SparseMatrix<double>& A, int dense_limit);
+double lambda_max_sym(const Eigen::SparseMatrix<double>& A, int dense_limit);
+
+// Condition (13) for a given gamma (used for the scenario's gamma and by tools).
+Condition13 condition13_for(const Formation& f, double gamma);
+
+}  // namespace bfsim

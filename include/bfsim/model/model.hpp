@@ -1,0 +1,46 @@
+// The Model: everything about a run that never changes while it runs — the validated scenario,
+// the formation derived from it (graph, g*, B_ff, conditions), the sensor model, the control
+// law, the motors. Immutable and shared by every State made from it; a State holds no pointer
+// or reference into it.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "bfsim/control/law.hpp"
+#include "bfsim/model/formation.hpp"
+#include "bfsim/physics/motor.hpp"
+#include "bfsim/sensing/sensor.hpp"
+#include "bfsim/spec/scenario.hpp"
+
+namespace bfsim {
+
+struct Model {
+  Scenario scenario;
+  Formation formation;
+  std::shared_ptr<const SensorModel> sensor;
+  std::shared_ptr<const ControlLaw> law;
+  std::vector<MotorSpec> motors;  // per robot (used by dynamic bodies)
+  std::vector<int> driven;        // robots with a velocity motor: the dynamic bodies
+  long steps_per_tick = 1;        // physics steps per control tick
+  long ticks = 0;                 // control ticks after t = 0; the run records ticks 0..ticks
+  long tick_at_T = -1;            // first tick with t >= T, or -1 if the run ends before T
+
+  double tick_time(long k) const { return static_cast<double>(k) * scenario.controller.tick; }
+};
+
+struct ModelOptions {
+  bool allow_nonunique = false;  // build even when Assumption 1 fails
+  // A law object to use instead of the registry's `controller.law` (e.g. a Python law).
+  std::shared_ptr<const ControlLaw> law;
+};
+
+// The design data a law is made with (control/law.hpp): gains, d, followers, U_i.
+LawDesign law_design(const Scenario& sc, const Formation& f);
+
+// Validates the scenario (spec/validate.hpp), builds the formation and the law. A non-unique
+// formation is refused (InputError) unless allowed.
+Model make_model(Scenario sc, const ModelOptions& opt);
+Model make_model(Scenario sc, bool allow_nonunique = false);
+
+}  // namespace bfsim

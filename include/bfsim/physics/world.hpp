@@ -1,0 +1,45 @@
+// The physics world: a Bullet (double precision) rigid-body world hosting the robots, each with
+// its own shape (sphere, upright cylinder, axis-aligned box) and body kind (static, kinematic,
+// dynamic: spec/scenario.hpp). d = 2: bodies are confined to the plane z = 0 by Bullet's linear
+// factor (no ground, so no friction can eat the command). No gravity; no rotation (angular
+// factor 0: the robots are omnidirectional). Bullet types stay inside.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "bfsim/model/bearing.hpp"
+#include "bfsim/sensing/sensor.hpp"
+#include "bfsim/spec/scenario.hpp"
+
+namespace bfsim {
+
+class World final : public WorldQuery {
+ public:
+  explicit World(const Scenario& sc);  // bodies at their starts, at rest
+  // Bodies at p_W with velocities v_W (a restored simulation State).
+  World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W);
+  ~World() override;
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  // Applies `force_W[i]` [N] to each dynamic robot for one step of `dt` [s], then steps Bullet.
+  void step(const std::vector<Vec3>& force_W, double dt);
+
+  Vec3 position(int i) const;  // [m] centre, world frame
+  Vec3 velocity(int i) const;  // [m/s]
+
+  // Line of sight: the first robot body the segment passes through (Bullet's ray test on its
+  // broadphase tree), ignoring `ignore_a` and `ignore_b`.
+  std::optional<int> first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a,
+                               int ignore_b) const override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bfsim

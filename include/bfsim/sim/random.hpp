@@ -1,0 +1,43 @@
+// Randomness as a seeded source with one independent stream per purpose (Drake-style): the
+// run seed and the purpose alone decide a stream, so adding draws to one purpose (more sensor
+// noise, a new disturbance) never changes another's numbers, and the same seed gives the same
+// run on any machine. The generator is std::mt19937_64 (its output is fixed by the C++
+// standard); the conversions to uniform and normal numbers are bfsim's own, so they do not
+// depend on the standard library's distribution classes (which differ between libraries).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <random>
+
+namespace bfsim {
+
+enum class Stream : int {
+  sensor_noise,      // bearing noise
+  sensor_dropout,    // missing readings
+  disturbance,       // random external forces
+  user,              // for users' own laws and sensor models
+  count
+};
+
+// splitmix64: the seed of stream k is splitmix64 applied to (seed, k).
+std::uint64_t splitmix64(std::uint64_t x);
+
+class RandomStreams {
+ public:
+  explicit RandomStreams(std::uint64_t seed = 0);
+
+  std::uint64_t seed() const { return seed_; }
+  std::mt19937_64& engine(Stream s) { return engines_[static_cast<int>(s)]; }
+
+  double uniform(Stream s);  // [0, 1), 53 random bits
+  double normal(Stream s);   // mean 0, variance 1 (Marsaglia's polar method, no caching)
+
+  bool operator==(const RandomStreams& o) const { return seed_ == o.seed_ && engines_ == o.engines_; }
+
+ private:
+  std::uint64_t seed_ = 0;
+  std::array<std::mt19937_64, static_cast<int>(Stream::count)> engines_;
+};
+
+}  // namespace bfsim

@@ -1,0 +1,73 @@
+// The mutable half of a simulation: a State holds values only — time, positions, velocities,
+// commands, the sensors' memory, the random streams, the loop's bookkeeping — and no pointer or
+// reference into the Model. It can be copied (a snapshot), restored by assignment, and reset.
+// The Bullet world and the FCL trees are a cache rebuilt from these values when needed (a copy
+// starts without one), so they never make a State depend on where a Model lives.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "bfsim/model/model.hpp"
+#include "bfsim/sensing/sensor.hpp"
+#include "bfsim/sim/clearance.hpp"
+#include "bfsim/sim/events.hpp"
+#include "bfsim/sim/random.hpp"
+
+namespace bfsim {
+
+namespace detail {
+struct Engine;  // the physics world and clearance monitor of a State (src/sim/engine.hpp)
+// Owns an Engine; copies start empty (the copy rebuilds its own from the copied values).
+class EngineSlot {
+ public:
+  EngineSlot() = default;
+  EngineSlot(const EngineSlot&) {}
+  EngineSlot& operator=(const EngineSlot&) {
+    ptr.reset();
+    return *this;
+  }
+  EngineSlot(EngineSlot&&) noexcept = default;
+  EngineSlot& operator=(EngineSlot&&) noexcept = default;
+  std::shared_ptr<Engine> ptr;
+};
+}  // namespace detail
+
+class State {
+ public:
+  State() = default;
+  explicit State(const Model& m);  // t = 0, robots at their starts, at rest
+  void reset(const Model& m) { *this = State(m); }
+
+  long step = 0;  // physics steps taken
+  long tick = 0;  // control ticks taken (the next tick has index `tick`)
+  double t = 0;   // [s] = step * physics.step
+  std::vector<Vec3> p_W, v_W;   // [m], [m/s] per robot
+  std::vector<Vec3> u;          // control input u_i per robot (zero for leaders), eq. (9)
+  std::vector<Vec3> v_cmd_W;    // [m/s] commanded velocity S_i u_i
+  std::vector<bool> saturated;  // motor hit max_force during the last control period
+  ClearanceReading clearance;   // at the last tick
+  double error = 0;             // [m] ||p - p*|| at the last tick
+  std::vector<Event> events;    // produced by the last tick
+  SensorState sensor;           // the sensor model's memory
+  RandomStreams rng;            // seeded by the scenario's seed, one stream per purpose
+
+  // Per follower slot, what its sensors gave its law at the last tick.
+  const std::vector<std::vector<Measurement>>& measured() const { return sensed_.measured; }
+
+ private:
+  friend void control_tick(const Model& m, State& s);
+  friend void physics_step(const Model& m, State& s);
+  friend detail::Engine& engine(const Model& m, State& s);
+
+  // The loop's bookkeeping.
+  std::vector<bool> saturated_now_;
+  std::vector<Vec3> force_W_;  // [N] motor forces of the current step (reused)
+  std::vector<RobotPair> below_gamma_prev_;
+  std::vector<RobotPair> contacts_prev_;
+  ClearanceHint clearance_hint_;
+  SenseOutput sensed_;         // scratch of the sensing stage (reused)
+  detail::EngineSlot engine_;
+};
+
+}  // namespace bfsim

@@ -1,0 +1,40 @@
+// Everything a run measured (serialised as summary.json by io/summary.hpp).
+#pragma once
+
+#include <optional>
+#include <string_view>
+
+#include "bfsim/sim/clearance.hpp"
+
+namespace bfsim {
+
+enum class RunStatus { completed, interrupted, numerical_failure };
+std::string_view to_string(RunStatus s);
+
+struct Summary {
+  RunStatus status = RunStatus::completed;
+  long ticks = 0, steps = 0;
+  double sim_seconds = 0;
+  double error_initial = 0, error_final = 0;
+  std::optional<double> error_at_T;
+  std::optional<double> convergence_time;
+  double min_separation = 0, min_separation_time = 0;
+  RobotPair min_separation_pair{0, 0};
+  double min_clearance = 0, min_clearance_time = 0;
+  RobotPair min_clearance_pair{0, 0};
+  long gamma_violations = 0;  // gamma_enter events
+  long contacts = 0;          // contact onsets
+  long saturation_events = 0;
+  long bearing_undefined = 0;
+  double max_control_norm = 0, max_control_norm_time = 0;  // stacked ||u|| over followers
+  std::optional<double> control_jump_at_T;                 // ||u(T+) - u(T-)||
+  std::optional<double> control_norm_T_minus_tick;         // ||u|| at the last tick before T
+  std::optional<double> control_norm_T_minus_1;            // ||u|| at t = T - 1 s
+  double max_control_rate = 0;  // max ||u_k - u_(k-1)|| / tick, jump at T excluded
+  // Eq. (21) as printed (||delta|| <= e^(-a_bar t) mu^(-b_bar) ||delta0||) and as proved
+  // (square roots: V = ||delta||^2 / 2): the largest measured ||delta|| / bound before T.
+  std::optional<double> bound21_printed_ratio_max, bound21_proved_ratio_max;
+  double wall_seconds = 0, real_time_factor = 0;
+};
+
+}  // namespace bfsim

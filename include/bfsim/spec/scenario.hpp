@@ -1,0 +1,152 @@
+// The scenario file (schema v1): what a user writes, parsed and validated once.
+// A Scenario never changes during a run; everything derived from it lives in Formation.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bfsim/spec/error.hpp"
+
+namespace bfsim {
+
+using Vec3 = Eigen::Vector3d;  // positions and velocities in the world frame W; z = 0 when d = 2
+
+enum class Role { leader, follower };
+// How the physics moves a body, separate from its role in the formation: static bodies never
+// move, kinematic ones are moved along a path (and push dynamic ones), dynamic ones are driven by
+// their velocity motors and pushed by contacts.
+enum class BodyKind { static_body, kinematic, dynamic };
+enum class Shape { sphere, cylinder, box };
+
+const char* to_string(Role r);
+const char* to_string(BodyKind k);  // static | kinematic | dynamic
+const char* to_string(Shape s);     // sphere | cylinder | box
+
+// The built-in laws' names; controller.law may name any law in the registry (control/registry.hpp).
+inline constexpr const char* kFiniteTimeLaw = "finite_time";
+inline constexpr const char* kProportionalLaw = "proportional";
+
+struct RobotSpec {
+  std::string name;
+  Role role = Role::follower;
+  Vec3 start_W = Vec3::Zero();   // [m] p_i(0)
+  Vec3 target_W = Vec3::Zero();  // [m] p*_i; a leader's target is its start
+  Vec3 S = Vec3::Ones();         // diagonal of the plant S_i, eq. (7); unused axes stay 1
+  Vec3 S_model = Vec3::Ones();   // the controller's belief about S_i (default: S); U_i = S_model^-1
+  double mass = 1.0;             // [kg]
+  // Body (all optional; absent: the defaults below, resolved by physics/body.hpp).
+  std::optional<BodyKind> body;  // default: static for leaders, dynamic for followers
+  std::optional<Shape> shape;    // default: cylinder (d = 2, upright) or sphere (d = 3)
+  std::optional<double> radius;  // [m] default collision.radius (sphere, cylinder)
+  std::optional<Vec3> size;      // [m] box edge lengths (x, y, z); default 2 radius each
+};
+
+struct ControllerSpec {
+  std::string law = kFiniteTimeLaw;  // a name in the law registry
+  double a = 0;     // [1/s]-like gain, eq. (9)
+  double b = 0;     // gain on mu_dot/mu, eq. (9)
+  double h = 0;     // exponent of mu, eq. (8)
+  double T = 0;     // [s] user-chosen convergence time
+  double tick = 0;  // [s] controller period (zero-order hold between ticks)
+};
+
+struct CollisionSpec {
+  double gamma = 0;   // [m] centre-to-centre bound of condition (13)
+  double radius = 0;  // [m] robot body radius
+};
+
+struct PhysicsSpec {
+  double step = 1.0 / 200.0;  // [s] Bullet step
+  double max_force = 50.0;    // [N] per axis, velocity-motor saturation
+  double motor_tau = 0.02;    // [s] velocity-motor time constant
+  double height = 0.0;        // [m] cylinder height for d = 2 (0 = 2 * radius)
+};
+
+// Optional pass/fail expectations used by `bfsim test`.
+struct Expectation {
+  std::optional<double> convergence_time_max;
+  std::optional<double> error_at_T_max;
+  std::optional<double> error_final_max;
+  std::optional<double> min_separation_min;
+  std::optional<double> min_clearance_min;
+  std::optional<double> max_control_norm_max;
+  std::optional<long> contacts_max;
+  std::optional<long> gamma_violations_max;
+  bool empty() const;
+
+  // The checks by their schema names: one table for reading, writing and evaluating.
+  struct Number {
+    const char* key;
+    std::optional<double> Expectation::*field;
+  };
+  struct Count {
+    const char* key;
+    std::optional<long> Expectation::*field;
+  };
+  static constexpr Number kNumbers[] = {{"convergence_time_max", &Expectation::convergence_time_max},
+                                        {"error_at_T_max", &Expectation::error_at_T_max},
+                                        {"error_final_max", &Expectation::error_final_max},
+                                        {"min_separation_min", &Expectation::min_separation_min},
+                                        {"min_clearance_min", &Expectation::min_clearance_min},
+                                        {"max_control_norm_max", &Expectation::max_control_norm_max}};
+  static constexpr Count kCounts[] = {{"contacts_max", &Expectation::contacts_max},
+                                      {"gamma_violations_max", &Expectation::gamma_violations_max}};
+};
+
+struct Edge {
+  int i = 0;  // tail: e_k = p_j - p_i, eq. (4)
+  int j = 0;  // head
+};
+
+struct Scenario {
+  std::string source;  // file path the scenario came from (for messages)
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 0;  // run seed: every random stream derives from it (sim/random.hpp)
+  int dimension = 2;      // d
+  double duration = 0;    // [s] simulated time
+  ControllerSpec controller;
+  CollisionSpec collision;
+  PhysicsSpec physics;
+  int record_every = 1;        // trajectory stride in control ticks
+  bool record_binary = false;  // record.format: binary -> trajectory.bin instead of .csv
+  double tolerance = 1e-3;     // [m] convergence tolerance on ||p - p*||
+  bool complete_graph = false; // graph: complete
+  std::vector<Edge> edges;     // undirected, each stored once with the orientation given
+  std::vector<RobotSpec> robots;
+  Expectation expect;
+
+  int n() const { return static_cast<int>(robots.size()); }
+  long ticks_per_step_ratio() const;  // physics steps per control tick
+  bool finite_time() const { return controller.law == kFiniteTimeLaw; }
+
+  // Robot i's body with the defaults resolved.
+  BodyKind body_of(int i) const;
+  Shape shape_of(int i) const;
+  double radius_of(int i) const;      // [m] sphere / cylinder radius (box: half its x edge)
+  Vec3 box_size_of(int i) const;      // [m] box edge lengths
+  double cylinder_height_of(int i) const;  // [m]
+  // [m] radius of the smallest centred sphere (d = 3) or disc (d = 2, in the plane) holding the
+  // body: two bodies whose centres are farther apart than the sum cannot touch.
+  double bounding_radius(int i) const;
+  bool uniform_bodies() const;  // every robot has the same shape and size
+};
+
+// One command-line override "dotted.path=yaml-value".
+struct Override {
+  std::string text;
+};
+
+// Parse + validate. Throws InputError (one line: FILE:LINE:COL: FIELD: problem).
+Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides = {});
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                        const std::vector<Override>& overrides = {});
+
+// The scenario as a schema-v1 file, every field explicit (overrides applied): a run folder keeps
+// it as scenario.yaml so renders and reruns never depend on the original file.
+std::string scenario_yaml(const Scenario& sc);
+
+}  // namespace bfsim

@@ -1,0 +1,161 @@
+#include "bfsim/app/batch.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "bfsim/app/report.hpp"
+#include "bfsim/app/run.hpp"
+#include "bfsim/spec/error.hpp"
+
+namespace bfsim {
+
+namespace {
+
+std::string num(double v) { return format_g(v, 6); }
+
+std::string xml_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+}  // namespace
+
+bool ScenarioOutcome::passed() const {
+  if (!error.empty()) return false;
+  for (const auto& c : checks) {
+    if (!c.pass) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> collect_scenarios(const std::vector<std::string>& paths) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  for (const auto& p : paths) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      std::vector<std::string> found;
+      for (const auto& e : fs::recursive_directory_iterator(p, ec)) {
+        const auto ext = e.path().extension();
+        if (e.is_regular_file() && (ext == ".yaml" || ext == ".yml")) found.push_back(e.path().string());
+      }
+      std::sort(found.begin(), found.end());
+      files.insert(files.end(), found.begin(), found.end());
+    } else {
+      files.push_back(p);  // a missing file is reported as that scenario's error
+    }
+  }
+  return files;
+}
+
+ScenarioOutcome test_scenario(const std::string& path, const BatchOptions& opt) {
+  ScenarioOutcome o;
+  o.path = path;
+  o.scenario = path;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    Scenario sc = load_scenario(path, opt.overrides);
+    o.scenario = sc.name;
+    if (sc.expect.empty()) {
+      o.skipped = true;
+      return o;
+    }
+    const Model m = make_model(std::move(sc), opt.allow_nonunique);
+    RunOptions ro;
+    ro.stop = opt.stop;
+    if (!opt.out.empty()) {
+      ro.out = opt.out / m.scenario.name;
+      ro.force = opt.force;
+    }
+    const Summary s = run_scenario(m, ro);
+    o.interrupted = s.status == RunStatus::interrupted;
+    o.checks = evaluate(m, s);
+  } catch (const InputError& e) {
+    o.error = e.what();
+  }
+  o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return o;
+}
+
+std::vector<ScenarioOutcome> run_batch(
+    const std::vector<std::string>& files, const BatchOptions& opt,
+    const std::function<void(std::size_t, std::size_t, const ScenarioOutcome&)>& on_done) {
+  std::vector<ScenarioOutcome> outcomes(files.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex report_mutex;
+  auto worker = [&] {
+    for (std::size_t k = next++; k < files.size(); k = next++) {
+      outcomes[k] = test_scenario(files[k], opt);
+      const std::size_t d = ++done;
+      if (on_done) {
+        std::lock_guard<std::mutex> lock(report_mutex);
+        on_done(d, files.size(), outcomes[k]);
+      }
+    }
+  };
+  const int jobs = std::clamp(opt.jobs, 1, 64);
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(files.size())); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  return outcomes;
+}
+
+std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
+  int tests = 0, failures = 0, errors = 0, skipped = 0;
+  for (const auto& o : outcomes) {
+    if (!o.error.empty()) {
+      ++tests;
+      ++errors;
+    } else if (o.skipped) {
+      ++tests;
+      ++skipped;
+    } else {
+      for (const auto& c : o.checks) {
+        ++tests;
+        if (!c.pass) ++failures;
+      }
+    }
+  }
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  x << "<testsuites name=\"bfsim\" tests=\"" << tests << "\" failures=\"" << failures
+    << "\" errors=\"" << errors << "\" skipped=\"" << skipped << "\">\n";
+  for (const auto& o : outcomes) {
+    const std::string suite = xml_escape(o.scenario);
+    x << "  <testsuite name=\"" << suite << "\" file=\"" << xml_escape(o.path) << "\" time=\""
+      << num(o.wall_seconds) << "\">\n";
+    if (!o.error.empty()) {
+      x << "    <testcase classname=\"" << suite << "\" name=\"load\">\n"
+        << "      <error message=\"" << xml_escape(o.error) << "\"/>\n    </testcase>\n";
+    } else if (o.skipped) {
+      x << "    <testcase classname=\"" << suite << "\" name=\"expect\">\n"
+        << "      <skipped message=\"no expect block\"/>\n    </testcase>\n";
+    }
+    for (const auto& c : o.checks) {
+      x << "    <testcase classname=\"" << suite << "\" name=\"" << xml_escape(c.check) << "\">";
+      if (!c.pass) {
+        x << "\n      <failure message=\"" << xml_escape(c.check + " = " + c.measured + ", expected " +
+                                                   c.expected)
+          << "\"/>\n    ";
+      }
+      x << "</testcase>\n";
+    }
+    x << "  </testsuite>\n";
+  }
+  x << "</testsuites>\n";
+  return x.str();
+}
+
+}  // namespace bfsim

@@ -1,0 +1,95 @@
+#include "bfsim/app/report.hpp"
+
+#include "report_json.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace bfsim {
+
+nlohmann::json json_number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json check_object(const Scenario& sc, const Formation& f) {
+  using nlohmann::json;
+  const Condition13& c13 = f.condition13;
+  json j;
+  j["scenario"] = sc.name;
+  j["dimension"] = f.d;
+  j["robots"] = f.n;
+  j["leaders"] = f.leaders.size();
+  j["followers"] = f.followers.size();
+  j["edges"] = f.m;
+  j["graph"] = sc.complete_graph ? "complete" : "edges";
+  j["assumption1"] = {{"holds", f.uniqueness.holds},
+                      {"lambda_min_Bff", f.uniqueness.lambda_min_Bff},
+                      {"lambda_max_Bff", f.uniqueness.lambda_max_Bff},
+                      {"threshold", f.uniqueness.threshold}};
+  j["condition13"] = {{"holds", c13.holds},
+                      {"delta0", c13.delta0},
+                      {"bound", c13.bound},
+                      {"gamma", c13.gamma},
+                      {"gamma_max", c13.gamma_max ? json(*c13.gamma_max) : json(nullptr)}};
+  j["condition14"] = {{"holds", f.condition14.holds},
+                      {"lhs", f.condition14.lhs},
+                      {"rhs", f.condition14.rhs},
+                      {"applies", sc.finite_time()}};
+  j["H_norm"] = f.H_norm;
+  j["ptilde_norm"] = f.ptilde_norm;
+  j["min_target_separation"] = f.min_target_separation;
+  j["min_target_pair"] = {sc.robots[f.min_target_pair.first].name,
+                          sc.robots[f.min_target_pair.second].name};
+  j["a_bar"] = f.a_bar;
+  j["b_bar"] = f.b_bar;
+  return j;
+}
+
+std::string check_json(const Scenario& sc, const Formation& f, int indent) {
+  return check_object(sc, f).dump(indent);
+}
+
+std::string format_g(double v, int significant) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", significant, v);
+  return buf;
+}
+
+namespace {
+std::string num(double v, int prec = 4) { return format_g(v, prec); }
+}  // namespace
+
+std::string check_text(const Scenario& sc, const Formation& f) {
+  std::ostringstream o;
+  const Condition13& c13 = f.condition13;
+  const Condition14& c14 = f.condition14;
+  o << sc.name << ": " << f.n << " robots (" << f.leaders.size() << " leaders, "
+    << f.followers.size() << " followers), d = " << f.d << ", " << f.m << " edges"
+    << (sc.complete_graph ? " (complete graph)" : "") << "\n";
+  o << "  Assumption 1  " << (f.uniqueness.holds ? "holds" : "FAILS")
+    << ": lambda_min(B_ff) = " << num(f.uniqueness.lambda_min_Bff, 6)
+    << (f.uniqueness.holds ? "  -> the target formation is unique"
+                           : "  -> B_ff is singular: the targets are not unique (Lemma 1)")
+    << "\n";
+  o << "  Condition 13  " << (c13.holds ? "holds" : "fails") << ": ||delta(0)|| = "
+    << num(c13.delta0) << " m " << (c13.delta0 <= c13.bound ? "<=" : ">") << " bound "
+    << num(c13.bound) << " m for gamma = " << num(c13.gamma) << " m; ";
+  if (c13.gamma_max) {
+    o << "holds for gamma < " << num(*c13.gamma_max) << " m\n";
+  } else {
+    o << "no gamma > 0 satisfies it\n";
+  }
+  o << "  Condition 14  " << (c14.holds ? "holds" : "fails") << ": b h lambda_min(B_ff) = "
+    << num(c14.lhs) << (c14.holds ? " > " : " <= ") << "2 ||H|| (||delta(0)|| + ||p~*||) = "
+    << num(c14.rhs) << (sc.finite_time() ? "" : "  (finite_time law only)")
+    << "\n";
+  o << "  ||H|| = " << num(f.H_norm) << ", ||p~*|| = " << num(f.ptilde_norm)
+    << " m, min target separation = " << num(f.min_target_separation) << " m ("
+    << sc.robots[f.min_target_pair.first].name << "-" << sc.robots[f.min_target_pair.second].name
+    << ")\n";
+  o << "  (13) and (14) are sufficient conditions only; bfsim simulates either way.\n";
+  return o.str();
+}
+
+}  // namespace bfsim

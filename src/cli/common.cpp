@@ -1,0 +1,98 @@
+#include "common.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "bfsim/app/report.hpp"
+
+extern char** environ;
+
+namespace bfsim::cli {
+
+std::atomic<bool> g_stop{false};
+
+namespace {
+std::atomic<int> g_signal{0};
+
+extern "C" void on_signal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+}  // namespace
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+int interrupted_exit_code() { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); }
+
+std::string fmt(double v, int prec) { return format_g(v, prec); }
+
+std::string fmt_opt(const std::optional<double>& v, const char* unit) {
+  return v ? fmt(*v) + unit : std::string("n/a");
+}
+
+std::vector<Override> to_overrides(const std::vector<std::string>& sets) {
+  std::vector<Override> out;
+  for (const auto& s : sets) out.push_back({s});
+  return out;
+}
+
+int spawn_wait(const std::vector<std::string>& args) {
+  std::vector<std::string> a = args;
+  std::vector<char*> argv;
+  for (auto& x : a) argv.push_back(x.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::filesystem::path data_dir() {
+  namespace fs = std::filesystem;
+  if (const char* p = std::getenv("BFSIM_TOOLS_DIR")) return p;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path bin = exe.parent_path();
+  for (const fs::path& cand : {bin / "share" / "bfsim", bin / ".." / "share" / "bfsim"}) {
+    if (fs::exists(cand / "plot.py", ec)) return cand.lexically_normal();
+  }
+  return (bin / ".." / "share" / "bfsim").lexically_normal();
+}
+
+void make_plots(const std::string& run_dir) {
+  const char* env = std::getenv("BFSIM_PYTHON");
+  const std::string py = env ? env : "/usr/bin/python3";  // Debian's: it sees python3-matplotlib
+  const std::string script = (data_dir() / "plot.py").string();
+  if (access(py.c_str(), X_OK) != 0) {
+    throw std::runtime_error(py + " not found: install the Debian packages python3 and python3-matplotlib");
+  }
+  const int rc = spawn_wait({py, script, run_dir});
+  if (rc == 3) throw std::runtime_error("matplotlib is missing: install the Debian package python3-matplotlib");
+  if (rc != 0) throw std::runtime_error("plotting failed (" + script + " exited " + std::to_string(rc) + ")");
+}
+
+std::function<void(double, double)> progress_printer(const std::string& name) {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [name](double t, double duration) {
+    std::fprintf(stderr, "\r  %s: t = %.1f / %.1f s (%3.0f%%)", name.c_str(), t, duration,
+                 100.0 * t / duration);
+    std::fflush(stderr);
+  };
+}
+
+}  // namespace bfsim::cli

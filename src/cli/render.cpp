@@ -1,0 +1,267 @@
+// bfsim render INPUTS: videos (or PNG frames) of run folders, or of scenarios run first; several
+// inputs as parallel processes with one progress line.
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include "bfsim/app/run.hpp"
+#include "bfsim/io/run_folder.hpp"
+#include "bfsim/render/renderer.hpp"
+#include "bfsim/render/video.hpp"
+#include "bfsim/spec/error.hpp"
+#include "common.hpp"
+
+namespace bfsim::cli {
+
+namespace {
+
+struct RenderArgs {
+  std::vector<std::string> inputs;
+  std::vector<std::string> sets;
+  std::string out;
+  int width = 1280, height = 720, fps = 30, jobs = 1;
+  double speed = 0, zoom = 1;
+  bool frames = false, allow_nonunique = false, force = false;
+  std::string gl = "osmesa", view = "auto", preset = "veryfast";
+};
+
+// One input of a render batch: a run folder is rendered as recorded; a scenario is run first.
+// Reports progress as lines "P done total" on `fd`, and the result as "OK frames seconds path".
+int render_one(const std::string& input, const RenderArgs& a, bool many, int fd) {
+  namespace fs = std::filesystem;
+  auto say = [fd](const std::string& line) {
+    const std::string l = line + "\n";
+    (void)!::write(fd, l.data(), l.size());
+  };
+  try {
+    fs::path run_dir;
+    std::error_code ec;
+    if (fs::is_directory(input, ec)) {
+      run_dir = input;
+    } else {
+      const Model m = make_model(load_scenario(input, to_overrides(a.sets)), a.allow_nonunique);
+      run_dir = a.out.empty() ? fs::path("runs") / m.scenario.name
+                : many      ? fs::path(a.out) / m.scenario.name
+                            : fs::path(a.out);
+      RunOptions ro;
+      ro.out = run_dir;
+      ro.force = a.force;
+      ro.stop = &g_stop;
+      const Summary sum = run_scenario(m, ro);
+      if (sum.status == RunStatus::interrupted) {
+        say("ERR interrupted during the simulation");
+        return interrupted_exit_code();
+      }
+    }
+    const RecordedRun run = load_run(run_dir);
+    fs::path out_dir = run_dir;
+    if (fs::is_directory(input, ec) && !a.out.empty()) {
+      out_dir = many ? fs::path(a.out) / run.scenario.name : fs::path(a.out);
+    }
+    VideoOptions vo;
+    vo.render.width = a.width;
+    vo.render.height = a.height;
+    vo.render.gl = a.gl;
+    vo.render.view = a.view;
+    vo.render.zoom = a.zoom;
+    vo.fps = a.fps;
+    vo.speed = a.speed;
+    vo.frames = a.frames;
+    vo.preset = a.preset;
+    if (const char* ff = std::getenv("BFSIM_FFMPEG")) vo.ffmpeg = ff;
+    const VideoResult r = render_video(run, vo, out_dir, [&](int done, int total) {
+      if (done % 5 == 0 || done == total) say("P " + std::to_string(done) + " " + std::to_string(total));
+    }, &g_stop);
+    if (r.interrupted) {
+      say("ERR interrupted after " + std::to_string(r.frames) + " frames");
+      return interrupted_exit_code();
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.2f", r.seconds);
+    say("OK " + std::to_string(r.frames) + " " + buf + " " + r.output.string());
+    return 0;
+  } catch (const InputError& e) {
+    say(std::string("ERR ") + e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    say(std::string("ERR ") + e.what());
+    return 1;
+  }
+}
+
+struct Job {
+  std::string input;
+  pid_t pid = -1;
+  int fd = -1;
+  std::string buffer;
+  int done = 0, total = 0, exit_code = -1, frames = 0;
+  std::string status = "waiting", message, output, seconds;
+};
+
+std::string base_name(const std::string& p) {
+  std::string s = p;
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  return std::filesystem::path(s).filename().string();
+}
+
+int cmd_render(const RenderArgs& a) {
+  const auto providers = Renderer::providers();
+  if (std::find(providers.begin(), providers.end(), a.gl) == providers.end()) {
+    std::string list;
+    for (const auto& p : providers) list += (list.empty() ? "" : ", ") + p;
+    throw InputError({"--gl", 0, 0}, "--gl", "'" + a.gl + "' is not available; built with: " + list);
+  }
+  const bool many = a.inputs.size() > 1;
+  const int jobs = std::clamp(a.jobs, 1, 64);
+  // llvmpipe starts its own rasteriser threads; share the cores between parallel jobs.
+  if (!std::getenv("LP_NUM_THREADS")) {
+    const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
+    setenv("LP_NUM_THREADS", std::to_string(std::max(1L, cores / jobs)).c_str(), 1);
+  }
+  std::vector<Job> all(a.inputs.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k].input = a.inputs[k];
+  const bool tty = isatty(STDERR_FILENO);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::size_t next = 0;
+  int running = 0;
+  auto start = [&](Job& j) {
+    int fds[2];
+    if (pipe(fds) != 0) throw std::runtime_error("cannot create a pipe");
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      close(fds[0]);
+      _exit(render_one(j.input, a, many, fds[1]));
+    }
+    close(fds[1]);
+    j.pid = pid;
+    j.fd = fds[0];
+    j.status = "running";
+    ++running;
+  };
+  auto progress_line = [&] {
+    if (!tty) return;
+    int finished = 0;
+    double frac_sum = 0;
+    std::string parts;
+    for (const Job& j : all) {
+      if (j.status == "ok" || j.status == "failed") {
+        ++finished;
+        frac_sum += 1;
+      } else if (j.status == "running") {
+        const double f = j.total > 0 ? static_cast<double>(j.done) / j.total : 0;
+        frac_sum += f;
+        parts += "  " + base_name(j.input) + " " + std::to_string(static_cast<int>(100 * f)) + "%";
+      }
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double frac = frac_sum / static_cast<double>(all.size());
+    std::string eta = frac > 0.02 ? fmt(elapsed * (1 - frac) / frac, 2) + " s" : "?";
+    std::fprintf(stderr, "\r\033[K render %d/%zu done, %3.0f%%, ETA %s |%s", finished, all.size(),
+                 100 * frac, eta.c_str(), parts.c_str());
+    std::fflush(stderr);
+  };
+  while (next < all.size() || running > 0) {
+    while (running < jobs && next < all.size() && !g_stop.load()) start(all[next++]);
+    if (g_stop.load()) {
+      for (Job& j : all) {
+        if (j.status == "running") kill(j.pid, SIGINT);
+      }
+    }
+    std::vector<pollfd> pfds;
+    std::vector<Job*> owners;
+    for (Job& j : all) {
+      if (j.status == "running") {
+        pfds.push_back({j.fd, POLLIN, 0});
+        owners.push_back(&j);
+      }
+    }
+    if (pfds.empty()) break;
+    const int n = poll(pfds.data(), pfds.size(), 200);
+    if (n < 0 && errno != EINTR) break;
+    for (std::size_t k = 0; k < pfds.size(); ++k) {
+      if (!(pfds[k].revents & (POLLIN | POLLHUP))) continue;
+      Job& j = *owners[k];
+      char buf[4096];
+      const ssize_t got = read(j.fd, buf, sizeof buf);
+      if (got > 0) {
+        j.buffer.append(buf, static_cast<std::size_t>(got));
+        for (auto nl = j.buffer.find('\n'); nl != std::string::npos; nl = j.buffer.find('\n')) {
+          const std::string line = j.buffer.substr(0, nl);
+          j.buffer.erase(0, nl + 1);
+          std::istringstream ls(line);
+          std::string tag;
+          ls >> tag;
+          if (tag == "P") {
+            ls >> j.done >> j.total;
+          } else if (tag == "OK") {
+            ls >> j.frames >> j.seconds;
+            std::getline(ls >> std::ws, j.output);
+          } else if (tag == "ERR") {
+            std::getline(ls >> std::ws, j.message);
+          }
+        }
+        continue;
+      }
+      // EOF: the child is done.
+      close(j.fd);
+      int st = 0;
+      while (waitpid(j.pid, &st, 0) < 0 && errno == EINTR) {
+      }
+      j.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+      if (j.exit_code != 0 && j.message.empty()) j.message = "crashed (exit " + std::to_string(j.exit_code) + ")";
+      j.status = j.exit_code == 0 ? "ok" : "failed";
+      --running;
+    }
+    progress_line();
+  }
+  if (tty) std::fprintf(stderr, "\r\033[K");
+  int failed = 0, bad = 0;
+  std::printf("%-34s %-8s %7s %8s  %s\n", "input", "status", "frames", "seconds", "output");
+  for (const Job& j : all) {
+    const bool ok = j.status == "ok";
+    if (!ok) {
+      ++failed;
+      if (j.exit_code == kExitBadInput) ++bad;
+    }
+    std::printf("%-34s %-8s %7d %8s  %s\n", j.input.c_str(), ok ? "ok" : (j.status == "waiting" ? "skipped" : "FAILED"),
+                j.frames, j.seconds.empty() ? "-" : j.seconds.c_str(), ok ? j.output.c_str() : j.message.c_str());
+  }
+  if (g_stop.load()) return interrupted_exit_code();
+  if (failed == 0) return 0;
+  return bad == failed ? kExitBadInput : 1;
+}
+
+}  // namespace
+
+void add_render(CLI::App& app, Action& action) {
+  auto a = std::make_shared<RenderArgs>();
+  CLI::App* v = app.add_subcommand("render", "Render run folders or scenarios to MP4 (or PNG frames)");
+  v->add_option("inputs", a->inputs, "Run folders (rendered as recorded) or scenario files (run first)")->required();
+  v->add_option("--out", a->out, "Output folder (default: the run folder)");
+  v->add_option("--width", a->width, "Frame width [px]")->check(CLI::Range(16, 7680));
+  v->add_option("--height", a->height, "Frame height [px]")->check(CLI::Range(16, 4320));
+  v->add_option("--fps", a->fps, "Video frames per second")->check(CLI::Range(1, 240));
+  v->add_option("--speed", a->speed, "Simulated seconds per video second (default: ~15 s video)")
+      ->check(CLI::PositiveNumber);
+  v->add_flag("--frames", a->frames, "Write numbered PNGs instead of video.mp4");
+  v->add_option("-j,--jobs", a->jobs, "Inputs rendered in parallel (processes)")->check(CLI::Range(1, 64));
+  v->add_option("--gl", a->gl, "OpenGL provider")->check(CLI::IsMember({"osmesa", "egl"}));
+  v->add_option("--view", a->view, "Camera")->check(CLI::IsMember({"auto", "top", "three-quarter", "orbit"}));
+  v->add_option("--zoom", a->zoom, "Camera zoom (> 1 closer)")->check(CLI::PositiveNumber);
+  v->add_option("--preset", a->preset, "x264 preset")->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow"}));
+  v->add_option("--set", a->sets, "Override a field of scenario inputs (repeatable)");
+  v->add_flag("--allow-nonunique", a->allow_nonunique, "Run non-unique formations too");
+  v->add_flag("--force", a->force, "Overwrite previous runs when scenario inputs are run first");
+
+  v->callback([a, &action] { action = [a] { return cmd_render(*a); }; });
+}
+
+}  // namespace bfsim::cli

@@ -1,0 +1,41 @@
+#include "bfsim/control/law.hpp"
+
+#include <cmath>
+
+namespace bfsim {
+
+namespace {
+bool at_or_after_T(const ControllerSpec& c, double t) { return t >= c.T - 1e-9 * c.T; }
+}  // namespace
+
+double mu(const ControllerSpec& c, double t) {
+  if (at_or_after_T(c, t)) return 1.0;
+  return std::pow(c.T / (c.T - t), c.h);  // eq. (8)
+}
+
+double mu_dot_over_mu(const ControllerSpec& c, double t) {
+  if (at_or_after_T(c, t)) return 0.0;  // right derivative, as the paper adopts at t = T
+  return c.h / (c.T - t);
+}
+
+double FiniteTimeLaw::gain(double t) const {
+  return d_.controller.a + d_.controller.b * mu_dot_over_mu(d_.controller, t);
+}
+
+Vec3 FiniteTimeLaw::command(int slot, std::span<const Measurement> measured, double t) const {
+  Vec3 sum = Vec3::Zero();
+  for (const Measurement& m : measured) {
+    if (m.g) sum += m.g->g() - m.g_star.g();  // a missing reading contributes nothing
+  }
+  return gain(t) * d_.U[slot].cwiseProduct(sum);  // eq. (9)
+}
+
+Vec3 ProportionalLaw::command(int slot, std::span<const Measurement> measured, double) const {
+  Vec3 sum = Vec3::Zero();
+  for (const Measurement& m : measured) {
+    if (m.g) sum += m.g->projection() * m.g_star.g();
+  }
+  return -d_.controller.a * d_.U[slot].cwiseProduct(sum);
+}
+
+}  // namespace bfsim

@@ -1,0 +1,184 @@
+#include "bfsim/io/formats.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
+
+#include "bfsim/spec/error.hpp"
+
+namespace bfsim {
+
+namespace fs = std::filesystem;
+
+void put_number(std::string& out, double v) {
+  if (!std::isfinite(v)) v = 0;  // never reached: simulate() keeps the state finite
+  if (v == 0) v = 0;             // no "-0"
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+
+void append_trajectory_csv(std::string& out, double t, const Scenario& sc, const std::vector<Vec3>& p_W,
+                           const std::vector<Vec3>& v_W, const std::vector<Vec3>& u) {
+  for (int i = 0; i < sc.n(); ++i) {
+    put_number(out, t);
+    out += ',';
+    out += sc.robots[i].name;
+    for (const Vec3* v : {&p_W[i], &v_W[i], &u[i]}) {
+      for (int a = 0; a < 3; ++a) {
+        out += ',';
+        put_number(out, (*v)[a]);
+      }
+    }
+    out += '\n';
+  }
+}
+
+void append_trajectory_bin(std::vector<double>& out, double t, const std::vector<Vec3>& p_W,
+                           const std::vector<Vec3>& v_W, const std::vector<Vec3>& u) {
+  out.push_back(t);
+  for (std::size_t i = 0; i < p_W.size(); ++i) {
+    for (const Vec3* v : {&p_W[i], &v_W[i], &u[i]}) out.insert(out.end(), v->data(), v->data() + 3);
+  }
+}
+
+std::string trajectory_bin_header(int robots) {
+  std::string h(kTrajectoryMagic, 8);
+  const std::uint32_t head[2] = {static_cast<std::uint32_t>(robots), kTrajectoryFields};
+  h.append(reinterpret_cast<const char*>(head), sizeof head);
+  return h;
+}
+
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+double parse_double(const std::string& text, const fs::path& file, int line, const char* column) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) {
+    throw InputError({file.string(), line, 1}, column, "expected a finite number, got '" + text + "'");
+  }
+  return v;
+}
+
+// Reads a bfsim CSV: checks the header and the column count, calls row(fields, line) per row,
+// returns the last line number.
+template <typename Row>
+int for_each_row(const fs::path& file, const std::string& header, std::size_t columns, Row&& row) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  if (line != header) throw InputError({file.string(), 1, 1}, "", "unexpected header (not a bfsim file)");
+  int ln = 1;
+  while (std::getline(in, line)) {
+    ++ln;
+    if (line.empty()) continue;
+    const auto f = split_csv(line);
+    if (f.size() != columns) {
+      throw InputError({file.string(), ln, 1}, "", "expected " + std::to_string(columns) + " columns");
+    }
+    row(f, ln);
+  }
+  return ln;
+}
+
+void check_finite(const Vec3& v, const fs::path& file, int line, const char* what) {
+  if (!v.allFinite()) throw InputError({file.string(), line, 0}, what, "is not a finite number");
+}
+
+TrajectoryData read_bin(const fs::path& traj, const Scenario& sc) {
+  TrajectoryData run;
+  std::ifstream in(traj, std::ios::binary);
+  char magic[8];
+  std::uint32_t head[2] = {0, 0};
+  in.read(magic, 8);
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  if (!in || std::string(magic, 8) != kTrajectoryMagic || head[1] != kTrajectoryFields ||
+      head[0] != static_cast<std::uint32_t>(sc.n())) {
+    throw InputError({traj.string(), 0, 0}, "", "not a bfsim binary trajectory for this scenario");
+  }
+  std::vector<double> rec(1 + kTrajectoryFields * static_cast<std::size_t>(sc.n()));
+  int record = 0;
+  while (in.read(reinterpret_cast<char*>(rec.data()), static_cast<std::streamsize>(rec.size() * sizeof(double)))) {
+    ++record;  // reported as the "line": the record number, 1-based
+    const double t = rec[0];
+    if (!std::isfinite(t)) throw InputError({traj.string(), record, 0}, "t", "is not a finite number");
+    if (!run.t.empty() && !(t > run.t.back())) {
+      throw InputError({traj.string(), record, 0}, "t", "times must increase from record to record");
+    }
+    run.t.push_back(t);
+    auto& frame = run.p_W.emplace_back();
+    for (int i = 0; i < sc.n(); ++i) {
+      const std::size_t o = 1 + static_cast<std::size_t>(kTrajectoryFields) * i;
+      frame.emplace_back(rec[o], rec[o + 1], rec[o + 2]);
+      check_finite(frame.back(), traj, record, "x");
+    }
+  }
+  if (in.gcount() != 0) throw InputError({traj.string(), 0, 0}, "", "the last record is incomplete (torn file?)");
+  if (run.t.empty()) throw InputError({traj.string(), 0, 0}, "", "no trajectory records");
+  return run;
+}
+
+TrajectoryData read_csv(const fs::path& traj, const Scenario& sc) {
+  TrajectoryData run;
+  std::unordered_map<std::string, int> index;
+  for (int i = 0; i < sc.n(); ++i) index.emplace(sc.robots[i].name, i);
+  const int ln = for_each_row(traj, kTrajectoryHeader, 11, [&](const auto& f, int line) {
+    const double t = parse_double(f[0], traj, line, "t");
+    const bool new_time = run.t.empty() || t != run.t.back();
+    if (new_time) {
+      if (!run.t.empty() && !(t > run.t.back())) {
+        throw InputError({traj.string(), line, 1}, "t", "times must increase from record to record");
+      }
+      if (!run.t.empty() && run.p_W.back().size() != static_cast<std::size_t>(sc.n())) {
+        throw InputError({traj.string(), line, 1}, "t", "the previous time has rows missing");
+      }
+      run.t.push_back(t);
+      run.p_W.emplace_back().reserve(sc.n());
+    }
+    const auto it = index.find(f[1]);
+    if (it == index.end()) throw InputError({traj.string(), line, 1}, "robot", "unknown robot '" + f[1] + "'");
+    if (it->second != static_cast<int>(run.p_W.back().size())) {
+      throw InputError({traj.string(), line, 1}, "robot", "rows out of robot order");
+    }
+    run.p_W.back().emplace_back(parse_double(f[2], traj, line, "x"), parse_double(f[3], traj, line, "y"),
+                                parse_double(f[4], traj, line, "z"));
+  });
+  if (run.t.empty()) throw InputError({traj.string(), 0, 0}, "", "no trajectory rows");
+  if (run.p_W.back().size() != static_cast<std::size_t>(sc.n())) {
+    throw InputError({traj.string(), ln, 1}, "", "the last time has rows missing (torn file?)");
+  }
+  return run;
+}
+
+}  // namespace
+
+TrajectoryData read_trajectory(const fs::path& file, const Scenario& sc) {
+  return file.extension() == ".bin" ? read_bin(file, sc) : read_csv(file, sc);
+}
+
+MetricsData read_metrics(const fs::path& metr) {
+  MetricsData m;
+  for_each_row(metr, kMetricsHeader, 4, [&](const auto& f, int line) {
+    m.t.push_back(parse_double(f[0], metr, line, "t"));
+    m.error.push_back(parse_double(f[1], metr, line, "error"));
+    m.min_separation.push_back(parse_double(f[2], metr, line, "min_separation"));
+    m.min_clearance.push_back(parse_double(f[3], metr, line, "min_clearance"));
+  });
+  if (m.t.empty()) throw InputError({metr.string(), 0, 0}, "", "no metrics rows");
+  return m;
+}
+
+}  // namespace bfsim

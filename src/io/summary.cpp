@@ -1,0 +1,81 @@
+#include "bfsim/io/summary.hpp"
+
+#include "../app/report_json.hpp"
+
+namespace bfsim {
+
+namespace {
+
+nlohmann::json opt(const std::optional<double>& v) {
+  return v ? json_number(*v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+std::string summary_json(const Model& m, const Summary& s) {
+  using nlohmann::json;
+  const Scenario& sc = m.scenario;
+  const Formation& f = m.formation;
+  auto name = [&](int i) { return sc.robots[i].name; };
+  const json check = check_object(sc, f);
+  json j;
+  j["scenario"] = sc.name;
+  j["source"] = sc.source;
+  j["law"] = sc.controller.law;
+  j["dimension"] = sc.dimension;
+  j["robots"] = f.n;
+  j["followers"] = f.followers.size();
+  j["edges"] = f.m;
+  j["T"] = sc.controller.T;
+  j["tick"] = sc.controller.tick;
+  j["physics_step"] = sc.physics.step;
+  j["ticks"] = s.ticks;
+  j["steps"] = s.steps;
+  j["sim_seconds"] = s.sim_seconds;
+  j["error_initial"] = s.error_initial;
+  j["error_final"] = s.error_final;
+  j["error_at_T"] = opt(s.error_at_T);
+  j["tolerance"] = sc.tolerance;
+  j["convergence_time"] = opt(s.convergence_time);
+  j["min_separation"] = s.min_separation;
+  j["min_separation_pair"] = {name(s.min_separation_pair.first), name(s.min_separation_pair.second)};
+  j["min_separation_time"] = s.min_separation_time;
+  j["min_clearance"] = s.min_clearance;
+  j["min_clearance_pair"] = {name(s.min_clearance_pair.first), name(s.min_clearance_pair.second)};
+  j["min_clearance_time"] = s.min_clearance_time;
+  j["gamma"] = sc.collision.gamma;
+  j["gamma_violations"] = s.gamma_violations;
+  j["contacts"] = s.contacts;
+  j["motor_saturations"] = s.saturation_events;
+  j["bearing_undefined"] = s.bearing_undefined;
+  j["max_control_norm"] = s.max_control_norm;
+  j["max_control_norm_time"] = s.max_control_norm_time;
+  j["control_jump_at_T"] = opt(s.control_jump_at_T);
+  j["control_norm_T_minus_tick"] = opt(s.control_norm_T_minus_tick);
+  j["control_norm_T_minus_1"] = opt(s.control_norm_T_minus_1);
+  j["max_control_rate"] = s.max_control_rate;
+  j["bound21_printed_ratio_max"] = opt(s.bound21_printed_ratio_max);
+  j["bound21_proved_ratio_max"] = opt(s.bound21_proved_ratio_max);
+  j["assumption1"] = check["assumption1"];
+  j["condition13"] = check["condition13"];
+  j["condition14"] = check["condition14"];
+  json team = json::array();
+  for (int i = 0; i < f.n; ++i) {
+    const RobotSpec& r = sc.robots[i];
+    team.push_back({{"name", r.name},
+                    {"role", to_string(r.role)},
+                    {"start", {r.start_W.x(), r.start_W.y(), r.start_W.z()}},
+                    {"target", {r.target_W.x(), r.target_W.y(), r.target_W.z()}}});
+  }
+  j["team"] = team;
+  json edges = json::array();
+  for (const Edge& e : f.edges) edges.push_back({name(e.i), name(e.j)});
+  j["graph_edges"] = edges;
+  j["radius"] = sc.collision.radius;
+  j["wall_seconds"] = s.wall_seconds;
+  j["real_time_factor"] = s.real_time_factor;
+  j["status"] = to_string(s.status);
+  return j.dump(2) + "\n";
+}
+
+}  // namespace bfsim

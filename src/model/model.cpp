@@ -1,0 +1,68 @@
+#include "bfsim/model/model.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "bfsim/control/registry.hpp"
+#include "bfsim/spec/error.hpp"
+#include "bfsim/spec/validate.hpp"
+
+namespace bfsim {
+
+LawDesign law_design(const Scenario& sc, const Formation& f) {
+  LawDesign d;
+  d.controller = sc.controller;
+  d.dimension = sc.dimension;
+  d.followers = f.followers;
+  for (int i : f.followers) {
+    Vec3 U = sc.robots[i].S_model.cwiseInverse();
+    if (sc.dimension == 2) U.z() = 0.0;  // no command off the plane
+    d.U.push_back(U);
+  }
+  return d;
+}
+
+Model make_model(Scenario sc, const ModelOptions& opt) {
+  validate(sc);
+  Model m;
+  m.formation = build_formation(sc);
+  if (!m.formation.uniqueness.holds && !opt.allow_nonunique) {
+    std::ostringstream msg;
+    msg << "the target formation is not unique: lambda_min(B_ff) = "
+        << m.formation.uniqueness.lambda_min_Bff
+        << " (Assumption 1 fails, B_ff is singular), so the followers have a continuum of "
+           "equilibria; add edges or leaders, or pass --allow-nonunique to simulate anyway";
+    throw InputError({sc.source, 0, 0}, "graph", msg.str());
+  }
+  m.sensor = make_sensor(sc);
+  if (opt.law) {
+    m.law = opt.law;
+  } else {
+    try {
+      m.law = make_law(sc.controller.law, law_design(sc, m.formation));
+    } catch (const std::invalid_argument& e) {
+      throw InputError({sc.source, 0, 0}, "controller.law", e.what());
+    }
+  }
+  for (int i = 0; i < sc.n(); ++i) {
+    const RobotSpec& r = sc.robots[i];
+    m.motors.push_back({r.mass, sc.physics.motor_tau, sc.physics.max_force});
+    if (sc.body_of(i) == BodyKind::dynamic) m.driven.push_back(i);
+  }
+  m.steps_per_tick = sc.ticks_per_step_ratio();
+  const double tick = sc.controller.tick;
+  m.ticks = static_cast<long>(std::floor(sc.duration / tick + 1e-9));
+  const long kT = static_cast<long>(std::ceil(sc.controller.T / tick - 1e-9));
+  m.tick_at_T = kT <= m.ticks ? kT : -1;
+  m.scenario = std::move(sc);
+  return m;
+}
+
+Model make_model(Scenario sc, bool allow_nonunique) {
+  ModelOptions opt;
+  opt.allow_nonunique = allow_nonunique;
+  return make_model(std::move(sc), opt);
+}
+
+}  // namespace bfsim

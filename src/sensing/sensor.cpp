@@ -1,0 +1,44 @@
+#include "bfsim/sensing/sensor.hpp"
+
+namespace bfsim {
+
+SensorState IdealBearingSensor::initial_state(const Formation& f) const {
+  SensorState st;
+  st.held.resize(f.followers.size());
+  for (std::size_t s = 0; s < f.followers.size(); ++s) {
+    const int i = f.followers[s];
+    for (const Neighbor& nb : f.neighbors[i]) {
+      // Initial reading: the start bearing (defined: starts are validated apart).
+      const auto g = Bearing::between(f.p0_W[i], f.p0_W[nb.j]);
+      st.held[s].push_back(g ? g->g() : f.g_star_from(i, nb).g());
+    }
+  }
+  return st;
+}
+
+void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorState& state,
+                               RandomStreams&, SenseOutput& out) const {
+  const std::vector<Vec3>& p_W = *in.p_W;
+  out.undefined.clear();
+  out.measured.resize(f.followers.size());
+  for (std::size_t s = 0; s < f.followers.size(); ++s) {
+    const int i = f.followers[s];
+    const auto& nbs = f.neighbors[i];
+    auto& row = out.measured[s];
+    row.clear();
+    for (std::size_t k = 0; k < nbs.size(); ++k) {
+      std::optional<Bearing> g = Bearing::between(p_W[i], p_W[nbs[k].j]);
+      if (g) {
+        state.held[s][k] = g->g();
+      } else {
+        out.undefined.push_back({i, nbs[k].j});  // report the previous reading
+        g = Bearing::from_unit(state.held[s][k]);
+      }
+      row.push_back({nbs[k].j, g, f.g_star_from(i, nbs[k])});
+    }
+  }
+}
+
+std::unique_ptr<SensorModel> make_sensor(const Scenario&) { return std::make_unique<IdealBearingSensor>(); }
+
+}  // namespace bfsim

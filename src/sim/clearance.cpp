@@ -1,0 +1,320 @@
+#include "bfsim/sim/clearance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+#include <limits>
+#include <optional>
+#include <tuple>
+
+namespace bfsim {
+
+namespace {
+using Obj = fcl::CollisionObjectd;
+using Manager = fcl::DynamicAABBTreeCollisionManagerd;
+}  // namespace
+
+double contact_tolerance(double radius) { return std::max(1e-6, 1e-4 * radius); }
+
+// One broadphase query serves everything: every robot is a bounding sphere ("halo") of radius R
+// in FCL's dynamic AABB tree, and one collide() lists the pairs whose halo boxes overlap — a
+// superset of the pairs with centre distance < 2R. R = max(gamma, 2r + contact tolerance, s)/2,
+// where s is the current separation of the previous tick's nearest pair: the nearest pair now is
+// no farther apart than s, so it is among the candidates, and so is every pair closer than gamma
+// or touching. Because all separations are >= the minimum, a box of side 2R holds a bounded
+// number of centres, so the candidates stay O(n). (The first tick, with no previous pair, uses
+// FCL's distance query instead.) When all robots share one shape and size (the uniform path),
+// the pair with the closest centres is the pair with the smallest clearance, and FCL's
+// narrowphase on the real shapes measures only that pair and the contacts.
+//
+// Mixed bodies (the general path): each robot's halo is its own sphere of radius
+// max(gamma/2, s/2, B_i + c/2), with B_i its bounding radius and c the current clearance of the
+// previous tick's nearest pair by surface. Any pair whose clearance is at most c has
+// ||p_i - p_j|| <= B_i + B_j + c, so its halos overlap: the nearest pair by surface is among the
+// candidates, and the narrowphase measures each candidate whose lower bound
+// ||p_i - p_j|| - B_i - B_j does not exceed the best clearance found so far.
+struct ClearanceMonitor::Impl {
+  double gamma = 0;
+  double radius = 0;           // uniform path: the common radius
+  double contact_tol = 0;      // uniform path
+  double halo_radius = 0;      // [m] of the current query (uniform path)
+  double min_halo_radius = 0;  // [m] max(gamma, 2r + contact tolerance) / 2 (uniform path)
+  bool uniform = true;
+  std::vector<double> bound;   // [m] per robot: bounding radius (general path)
+  std::shared_ptr<fcl::Sphered> halo_shape;               // shared (uniform path)
+  std::vector<std::shared_ptr<fcl::Sphered>> halo_shapes;  // one per robot (general path)
+  ClearanceHint own_hint;
+  std::vector<std::unique_ptr<Obj>> body;  // real shapes, outside any manager
+  std::vector<std::unique_ptr<Obj>> halo;
+  Manager halo_tree;
+  std::vector<Vec3> p;  // positions of the current query
+
+  ClearanceReading measure_uniform(const std::vector<Vec3>& p_W, ClearanceHint& hint);
+  ClearanceReading measure_general(const std::vector<Vec3>& p_W, ClearanceHint& hint);
+  // First tick: the nearest pair by centre from FCL's distance query.
+  std::pair<RobotPair, double> nearest_by_centre(double halo_min);
+  double contact_tol_of(int i, int j) const { return contact_tolerance(std::min(bound[i], bound[j])); }
+
+  static int id(const Obj* o) { return static_cast<int>(reinterpret_cast<std::intptr_t>(o->getUserData())); }
+
+  // Surface clearance between robots i and j from their FCL shapes, negative when they overlap.
+  // Unsigned distance: FCL then uses its exact primitive routines where it has them; its signed
+  // mode goes through GJK/EPA, which is inexact for spheres and can hang on coincident centres
+  // (FCL issues #337, #346). Overlap depth comes from collide() with contact information.
+  double clearance(int i, int j) const {
+    if (uniform && (p[i] - p[j]).norm() < 1e-9 * radius) return -2 * radius;  // coincident centres
+    if (!uniform && (p[i] - p[j]).norm() < 1e-9 * std::min(bound[i], bound[j])) {
+      return -(bound[i] + bound[j]);
+    }
+    for (int k : {i, j}) {
+      body[k]->setTranslation(p[k]);
+      body[k]->computeAABB();
+    }
+    fcl::DistanceRequestd req;
+    fcl::DistanceResultd res;
+    fcl::distance(body[i].get(), body[j].get(), req, res);
+    if (res.min_distance > 0) return res.min_distance;
+    fcl::CollisionRequestd creq(1, /*enable_contact=*/true);
+    fcl::CollisionResultd cres;
+    fcl::collide(body[i].get(), body[j].get(), creq, cres);
+    double depth = 0;
+    for (std::size_t k = 0; k < cres.numContacts(); ++k) {
+      depth = std::max(depth, cres.getContact(k).penetration_depth);
+    }
+    return -depth;
+  }
+
+  struct HaloData {
+    const Impl* m;
+    ClearanceReading* out;
+  };
+};
+
+namespace {
+
+std::shared_ptr<fcl::CollisionGeometryd> fcl_shape(const Scenario& sc, int i) {
+  switch (sc.shape_of(i)) {
+    case Shape::cylinder:  // axis along z, like the Bullet body
+      return std::make_shared<fcl::Cylinderd>(sc.radius_of(i), sc.cylinder_height_of(i));
+    case Shape::box:
+      return std::make_shared<fcl::Boxd>(sc.box_size_of(i));
+    case Shape::sphere:
+      break;
+  }
+  return std::make_shared<fcl::Sphered>(sc.radius_of(i));
+}
+
+}  // namespace
+
+ClearanceMonitor::ClearanceMonitor(const Scenario& sc) : ClearanceMonitor(sc, [&] {
+  std::vector<Vec3> p;
+  for (const RobotSpec& r : sc.robots) p.push_back(r.start_W);
+  return p;
+}()) {}
+
+ClearanceMonitor::ClearanceMonitor(const Scenario& sc, const std::vector<Vec3>& p_W)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.gamma = sc.collision.gamma;
+  m.uniform = sc.uniform_bodies();
+  const double r = sc.n() > 0 ? sc.radius_of(0) : sc.collision.radius;
+  m.radius = r;
+  m.contact_tol = contact_tolerance(r);
+  for (int i = 0; i < sc.n(); ++i) m.bound.push_back(sc.bounding_radius(i));
+  std::shared_ptr<fcl::CollisionGeometryd> shared = m.uniform && sc.n() > 0 ? fcl_shape(sc, 0) : nullptr;
+  // A tiny margin keeps pairs exactly at gamma from slipping between AABB tests and the check.
+  m.min_halo_radius = std::max(sc.collision.gamma, 2 * r + 2 * m.contact_tol) / 2 * (1 + 1e-9) + 1e-12;
+  m.halo_radius = m.min_halo_radius;
+  m.halo_shape = std::make_shared<fcl::Sphered>(m.halo_radius);
+  std::vector<Obj*> h;
+  for (int i = 0; i < sc.n(); ++i) {
+    m.body.push_back(std::make_unique<Obj>(shared ? shared : fcl_shape(sc, i)));
+    std::shared_ptr<fcl::Sphered> hs = m.halo_shape;
+    if (!m.uniform) {
+      hs = std::make_shared<fcl::Sphered>(m.bound[i] + std::max(sc.collision.gamma / 2, contact_tolerance(m.bound[i])));
+      m.halo_shapes.push_back(hs);
+    }
+    auto obj = std::make_unique<Obj>(hs);
+    obj->setTranslation(p_W[i]);
+    obj->computeAABB();
+    obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+    h.push_back(obj.get());
+    m.halo.push_back(std::move(obj));
+  }
+  m.halo_tree.registerObjects(h);
+  m.halo_tree.setup();
+}
+
+ClearanceMonitor::~ClearanceMonitor() = default;
+ClearanceMonitor::ClearanceMonitor(ClearanceMonitor&&) noexcept = default;
+ClearanceMonitor& ClearanceMonitor::operator=(ClearanceMonitor&&) noexcept = default;
+
+ClearanceReading ClearanceMonitor::Impl::measure_uniform(const std::vector<Vec3>& p_W, ClearanceHint& hint) {
+  Impl& m = *this;
+  m.p = p_W;
+  ClearanceReading out;
+  out.min_separation = std::numeric_limits<double>::infinity();
+  double want = m.min_halo_radius;
+  if (hint.nearest) {
+    const auto [a, b] = *hint.nearest;
+    want = std::max(want, (p_W[a] - p_W[b]).norm() / 2 * (1 + 1e-9) + 1e-12);
+  }
+  if (want != m.halo_radius) {
+    m.halo_radius = want;
+    m.halo_shape->radius = want;
+    m.halo_shape->computeLocalAABB();
+  }
+  for (std::size_t i = 0; i < p_W.size(); ++i) {
+    m.halo[i]->setTranslation(p_W[i]);
+    m.halo[i]->computeAABB();
+  }
+  m.halo_tree.update();
+
+  if (!hint.nearest) {
+    // First tick: nearest pair by centre distance from FCL's distance query. `dist` is in halo
+    // units (sep - 2R) so that the tree's AABB-distance pruning, a lower bound of it, is correct.
+    std::tie(out.nearest, out.min_separation) = m.nearest_by_centre(m.halo_radius);
+  }
+
+  // Every pair closer than gamma (centre to centre) or touching.
+  Impl::HaloData hd{&m, &out};
+  m.halo_tree.collide(&hd, [](Obj* o1, Obj* o2, void* data) {
+    auto* d = static_cast<Impl::HaloData*>(data);
+    const int a = Impl::id(o1), b = Impl::id(o2);
+    const RobotPair pr{std::min(a, b), std::max(a, b)};
+    const double sep = (d->m->p[a] - d->m->p[b]).norm();
+    if (sep < d->out->min_separation) {
+      d->out->min_separation = sep;
+      d->out->nearest = pr;
+    }
+    if (sep < d->m->gamma) d->out->below_gamma.push_back(pr);
+    if (sep <= 2 * d->m->radius + 2 * d->m->contact_tol) {
+      const double c = d->m->clearance(a, b);
+      if (c <= d->m->contact_tol) d->out->contacts.push_back({pr, c});
+    }
+    return false;
+  });
+  hint.nearest = out.nearest;
+  out.min_clearance = m.clearance(out.nearest.first, out.nearest.second);
+  out.nearest_surface = out.nearest;
+  hint.nearest_surface = out.nearest;
+  std::sort(out.below_gamma.begin(), out.below_gamma.end());
+  std::sort(out.contacts.begin(), out.contacts.end());
+  return out;
+}
+
+std::pair<RobotPair, double> ClearanceMonitor::Impl::nearest_by_centre(double halo_min) {
+  // `dist` is in halo units (sep - 2 R_min) so that the tree's AABB-distance pruning, a lower
+  // bound of every pair's sep - R_a - R_b >= sep - 2 R_min, is correct.
+  struct Data {
+    const Impl* m;
+    double halo_min;
+    double best_sep = std::numeric_limits<double>::infinity();
+    RobotPair pair{0, 0};
+  } nd{this, halo_min};
+  halo_tree.distance(&nd, [](Obj* o1, Obj* o2, void* data, double& dist) {
+    auto* d = static_cast<Data*>(data);
+    const int i = Impl::id(o1), j = Impl::id(o2);
+    const double sep = (d->m->p[i] - d->m->p[j]).norm();
+    if (sep < d->best_sep) {
+      d->best_sep = sep;
+      d->pair = {std::min(i, j), std::max(i, j)};
+    }
+    dist = std::max(d->best_sep - 2 * d->halo_min, 0.0);
+    return false;
+  });
+  return {nd.pair, nd.best_sep};
+}
+
+ClearanceReading ClearanceMonitor::Impl::measure_general(const std::vector<Vec3>& p_W, ClearanceHint& hint) {
+  p = p_W;
+  const std::size_t n = p_W.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    halo[i]->setTranslation(p_W[i]);
+    halo[i]->computeAABB();
+  }
+  ClearanceReading out;
+  if (!hint.nearest || !hint.nearest_surface) {
+    // First tick: bound the search by the nearest pair by centre.
+    halo_tree.update();
+    double halo_min = std::numeric_limits<double>::infinity();
+    for (const auto& hs : halo_shapes) halo_min = std::min(halo_min, hs->radius);
+    const auto [pair, sep] = nearest_by_centre(halo_min);
+    (void)sep;
+    hint.nearest = pair;
+    hint.nearest_surface = pair;
+  }
+  const auto [ca, cb] = *hint.nearest;
+  const auto [sa, sb] = *hint.nearest_surface;
+  const double s_prev = (p[ca] - p[cb]).norm();
+  const double c_prev = clearance(sa, sb);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double c_search = std::max(c_prev, 2 * contact_tolerance(bound[i]));
+    const double r = std::max({gamma / 2, s_prev / 2, bound[i] + c_search / 2}) * (1 + 1e-9) + 1e-12;
+    if (r != halo_shapes[i]->radius) {
+      halo_shapes[i]->radius = r;
+      halo_shapes[i]->computeLocalAABB();
+      halo[i]->computeAABB();
+    }
+  }
+  halo_tree.update();
+
+  struct Data {
+    Impl* m;
+    ClearanceReading* out;
+    double best_c = std::numeric_limits<double>::infinity();
+  } hd{this, &out};
+  out.min_separation = std::numeric_limits<double>::infinity();
+  halo_tree.collide(&hd, [](Obj* o1, Obj* o2, void* data) {
+    auto* d = static_cast<Data*>(data);
+    Impl& m = *d->m;
+    const int a = Impl::id(o1), b = Impl::id(o2);
+    const RobotPair pr{std::min(a, b), std::max(a, b)};
+    const double sep = (m.p[a] - m.p[b]).norm();
+    if (sep < d->out->min_separation) {
+      d->out->min_separation = sep;
+      d->out->nearest = pr;
+    }
+    if (sep < m.gamma) d->out->below_gamma.push_back(pr);
+    const double tol = m.contact_tol_of(a, b);
+    const double lower = sep - m.bound[a] - m.bound[b];
+    if (lower <= d->best_c || lower <= tol) {
+      const double c = m.clearance(pr.first, pr.second);
+      if (c < d->best_c) {
+        d->best_c = c;
+        d->out->nearest_surface = pr;
+      }
+      if (c <= tol) d->out->contacts.push_back({pr, c});
+    }
+    return false;
+  });
+  out.min_clearance = hd.best_c;
+  if (!std::isfinite(out.min_clearance)) {  // a single robot, or no candidate: the hint pair
+    out.nearest_surface = {sa, sb};
+    out.min_clearance = c_prev;
+  }
+  if (!std::isfinite(out.min_separation)) {
+    out.nearest = {ca, cb};
+    out.min_separation = s_prev;
+  }
+  hint.nearest = out.nearest;
+  hint.nearest_surface = out.nearest_surface;
+  std::sort(out.below_gamma.begin(), out.below_gamma.end());
+  std::sort(out.contacts.begin(), out.contacts.end());
+  return out;
+}
+
+ClearanceReading ClearanceMonitor::measure(const std::vector<Vec3>& p_W, ClearanceHint& hint) {
+  return impl_->uniform ? impl_->measure_uniform(p_W, hint) : impl_->measure_general(p_W, hint);
+}
+
+ClearanceReading ClearanceMonitor::measure(const std::vector<Vec3>& p_W) { return measure(p_W, impl_->own_hint); }
+
+}  // namespace bfsim

@@ -1,0 +1,134 @@
+#include "bfsim/sim/simulate.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "bfsim/control/law.hpp"
+
+namespace bfsim {
+
+namespace {
+
+// Positions within 1e9 m and every position, velocity and command finite.
+bool state_is_sane(const Model& m, const State& s) {
+  for (int i = 0; i < m.formation.n; ++i) {
+    if (!s.p_W[i].allFinite() || !s.v_W[i].allFinite() || !s.u[i].allFinite()) return false;
+    if (s.p_W[i].cwiseAbs().maxCoeff() > 1e9) return false;
+  }
+  return std::isfinite(s.clearance.min_separation) && std::isfinite(s.clearance.min_clearance);
+}
+
+Eigen::VectorXd stacked_u(const Model& m, const State& s) {
+  const auto& fl = m.formation.followers;
+  Eigen::VectorXd u(3 * fl.size());
+  for (std::size_t k = 0; k < fl.size(); ++k) u.segment<3>(3 * k) = s.u[fl[k]];
+  return u;
+}
+
+}  // namespace
+
+Summary simulate(const Model& m, const RunControl& ctl) {
+  using clock = std::chrono::steady_clock;
+  const auto wall0 = clock::now();
+  auto last_progress = wall0;
+  Summary sum;
+  sum.min_separation = std::numeric_limits<double>::infinity();  // the first tick replaces it
+  State s(m);
+  const ControllerSpec& c = m.scenario.controller;
+  const double tol = m.scenario.tolerance;
+  const bool finite_time = m.scenario.finite_time();
+  const double delta0 = m.formation.condition13.delta0;
+
+  long last_above_tol = -1;  // last tick whose error exceeded the tolerance
+  Eigen::VectorXd u_prev;
+  double error = 0;
+  for (long k = 0; k <= m.ticks; ++k) {
+    control_tick(m, s);  // tick k at t_k = k * tick
+    if (!state_is_sane(m, s)) {
+      // Never write a NaN: stop before recording this tick, and say why.
+      s.events.assign(1, {m.tick_time(k), EventKind::numerical_failure, -1, -1, 0});
+      sum.status = RunStatus::numerical_failure;
+      if (ctl.on_tick) ctl.on_tick(m, s);
+      break;
+    }
+    const double t = m.tick_time(k);
+    error = s.error;
+    const Eigen::VectorXd u = stacked_u(m, s);
+    const double u_norm = u.norm();
+
+    if (k == 0) sum.error_initial = error;
+    if (error > tol) last_above_tol = k;
+    if (s.clearance.min_separation < sum.min_separation) {
+      sum.min_separation = s.clearance.min_separation;
+      sum.min_separation_pair = s.clearance.nearest;
+      sum.min_separation_time = t;
+    }
+    if (k == 0 || s.clearance.min_clearance < sum.min_clearance) {
+      sum.min_clearance = s.clearance.min_clearance;
+      sum.min_clearance_pair = s.clearance.nearest_surface;
+      sum.min_clearance_time = t;
+    }
+    for (const Event& e : s.events) {
+      if (e.kind == EventKind::gamma_enter) ++sum.gamma_violations;
+      if (e.kind == EventKind::contact) ++sum.contacts;
+      if (e.kind == EventKind::motor_saturated) ++sum.saturation_events;
+      if (e.kind == EventKind::bearing_undefined) ++sum.bearing_undefined;
+    }
+    if (u_norm > sum.max_control_norm) {
+      sum.max_control_norm = u_norm;
+      sum.max_control_norm_time = t;
+    }
+    if (k > 0) {
+      const double jump = (u - u_prev).norm();
+      if (k == m.tick_at_T) {
+        sum.control_jump_at_T = jump;
+      } else {
+        sum.max_control_rate = std::max(sum.max_control_rate, jump / c.tick);
+      }
+    }
+    if (k == m.tick_at_T) sum.error_at_T = error;
+    if (m.tick_at_T > 0 && k == m.tick_at_T - 1) sum.control_norm_T_minus_tick = u_norm;
+    if (std::abs(t - (c.T - 1.0)) < 0.5 * c.tick) sum.control_norm_T_minus_1 = u_norm;
+    if (finite_time && k > 0 && t < c.T - 1e-9 * c.T && delta0 > 0) {
+      // Bound (21) as printed and with the square roots the proof gives.
+      const double mu_t = mu(c, t);
+      const double printed = std::exp(-m.formation.a_bar * t) * std::pow(mu_t, -m.formation.b_bar) * delta0;
+      const double proved = std::exp(-m.formation.a_bar * t / 2) * std::pow(mu_t, -m.formation.b_bar / 2) * delta0;
+      if (printed > 0) {
+        sum.bound21_printed_ratio_max = std::max(sum.bound21_printed_ratio_max.value_or(0), error / printed);
+      }
+      if (proved > 0) {
+        sum.bound21_proved_ratio_max = std::max(sum.bound21_proved_ratio_max.value_or(0), error / proved);
+      }
+    }
+    u_prev = u;
+    sum.ticks = k;
+
+    if (ctl.on_tick) ctl.on_tick(m, s);
+    if (ctl.stop && ctl.stop->load()) {
+      sum.status = RunStatus::interrupted;
+      break;
+    }
+    if (ctl.on_progress) {
+      const auto now = clock::now();
+      if (now - last_progress > std::chrono::milliseconds(100)) {
+        ctl.on_progress(t, m.scenario.duration);
+        last_progress = now;
+      }
+    }
+    if (k == m.ticks) break;
+    for (long p = 0; p < m.steps_per_tick; ++p) physics_step(m, s);
+  }
+  sum.steps = s.step;
+  sum.sim_seconds = m.tick_time(sum.ticks);
+  sum.error_final = error;
+  if (last_above_tol < sum.ticks) sum.convergence_time = m.tick_time(last_above_tol + 1);
+  if (sum.status == RunStatus::interrupted && last_above_tol == sum.ticks) sum.convergence_time.reset();
+  sum.wall_seconds = std::chrono::duration<double>(clock::now() - wall0).count();
+  sum.real_time_factor = sum.wall_seconds > 0 ? sum.sim_seconds / sum.wall_seconds : 0;
+  return sum;
+}
+
+}  // namespace bfsim

@@ -1,0 +1,102 @@
+#include "bfsim/sim/step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+
+#include "engine.hpp"
+
+namespace bfsim {
+
+double formation_error(const Model& m, const State& s) {
+  double e2 = 0;
+  for (int i = 0; i < m.formation.n; ++i) e2 += (s.p_W[i] - m.formation.p_star_W[i]).squaredNorm();
+  return std::sqrt(e2);
+}
+
+namespace {
+
+// Pairs in `now` but not in `before` (both sorted).
+template <typename T>
+std::vector<T> added(const std::vector<T>& now, const std::vector<T>& before) {
+  std::vector<T> out;
+  std::set_difference(now.begin(), now.end(), before.begin(), before.end(), std::back_inserter(out));
+  return out;
+}
+
+}  // namespace
+
+void control_tick(const Model& m, State& s) {
+  const Formation& f = m.formation;
+  const double t = m.tick_time(s.tick);
+  detail::Engine& eng = engine(m, s);
+  s.events.clear();
+
+  // Sensing stage -> control law -> commanded velocity v = S_i u_i (the plant, eq. (7)).
+  SenseInput in;
+  in.t = t;
+  in.p_W = &s.p_W;
+  in.world = &eng.world;
+  m.sensor->sense(f, in, s.sensor, s.rng, s.sensed_);
+  for (const auto& [i, j] : s.sensed_.undefined) s.events.push_back({t, EventKind::bearing_undefined, i, j, 0});
+  for (std::size_t slot = 0; slot < f.followers.size(); ++slot) {
+    const int i = f.followers[slot];
+    Vec3 u = m.law->command(static_cast<int>(slot), s.sensed_.measured[slot], t);
+    if (f.d == 2) u.z() = 0;
+    s.u[i] = u;
+    s.v_cmd_W[i] = m.scenario.robots[i].S.cwiseProduct(u);
+  }
+  // Motor saturation over the control period that just ended.
+  for (int i : m.driven) {
+    if (s.saturated_now_[i] != s.saturated[i]) {
+      s.events.push_back({t, s.saturated_now_[i] ? EventKind::motor_saturated : EventKind::motor_released, i,
+                          -1, s.v_cmd_W[i].norm()});
+    }
+    s.saturated[i] = s.saturated_now_[i];
+    s.saturated_now_[i] = false;
+  }
+
+  // The FCL clearance monitor and its events.
+  s.clearance = eng.monitor.measure(s.p_W, s.clearance_hint_);
+  for (const RobotPair& p : added(s.clearance.below_gamma, s.below_gamma_prev_)) {
+    s.events.push_back({t, EventKind::gamma_enter, p.first, p.second, (s.p_W[p.first] - s.p_W[p.second]).norm()});
+  }
+  for (const RobotPair& p : added(s.below_gamma_prev_, s.clearance.below_gamma)) {
+    s.events.push_back({t, EventKind::gamma_leave, p.first, p.second, (s.p_W[p.first] - s.p_W[p.second]).norm()});
+  }
+  s.below_gamma_prev_ = s.clearance.below_gamma;
+  std::vector<RobotPair> contacts;
+  for (const auto& [pair, c] : s.clearance.contacts) contacts.push_back(pair);
+  for (const auto& [pair, c] : s.clearance.contacts) {
+    if (!std::binary_search(s.contacts_prev_.begin(), s.contacts_prev_.end(), pair)) {
+      s.events.push_back({t, EventKind::contact, pair.first, pair.second, c});
+    }
+  }
+  s.contacts_prev_ = std::move(contacts);
+  s.error = formation_error(m, s);
+  ++s.tick;
+}
+
+void physics_step(const Model& m, State& s) {
+  detail::Engine& eng = engine(m, s);
+  const int n = m.formation.n;
+  for (int i : m.driven) {
+    const MotorOutput out = motor_force(m.motors[i], s.v_cmd_W[i], s.v_W[i]);
+    s.force_W_[i] = out.force_W;
+    if (out.saturated) s.saturated_now_[i] = true;
+  }
+  eng.world.step(s.force_W_, m.scenario.physics.step);
+  ++s.step;
+  s.t = static_cast<double>(s.step) * m.scenario.physics.step;
+  for (int i = 0; i < n; ++i) {
+    s.p_W[i] = eng.world.position(i);
+    s.v_W[i] = eng.world.velocity(i);
+  }
+}
+
+void step(const Model& m, State& s) {
+  if (s.step % m.steps_per_tick == 0) control_tick(m, s);
+  physics_step(m, s);
+}
+
+}  // namespace bfsim

@@ -1,0 +1,222 @@
+// The simulation loop end to end: agreement with an ideal kinematic integration of the same law,
+// finite-time against asymptotic, heterogeneous plants, collisions, events and determinism.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <map>
+
+#include "bfsim/sim/simulate.hpp"
+#include "support.hpp"
+
+using namespace bfsim;
+
+namespace {
+
+Scenario paper(const std::vector<Override>& sets = {}) {
+  return load_scenario(test::source_path("scenarios/paper_square.yaml"), sets);
+}
+
+// Positions of every robot at every tick, from a full simulation.
+struct Recording {
+  std::vector<std::vector<Vec3>> p, u;
+  Summary summary;
+  std::vector<Event> events;
+};
+
+Recording record(const Model& m) {
+  Recording r;
+  RunControl ctl;
+  ctl.on_tick = [&r](const Model&, const State& s) {
+    r.p.push_back(s.p_W);
+    r.u.push_back(s.u);
+    r.events.insert(r.events.end(), s.events.begin(), s.events.end());
+  };
+  r.summary = simulate(m, ctl);
+  return r;
+}
+
+// An independent reference: RK4 on p_dot_i = S_i u_i(p, t) with eq. (9) written out directly
+// (continuous in time, no motors, no zero-order hold, no Bullet).
+std::vector<Vec3> ideal_at(const Scenario& sc, const Formation& f, double t_end, double h) {
+  std::vector<Vec3> p = f.p0_W;
+  const ControllerSpec& c = sc.controller;
+  auto rate = [&](const std::vector<Vec3>& q, double t) {
+    std::vector<Vec3> v(q.size(), Vec3::Zero());
+    const double gain = c.a + (t < c.T ? c.b * c.h / (c.T - t) : 0.0);
+    for (int i : f.followers) {
+      Vec3 sum = Vec3::Zero();
+      for (const Neighbor& nb : f.neighbors[i]) {
+        const Vec3 e = q[nb.j] - q[i];
+        const Vec3 e_star = f.p_star_W[nb.j] - f.p_star_W[i];
+        sum += e / e.norm() - e_star / e_star.norm();
+      }
+      // S_i U_i = I when the model is right: the plant moves with gain * sum.
+      v[i] = gain * sum;
+    }
+    return v;
+  };
+  const long n = std::lround(t_end / h);
+  for (long k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * h;
+    auto add = [&](const std::vector<Vec3>& a, const std::vector<Vec3>& b, double s) {
+      std::vector<Vec3> o(a.size());
+      for (std::size_t i = 0; i < a.size(); ++i) o[i] = a[i] + s * b[i];
+      return o;
+    };
+    const auto k1 = rate(p, t);
+    const auto k2 = rate(add(p, k1, h / 2), t + h / 2);
+    const auto k3 = rate(add(p, k2, h / 2), t + h / 2);
+    const auto k4 = rate(add(p, k3, h), t + h);
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  }
+  return p;
+}
+
+double max_gap(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  double g = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) g = std::max(g, (a[i] - b[i]).norm());
+  return g;
+}
+
+}  // namespace
+
+TEST_CASE("physics agrees with an ideal kinematic integration of eq. (9)", "[simulation]") {
+  // Differences come from the motor's first-order lag (tau = 0.02 s: the body trails the command
+  // by about tau * |v|), its saturation during the first ~0.05 s (50 N on 1 kg against a 3-4 m/s
+  // step), and the zero-order hold (about tick/2 * |v|). With |v| <= 4 m/s these give a few
+  // centimetres early on, shrinking as both converge on p*. Measured (Debian 12, gcc 12):
+  // 17 mm at 1 s, 7.7 mm at 5 s, 3.4 mm at 10 s, 0.13 mm at 30 s, 2.8 um at 45 s; the
+  // tolerances below leave 3-7x margin over those.
+  const Model m = make_model(paper());
+  const Recording r = record(m);
+  const std::map<double, double> tolerance{{1, 0.05}, {5, 0.03}, {10, 0.02}, {30, 1e-3}, {45, 2e-5}};
+  for (const auto& [t, tol] : tolerance) {
+    const long k = std::lround(t / m.scenario.controller.tick);
+    const auto ideal = ideal_at(m.scenario, m.formation, t, 1e-4);
+    const double gap = max_gap(r.p[k], ideal);
+    INFO("t = " << t << " s: physics vs ideal gap " << gap << " m");
+    CHECK(gap < tol);
+  }
+  // The comparison is not vacuous: the robots moved metres meanwhile.
+  CHECK(max_gap(r.p[0], r.p[std::lround(10 / m.scenario.controller.tick)]) > 1.0);
+}
+
+TEST_CASE("finite-time reaches tolerance by T where the proportional law with the same a has not",
+          "[simulation]") {
+  const std::vector<Override> shorter{{"controller.T=20"}, {"duration=25"}};
+  auto ft_sets = shorter;
+  const Recording ft = record(make_model(paper(ft_sets)));
+  auto p_sets = shorter;
+  p_sets.push_back({"controller.law=proportional"});
+  const Recording prop = record(make_model(paper(p_sets)));
+  REQUIRE(ft.summary.error_at_T);
+  REQUIRE(prop.summary.error_at_T);
+  INFO("finite-time error at T = " << *ft.summary.error_at_T << " m, proportional "
+                                   << *prop.summary.error_at_T << " m");
+  CHECK(*ft.summary.error_at_T <= 1e-3);
+  REQUIRE(ft.summary.convergence_time);
+  CHECK(*ft.summary.convergence_time <= 20 + 0.01);
+  CHECK(*prop.summary.error_at_T > 1e-3);
+  CHECK((!prop.summary.convergence_time || *prop.summary.convergence_time > 20));
+}
+
+TEST_CASE("heterogeneous S change the commands u but not the closed loop (correct model)",
+          "[simulation]") {
+  const Recording same = record(make_model(paper({{"robots.F1.S=[1, 1]"}, {"robots.F2.S=[1, 1]"}})));
+  const Recording het = record(make_model(paper({{"robots.F1.S=[3, 0.7]"}, {"robots.F2.S=[2, 2]"}})));
+  REQUIRE(same.p.size() == het.p.size());
+  double traj_gap = 0, u_ratio_err = 0;
+  for (std::size_t k = 0; k < same.p.size(); k += 50) {
+    traj_gap = std::max(traj_gap, max_gap(same.p[k], het.p[k]));
+    // u_i = U_i (...) : F1's x command is 1/3 of the homogeneous one, y is 1/0.7 of it.
+    const Vec3& u_same = same.u[k][2];
+    const Vec3& u_het = het.u[k][2];
+    if (u_same.norm() > 1e-6) {
+      u_ratio_err = std::max(u_ratio_err, std::abs(u_het.x() - u_same.x() / 3) + std::abs(u_het.y() - u_same.y() / 0.7));
+    }
+  }
+  CHECK(traj_gap < 1e-9);
+  CHECK(u_ratio_err < 1e-9);
+  CHECK((same.u[10][3] - het.u[10][3]).norm() > 0.1);  // the commands really differ
+  // A controller with the wrong plant model (U = I for S = 2I) drives F2 twice as hard.
+  const Recording wrong = record(make_model(paper({{"robots.F2.S_model=[1, 1]"}})));
+  CHECK(max_gap(wrong.p[100], same.p[100]) > 0.05);
+}
+
+TEST_CASE("a pair that passes closer than gamma is reported entering and leaving", "[simulation]") {
+  // F travels from (2, 3) to (2, -3) between leaders at (0, 0) and (4, 0): it passes within
+  // about 2 m of each, inside gamma = 2.1 m, without touching.
+  const std::string yaml =
+      "name: pass\ndimension: 2\nduration: 12\n"
+      "controller: {law: finite_time, a: 1, b: 2, h: 3, T: 10, tick: 0.01}\n"
+      "collision: {gamma: 2.1, radius: 0.2}\ngraph: complete\nrobots:\n"
+      "  - {name: L1, role: leader, start: [0, 0]}\n"
+      "  - {name: L2, role: leader, start: [4, 0]}\n"
+      "  - {name: F, role: follower, start: [2, 3], target: [2, -3]}\n";
+  const Recording r = record(make_model(parse_scenario(yaml, "pass.yaml")));
+  std::map<std::string, int> kinds;
+  for (const Event& e : r.events) kinds[std::string(to_string(e.kind))]++;
+  CHECK(kinds["gamma_enter"] == 2);
+  CHECK(kinds["gamma_leave"] == 2);
+  CHECK(kinds["contact"] == 0);
+  CHECK(r.summary.gamma_violations == 2);
+  CHECK(r.summary.min_separation < 2.1);
+  CHECK(r.summary.min_separation > 1.9);
+  CHECK(r.summary.error_at_T.value() < 1e-3);
+}
+
+TEST_CASE("robots are bodies: a follower steered through a leader collides and goes round",
+          "[simulation]") {
+  // L1 sits on F's straight path to its target; the contact stops F from passing through.
+  const std::string yaml =
+      "name: bump\ndimension: 2\nduration: 14\n"
+      "controller: {law: finite_time, a: 1, b: 2, h: 3, T: 12, tick: 0.01}\n"
+      "collision: {gamma: 0.3, radius: 0.2}\ngraph: complete\nrobots:\n"
+      "  - {name: L1, role: leader, start: [0, 0]}\n"
+      "  - {name: L2, role: leader, start: [3, -2]}\n"
+      "  - {name: F, role: follower, start: [0.05, 2], target: [0, -2]}\n";
+  const Recording r = record(make_model(parse_scenario(yaml, "bump.yaml")));
+  int contacts = 0;
+  for (const Event& e : r.events) contacts += e.kind == EventKind::contact;
+  CHECK(contacts >= 1);
+  CHECK(r.summary.contacts == contacts);
+  CHECK(r.summary.min_clearance <= contact_tolerance(0.2));  // touching, per FCL
+  CHECK(r.summary.min_clearance > -0.02);    // Bullet keeps penetration small
+  CHECK(r.summary.min_separation > 0.38);
+  CHECK(r.summary.error_final < 1e-3);  // it still got there
+}
+
+TEST_CASE("the same scenario gives the identical trajectory twice", "[simulation]") {
+  const Recording a = record(make_model(paper({{"duration=8"}})));
+  const Recording b = record(make_model(paper({{"duration=8"}})));
+  REQUIRE(a.p.size() == b.p.size());
+  bool identical = true;
+  for (std::size_t k = 0; k < a.p.size(); ++k) {
+    for (std::size_t i = 0; i < a.p[k].size(); ++i) identical = identical && a.p[k][i] == b.p[k][i];
+  }
+  CHECK(identical);
+}
+
+TEST_CASE("the tick after T uses gain a: u is finite and continuous there", "[simulation]") {
+  const Model m = make_model(paper());
+  const Recording r = record(m);
+  REQUIRE(r.summary.control_jump_at_T);
+  CHECK(std::isfinite(*r.summary.control_jump_at_T));
+  CHECK(*r.summary.control_jump_at_T < 1e-5);
+  CHECK(m.tick_at_T == 5000);
+  CHECK(r.summary.ticks == 6000);
+  CHECK(r.summary.steps == 12000);
+}
+
+TEST_CASE("step(model, state) drives the same loop as simulate()", "[simulation]") {
+  const Model m = make_model(paper({{"duration=1"}}));
+  State s(m);
+  const long steps = m.ticks * m.steps_per_tick;
+  for (long k = 0; k < steps; ++k) step(m, s);
+  control_tick(m, s);  // the tick at t = 1 s
+  const Recording r = record(m);
+  REQUIRE(r.p.size() == static_cast<std::size_t>(m.ticks + 1));
+  CHECK(s.t == Approx(1.0));
+  CHECK(s.tick == m.ticks + 1);
+  CHECK(max_gap(s.p_W, r.p.back()) == 0.0);  // bit for bit
+  CHECK((s.u[2] - r.u.back()[2]).norm() == 0.0);
+}
