@@ -13,8 +13,11 @@ add_executable(bfsim_tests
   physics/test_world.cpp
   sensing/test_sensor.cpp
   control/test_law.cpp
+  control/test_registry.cpp
   sim/test_clearance.cpp
   sim/test_simulation.cpp
+  sim/test_state.cpp
+  sim/test_random.cpp
   app/test_generate.cpp
   render/test_renderer.cpp
   render/test_video.cpp
@@ -38,3 +41,10 @@ add_test(NAME shipped_scenarios_meet_expectations
 # Benchmarks are not timed tests: CI only proves they run (tiny smoke mode).
 add_test(NAME bench_render_smoke COMMAND bench_render --smoke)
 add_test(NAME bench_sim_smoke COMMAND bench_sim --smoke)
+
+# The installed package from outside: find_package(bfsim), a consumer with its own law. (Not in
+# sanitizer builds: the consumer would have to link the sanitizer runtimes too.)
+if(NOT BFSIM_SANITIZE)
+  add_test(NAME install_and_consume COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check-install.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)
+endif()

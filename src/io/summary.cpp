@@ -75,6 +75,7 @@ std::string summary_json(const Model& m, const Summary& s) {
   j["wall_seconds"] = s.wall_seconds;
   j["real_time_factor"] = s.real_time_factor;
   j["status"] = to_string(s.status);
+  j["seed"] = sc.seed;
   return j.dump(2) + "\n";
 }
 

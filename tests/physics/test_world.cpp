@@ -59,3 +59,65 @@ TEST_CASE("a follower driven into a leader is stopped by the contact", "[world]"
     CHECK(w.position(1).x() > 0);           // it did not pass through
   }
 }
+
+TEST_CASE("body kind is separate from role: a dynamic leader is pushed, a kinematic one is not",
+          "[world]") {
+  for (BodyKind kind : {BodyKind::dynamic, BodyKind::kinematic, BodyKind::static_body}) {
+    Scenario sc = two(2);
+    sc.robots[0].body = kind;  // the leader
+    World w(sc);
+    for (int k = 0; k < 600; ++k) w.step({Vec3::Zero(), Vec3(-20, 0, 0)}, 0.005);
+    INFO("leader body " << to_string(kind));
+    if (kind == BodyKind::dynamic) {
+      CHECK(w.position(0).x() < -0.5);  // shoved along by the follower
+    } else {
+      CHECK(w.position(0) == Vec3(0, 0, 0));
+    }
+  }
+}
+
+TEST_CASE("each robot has its own shape and size in the physics", "[world]") {
+  // A follower of radius 0.5 driven into a box leader of 1 x 0.4: it stops at 0.5 + 0.5 from the
+  // box centre along x.
+  Scenario sc = two(2);
+  sc.robots[0].shape = Shape::box;
+  sc.robots[0].size = Vec3(1.0, 0.4, 0.4);
+  sc.robots[1].radius = 0.5;
+  World w(sc);
+  double min_x = 1e9;
+  for (int k = 0; k < 600; ++k) {
+    w.step({Vec3::Zero(), Vec3(-20, 0, 0)}, 0.005);
+    min_x = std::min(min_x, w.position(1).x());
+  }
+  CHECK(min_x == Approx(1.0).margin(0.02));
+}
+
+TEST_CASE("line of sight: the segment query finds the body in between and ignores the ends",
+          "[world]") {
+  for (int d : {2, 3}) {
+    Scenario sc;
+    sc.dimension = d;
+    sc.collision = {0.1, 0.2};
+    for (int i = 0; i < 4; ++i) {
+      RobotSpec r;
+      r.name = "R" + std::to_string(i);
+      r.role = i == 0 ? Role::leader : Role::follower;
+      r.start_W = Vec3(2.0 * i, 0, 0);  // collinear on the x axis
+      sc.robots.push_back(r);
+    }
+    sc.robots[3].start_W = Vec3(2, 1.0, 0);  // off the line
+    World w(sc);
+    INFO("d = " << d);
+    // R0 -> R2 passes through R1.
+    CHECK(w.first_hit(w.position(0), w.position(2), 0, 2) == std::optional<int>(1));
+    // R1 -> R2: nothing in between.
+    CHECK(w.first_hit(w.position(1), w.position(2), 1, 2) == std::nullopt);
+    // R0 -> R3: the segment (0,0)-(2,1) comes nearest to R1's centre (2,0) at (1.6, 0.8),
+    // 0.894 m away: R1 (radius 0.2) is missed.
+    CHECK(w.first_hit(w.position(0), w.position(3), 0, 3) == std::nullopt);
+    // After R1 moves off the line, R0 sees R2.
+    for (int k = 0; k < 100; ++k) w.step({Vec3::Zero(), Vec3(0, 50, 0), Vec3::Zero(), Vec3::Zero()}, 0.005);
+    REQUIRE(w.position(1).y() > 0.5);
+    CHECK(w.first_hit(w.position(0), w.position(2), 0, 2) == std::nullopt);
+  }
+}
