@@ -18,6 +18,12 @@ add_executable(bfsim_tests
   sim/test_simulation.cpp
   sim/test_state.cpp
   sim/test_random.cpp
+  io/test_formats.cpp
+  io/test_recorder.cpp
+  io/test_run_folder.cpp
+  app/test_expect.cpp
+  app/test_report.cpp
+  app/test_run.cpp
   app/test_generate.cpp
   render/test_renderer.cpp
   render/test_video.cpp

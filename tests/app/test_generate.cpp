@@ -62,24 +62,3 @@ TEST_CASE("a generated 200-robot team converges by T without contacts", "[genera
   CHECK(s.contacts == 0);
   CHECK(s.min_separation >= m.scenario.collision.gamma);
 }
-
-TEST_CASE("the binary trajectory holds the same numbers as the CSV", "[recorder]") {
-  test::TempDir dir;
-  const std::string sc = test::source_path("scenarios/tetra_3d.yaml");
-  REQUIRE(test::run_bfsim({"run", sc, "-q", "--set", "duration=1", "--out", (dir.path() / "c").string()}).exit_code == 0);
-  REQUIRE(test::run_bfsim({"run", sc, "-q", "--set", "duration=1", "--set", "record.format=binary", "--out",
-                           (dir.path() / "b").string()})
-              .exit_code == 0);
-  CHECK_FALSE(std::filesystem::exists(dir.path() / "b" / "trajectory.csv"));
-  const auto csv_size = std::filesystem::file_size(dir.path() / "c" / "trajectory.csv");
-  const auto bin_size = std::filesystem::file_size(dir.path() / "b" / "trajectory.bin");
-  CHECK(bin_size == 16 + 101 * (1 + 5 * 9) * 8);  // header + 101 records of 5 robots
-  CHECK(bin_size < csv_size);
-  const RecordedRun a = load_run(dir.path() / "c");
-  const RecordedRun b = load_run(dir.path() / "b");
-  REQUIRE(a.t.size() == b.t.size());
-  for (std::size_t k = 0; k < a.t.size(); ++k) {
-    CHECK(a.t[k] == b.t[k]);
-    for (int i = 0; i < 5; ++i) CHECK(a.p_W[k][i] == b.p_W[k][i]);  // CSV digits round-trip exactly
-  }
-}

@@ -99,20 +99,3 @@ TEST_CASE("the 3-D view frames every robot", "[renderer]") {
     CHECK((want.b > want.r) == (got.b > got.r));
   }
 }
-
-TEST_CASE("load_run rejects folders that are not complete runs", "[renderer]") {
-  test::TempDir dir;
-  CHECK_THROWS_AS(load_run(dir.path()), InputError);
-  const auto run = record_paper(dir, {{"duration=1"}});
-  // A torn trajectory (last record incomplete) is refused with the file and line.
-  std::string traj = test::read_text(run / "trajectory.csv");
-  traj.resize(traj.rfind('\n', traj.size() - 2) + 1);
-  dir.write("paper_square/trajectory.csv", traj);
-  try {
-    load_run(run);
-    FAIL("expected an InputError");
-  } catch (const InputError& e) {
-    CHECK(std::string(e.what()).find("trajectory.csv") != std::string::npos);
-    CHECK(std::string(e.what()).find("rows missing") != std::string::npos);
-  }
-}

@@ -8,7 +8,7 @@
 
 namespace bfsim {
 
-// One JSON object (the keys of `check --json`), indented by `indent` spaces.
+// One JSON object (the keys of `check --json`), indented by `indent` spaces (< 0: one line).
 std::string check_json(const Scenario& sc, const Formation& f, int indent = 2);
 std::string check_text(const Scenario& sc, const Formation& f);
 
