@@ -86,6 +86,8 @@ add_library(bfsim_core STATIC
   src/physics/motor.cpp
   src/physics/world.cpp
   src/sensing/sensor.cpp
+  src/sensing/camera.cpp
+  src/sensing/noise.cpp
   src/control/law.cpp
   src/control/registry.cpp
   src/sim/random.cpp

@@ -1,5 +1,6 @@
 #include "bfsim/control/law.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace bfsim {
@@ -19,7 +20,8 @@ double mu_dot_over_mu(const ControllerSpec& c, double t) {
 }
 
 double FiniteTimeLaw::gain(double t) const {
-  return d_.controller.a + d_.controller.b * mu_dot_over_mu(d_.controller, t);
+  // controller.max_gain caps the gain ("practical" finite time under noise); inf by default.
+  return std::min(d_.controller.a + d_.controller.b * mu_dot_over_mu(d_.controller, t), d_.controller.max_gain);
 }
 
 Vec3 FiniteTimeLaw::command(int slot, std::span<const Measurement> measured, double t) const {

@@ -35,7 +35,7 @@ Model make_model(Scenario sc, const ModelOptions& opt) {
            "equilibria; add edges or leaders, or pass --allow-nonunique to simulate anyway";
     throw InputError({sc.source, 0, 0}, "graph", msg.str());
   }
-  m.sensor = make_sensor(sc);
+  m.sensor = make_sensor(sc, m.formation);
   if (opt.law) {
     m.law = opt.law;
   } else {

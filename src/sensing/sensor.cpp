@@ -39,6 +39,5 @@ void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorS
   }
 }
 
-std::unique_ptr<SensorModel> make_sensor(const Scenario&) { return std::make_unique<IdealBearingSensor>(); }
 
 }  // namespace bfsim

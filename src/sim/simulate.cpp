@@ -103,6 +103,18 @@ Summary simulate(const Model& m, const RunControl& ctl) {
         sum.bound21_proved_ratio_max = std::max(sum.bound21_proved_ratio_max.value_or(0), error / proved);
       }
     }
+    if (m.scenario.sensing.present) {
+      const SenseOutput& so = s.sensed();
+      sum.readings += so.readings;
+      sum.missing_range += so.missing_range;
+      sum.missing_fov += so.missing_fov;
+      sum.missing_occluded += so.missing_occluded;
+      sum.missing_dropout += so.missing_dropout;
+      if (k > 0) sum.edge_changes += static_cast<long>(so.changes.size());
+      sum.min_visible_neighbours = k == 0 ? so.min_visible : std::min(sum.min_visible_neighbours, so.min_visible);
+      sum.lambda_min_sensed_min = k == 0 ? so.lambda_min_sensed : std::min(sum.lambda_min_sensed_min, so.lambda_min_sensed);
+      if (so.lambda_min_sensed <= m.formation.uniqueness.threshold) ++sum.ticks_sensed_nonunique;
+    }
     u_prev = u;
     sum.ticks = k;
 
@@ -122,6 +134,7 @@ Summary simulate(const Model& m, const RunControl& ctl) {
     for (long p = 0; p < m.steps_per_tick; ++p) physics_step(m, s);
   }
   sum.steps = s.step;
+  sum.disturbance_impulse_total = s.disturbance_impulse;
   sum.sim_seconds = m.tick_time(sum.ticks);
   sum.error_final = error;
   if (last_above_tol < sum.ticks) sum.convergence_time = m.tick_time(last_above_tol + 1);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <numbers>
 
 #include "engine.hpp"
 
@@ -44,7 +45,10 @@ void control_tick(const Model& m, State& s) {
     Vec3 u = m.law->command(static_cast<int>(slot), s.sensed_.measured[slot], t);
     if (f.d == 2) u.z() = 0;
     s.u[i] = u;
-    s.v_cmd_W[i] = m.scenario.robots[i].S.cwiseProduct(u);
+    Vec3 v = m.scenario.robots[i].S.cwiseProduct(u);
+    const double cap = m.scenario.robots[i].max_speed;
+    if (v.norm() > cap) v *= cap / v.norm();  // the motor cannot be commanded faster
+    s.v_cmd_W[i] = v;
   }
   // Motor saturation over the control period that just ended.
   for (int i : m.driven) {
@@ -77,6 +81,48 @@ void control_tick(const Model& m, State& s) {
   ++s.tick;
 }
 
+namespace {
+
+// External forces of the scenario's disturbances on robot i during the step from t to t + dt.
+void add_disturbances(const Model& m, RandomStreams& rng, std::vector<Vec3>& force_W, double& impulse,
+                      double t, double dt) {
+  const Scenario& sc = m.scenario;
+  for (const DisturbanceSpec& d : sc.disturbances) {
+    auto apply = [&](int i) {
+      if (sc.body_of(i) != BodyKind::dynamic) return;
+      Vec3 F = Vec3::Zero();
+      const bool window = t >= d.from && t < d.until;
+      switch (d.kind) {
+        case DisturbanceKind::constant:
+        case DisturbanceKind::step:
+          if (window) F = d.force;
+          break;
+        case DisturbanceKind::impulse:
+          if (d.t >= t && d.t < t + dt) F = d.impulse / dt;  // the whole impulse in one step
+          break;
+        case DisturbanceKind::sine:
+          if (window) F = d.amplitude * std::sin(2 * std::numbers::pi * t / d.period);
+          break;
+        case DisturbanceKind::white:
+          if (window) {
+            for (int a = 0; a < sc.dimension; ++a) F[a] = d.sigma * rng.normal(Stream::disturbance);
+          }
+          break;
+      }
+      if (sc.dimension == 2) F.z() = 0;
+      force_W[i] += F;
+      impulse += F.norm() * dt;
+    };
+    if (d.robots.empty()) {
+      for (int i : m.formation.followers) apply(i);
+    } else {
+      for (int i : d.robots) apply(i);
+    }
+  }
+}
+
+}  // namespace
+
 void physics_step(const Model& m, State& s) {
   detail::Engine& eng = engine(m, s);
   const int n = m.formation.n;
@@ -84,6 +130,9 @@ void physics_step(const Model& m, State& s) {
     const MotorOutput out = motor_force(m.motors[i], s.v_cmd_W[i], s.v_W[i]);
     s.force_W_[i] = out.force_W;
     if (out.saturated) s.saturated_now_[i] = true;
+  }
+  if (!m.scenario.disturbances.empty()) {
+    add_disturbances(m, s.rng, s.force_W_, s.disturbance_impulse, s.t, m.scenario.physics.step);
   }
   eng.world.step(s.force_W_, m.scenario.physics.step);
   ++s.step;

@@ -22,6 +22,7 @@ class Bearing {
 
   const Vec3& g() const { return g_; }          // unit, 3 x 1 (z = 0 when d = 2)
   Bearing reversed() const { return Bearing(-g_); }  // g_ji = -g_ij
+  bool operator==(const Bearing& o) const { return g_ == o.g_; }
 
   // P_g = I - g g^T, eq. (2): orthogonal projection onto the plane normal to g.
   Mat3 projection() const { return Mat3::Identity() - g_ * g_.transpose(); }

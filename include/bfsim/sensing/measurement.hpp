@@ -13,6 +13,7 @@ struct Measurement {
   int neighbour = -1;          // robot index j
   std::optional<Bearing> g;    // measured g_ij, eq. (1); nullopt: no reading this tick
   Bearing g_star;              // desired g*_ij, oriented i -> j
+  bool operator==(const Measurement&) const = default;
 };
 
 }  // namespace bfsim

@@ -32,16 +32,51 @@ struct SenseInput {
   const WorldQuery* world = nullptr;     // line-of-sight queries
 };
 
-// Values a sensor model keeps between ticks. held[slot][k]: the last valid bearing of follower
-// `slot` to its k-th graph neighbour (used when a bearing is undefined).
+// Why an edge has (or has no) reading at a tick. Dropout is counted, not logged per tick.
+enum class SenseReason { visible, range, fov, occluded, switched_in, switched_out, dropout };
+const char* to_string(SenseReason r);
+
+// One candidate edge of a follower and its status at the last tick.
+struct EdgeStatus {
+  int neighbour = -1;
+  SenseReason reason = SenseReason::visible;
+  bool operator==(const EdgeStatus&) const = default;
+};
+
+// A change of an edge's visibility (sensing.csv).
+struct EdgeChange {
+  int robot = -1, neighbour = -1;
+  bool visible = false;
+  SenseReason reason = SenseReason::visible;
+};
+
+// Values a sensor model keeps between ticks (all of it is part of the simulation State).
 struct SensorState {
+  // held[slot][k]: the last valid bearing of follower `slot` to its k-th graph neighbour (used
+  // when a bearing is undefined because two robots coincide).
   std::vector<std::vector<Vec3>> held;
+  // Camera model: every candidate edge's status at the last tick, per slot, by neighbour.
+  std::vector<std::vector<EdgeStatus>> edges;
+  bool started = false;  // the t = 0 statuses have been reported
+  // Latency: the measurements of the last `latency / tick` ticks, oldest first.
+  std::vector<std::vector<std::vector<Measurement>>> delay_line;
+  // The sensed graph (undirected pairs with a reading) and its lambda_min(B_ff).
+  std::vector<std::pair<int, int>> sensed_graph;
+  double lambda_min_sensed = 0;
   bool operator==(const SensorState&) const = default;
 };
 
 struct SenseOutput {
   std::vector<std::vector<Measurement>> measured;  // per follower slot
   std::vector<std::pair<int, int>> undefined;      // (robot, neighbour) bearings held this tick
+  // Camera model only (empty / zero for the ideal sensor):
+  std::vector<EdgeChange> changes;  // edges whose status changed this tick (all of them at t = 0)
+  long readings = 0;                // measurements delivered with a bearing
+  long missing_range = 0, missing_fov = 0, missing_occluded = 0, missing_dropout = 0;
+  double bearing_error_rms = 0;     // [rad] between measured and true bearings, over the readings
+  int min_visible = 0;              // fewest readings any follower got
+  bool graph_changed = false;       // the sensed graph differs from the last tick's
+  double lambda_min_sensed = 0;     // lambda_min(B_ff) of the sensed graph
 };
 
 class SensorModel {
@@ -62,6 +97,35 @@ class IdealBearingSensor final : public SensorModel {
              SenseOutput& out) const override;
 };
 
-std::unique_ptr<SensorModel> make_sensor(const Scenario& sc);
+// A camera: bearing noise (von Mises-Fisher or Gaussian angle), bias, dropout, latency, range,
+// field of view about each robot's heading, occlusion by other bodies, and topology switching
+// (the paper's Remark 3), as configured by the scenario's sensing block (spec/sensing.hpp).
+class CameraSensor final : public SensorModel {
+ public:
+  CameraSensor(const Scenario& sc, const Formation& f);
+  SensorState initial_state(const Formation& f) const override;
+  void sense(const Formation& f, const SenseInput& in, SensorState& state, RandomStreams& rng,
+             SenseOutput& out) const override;
+
+ private:
+  SenseReason classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world) const;
+  Bearing perturb(const Bearing& g, RandomStreams& rng) const;
+
+  SensingSpec spec_;
+  int d_ = 2;
+  double tick_ = 0;
+  std::vector<Vec3> heading_;      // per robot, unit
+  std::vector<Vec3> p_star_;       // [m] targets (g* of switched-in edges)
+  double cos_half_fov_ = -1;
+  long latency_ticks_ = 0;
+  double nonunique_threshold_ = 0;
+};
+
+// The ideal sensor unless the scenario's sensing block asks for more.
+std::unique_ptr<SensorModel> make_sensor(const Scenario& sc, const Formation& f);
+
+// lambda_min of B_ff for the graph with the given undirected edges and the formation's target
+// bearings (sparse beyond the dense limit, like the formation's own).
+double lambda_min_for_edges(const Formation& f, const std::vector<std::pair<int, int>>& edges);
 
 }  // namespace bfsim

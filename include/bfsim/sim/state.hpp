@@ -52,8 +52,12 @@ class State {
   SensorState sensor;           // the sensor model's memory
   RandomStreams rng;            // seeded by the scenario's seed, one stream per purpose
 
+  double disturbance_impulse = 0;  // [N s] sum of |external force| dt over robots and steps
+
   // Per follower slot, what its sensors gave its law at the last tick.
   const std::vector<std::vector<Measurement>>& measured() const { return sensed_.measured; }
+  // Everything the sensing stage reported at the last tick (edge changes, counts, sensed graph).
+  const SenseOutput& sensed() const { return sensed_; }
 
  private:
   friend void control_tick(const Model& m, State& s);

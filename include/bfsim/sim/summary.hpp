@@ -34,6 +34,14 @@ struct Summary {
   // Eq. (21) as printed (||delta|| <= e^(-a_bar t) mu^(-b_bar) ||delta0||) and as proved
   // (square roots: V = ||delta||^2 / 2): the largest measured ||delta|| / bound before T.
   std::optional<double> bound21_printed_ratio_max, bound21_proved_ratio_max;
+  // Sensing (camera model) and disturbances.
+  long readings = 0;  // bearings delivered to laws
+  long missing_range = 0, missing_fov = 0, missing_occluded = 0, missing_dropout = 0;
+  long edge_changes = 0;            // rows of sensing.csv after t = 0
+  int min_visible_neighbours = 0;   // fewest readings any follower got at any tick
+  long ticks_sensed_nonunique = 0;  // ticks whose sensed graph has a singular B_ff
+  double lambda_min_sensed_min = 0; // smallest lambda_min(B_ff) of the sensed graph over the run
+  double disturbance_impulse_total = 0;  // [N s]
   double wall_seconds = 0, real_time_factor = 0;
 };
 

@@ -4,11 +4,13 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "bfsim/spec/error.hpp"
+#include "bfsim/spec/sensing.hpp"
 
 namespace bfsim {
 
@@ -42,6 +44,9 @@ struct RobotSpec {
   std::optional<Shape> shape;    // default: cylinder (d = 2, upright) or sphere (d = 3)
   std::optional<double> radius;  // [m] default collision.radius (sphere, cylinder)
   std::optional<Vec3> size;      // [m] box edge lengths (x, y, z); default 2 radius each
+  // Sensing and drive (optional).
+  std::optional<Vec3> heading;   // camera axis, unit (d = 2: from `heading: DEG`); default +x
+  double max_speed = std::numeric_limits<double>::infinity();  // [m/s] cap on the commanded speed
 };
 
 struct ControllerSpec {
@@ -51,6 +56,7 @@ struct ControllerSpec {
   double h = 0;     // exponent of mu, eq. (8)
   double T = 0;     // [s] user-chosen convergence time
   double tick = 0;  // [s] controller period (zero-order hold between ticks)
+  double max_gain = std::numeric_limits<double>::infinity();  // cap on a + b mu_dot/mu
 };
 
 struct CollisionSpec {
@@ -118,6 +124,8 @@ struct Scenario {
   std::vector<Edge> edges;     // undirected, each stored once with the orientation given
   std::vector<RobotSpec> robots;
   Expectation expect;
+  SensingSpec sensing;
+  std::vector<DisturbanceSpec> disturbances;
 
   int n() const { return static_cast<int>(robots.size()); }
   long ticks_per_step_ratio() const;  // physics steps per control tick

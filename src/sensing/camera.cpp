@@ -1,0 +1,242 @@
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "bfsim/sensing/noise.hpp"
+#include "bfsim/sensing/sensor.hpp"
+
+namespace bfsim {
+
+const char* to_string(SenseReason r) {
+  switch (r) {
+    case SenseReason::visible: return "visible";
+    case SenseReason::range: return "range";
+    case SenseReason::fov: return "fov";
+    case SenseReason::occluded: return "occluded";
+    case SenseReason::switched_in: return "switched_in";
+    case SenseReason::switched_out: return "switched_out";
+    case SenseReason::dropout: return "dropout";
+  }
+  return "visible";
+}
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+bool seen(SenseReason r) { return r == SenseReason::visible || r == SenseReason::switched_in; }
+
+Vec3 rotate_z(const Vec3& v, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
+}
+
+}  // namespace
+
+double lambda_min_for_edges(const Formation& f, const std::vector<std::pair<int, int>>& edges) {
+  const int d = f.d;
+  const int nf = static_cast<int>(f.followers.size());
+  std::vector<Eigen::Triplet<double>> tri;
+  for (const auto& [i, j] : edges) {
+    const auto g = Bearing::between(f.p_star_W[i], f.p_star_W[j]);
+    if (!g) continue;
+    const Mat3 P = g->projection();
+    const int si = f.follower_slot[i], sj = f.follower_slot[j];
+    for (int a = 0; a < d; ++a) {
+      for (int b = 0; b < d; ++b) {
+        if (si >= 0) tri.emplace_back(si * d + a, si * d + b, P(a, b));
+        if (sj >= 0) tri.emplace_back(sj * d + a, sj * d + b, P(a, b));
+        if (si >= 0 && sj >= 0) {
+          tri.emplace_back(si * d + a, sj * d + b, -P(a, b));
+          tri.emplace_back(sj * d + a, si * d + b, -P(a, b));
+        }
+      }
+    }
+  }
+  Eigen::SparseMatrix<double> Bff(nf * d, nf * d);
+  Bff.setFromTriplets(tri.begin(), tri.end());
+  return std::max(0.0, lambda_min_psd(Bff, 400));
+}
+
+CameraSensor::CameraSensor(const Scenario& sc, const Formation& f)
+    : spec_(sc.sensing), d_(sc.dimension), tick_(sc.controller.tick), p_star_(f.p_star_W) {
+  for (const RobotSpec& r : sc.robots) heading_.push_back(r.heading ? r.heading->normalized() : Vec3::UnitX());
+  cos_half_fov_ = spec_.fov_deg >= 360 ? -2.0 : std::cos(spec_.fov_deg / 2 * kDeg);
+  latency_ticks_ = std::lround(spec_.latency / tick_);
+  nonunique_threshold_ = f.uniqueness.threshold;
+}
+
+SensorState CameraSensor::initial_state(const Formation& f) const {
+  SensorState st = IdealBearingSensor().initial_state(f);
+  st.edges.resize(f.followers.size());
+  return st;
+}
+
+SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world) const {
+  const Vec3 e = p[j] - p[i];
+  const double dist = e.norm();
+  if (dist < spec_.range_min || dist > spec_.range_max) return SenseReason::range;
+  if (cos_half_fov_ > -1.5 && dist > 0) {
+    // Just inside the edge of the field of view counts as inside: cos compared with a tolerance
+    // of a few ulps so that an edge exactly on the boundary is seen.
+    if (heading_[i].dot(e) / dist < cos_half_fov_ - 1e-15) return SenseReason::fov;
+  }
+  if (spec_.occlusion && world && world->first_hit(p[i], p[j], i, j)) return SenseReason::occluded;
+  return SenseReason::visible;
+}
+
+Bearing CameraSensor::perturb(const Bearing& g, RandomStreams& rng) const {
+  Vec3 v = g.g();
+  if (d_ == 2) {
+    double angle = spec_.bias_deg * kDeg;
+    if (spec_.noise == NoiseModel::vmf) angle += sample_von_mises(spec_.kappa, rng, Stream::sensor_noise);
+    if (spec_.noise == NoiseModel::angle) angle += spec_.sigma_deg * kDeg * rng.normal(Stream::sensor_noise);
+    if (angle != 0) v = rotate_z(v, angle);
+  } else {
+    if (spec_.noise == NoiseModel::vmf) v = sample_vmf3(v, spec_.kappa, rng, Stream::sensor_noise);
+    if (spec_.noise == NoiseModel::angle) {
+      // Gaussian in the tangent plane: each tangent direction with sigma.
+      const Vec3 a = std::abs(v.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+      const Vec3 e1 = v.cross(a).normalized(), e2 = v.cross(e1);
+      const double s = spec_.sigma_deg * kDeg;
+      const double n1 = rng.normal(Stream::sensor_noise), n2 = rng.normal(Stream::sensor_noise);
+      v = (v + s * n1 * e1 + s * n2 * e2).normalized();
+    }
+    if (spec_.bias_deg != 0) v = rotate_z(v, spec_.bias_deg * kDeg);
+  }
+  return *Bearing::from_unit(v.normalized());
+}
+
+void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& st, RandomStreams& rng,
+                         SenseOutput& out) const {
+  const std::vector<Vec3>& p = *in.p_W;
+  const int n = f.n;
+  out.undefined.clear();
+  out.changes.clear();
+  out.readings = out.missing_range = out.missing_fov = out.missing_occluded = out.missing_dropout = 0;
+  out.measured.resize(f.followers.size());
+  double err2 = 0;
+  int min_visible = n;
+  std::vector<EdgeStatus> now;
+  std::vector<std::pair<int, int>> graph;
+  std::vector<std::vector<Measurement>> fresh(f.followers.size());
+  for (std::size_t s = 0; s < f.followers.size(); ++s) {
+    const int i = f.followers[s];
+    const auto& nbs = f.neighbors[i];
+    now.clear();
+    auto& row = fresh[s];
+    int visible = 0;
+    auto deliver = [&](int j, const std::optional<Bearing>& truth, const Bearing& g_star, SenseReason why) {
+      if (!seen(why) || !truth) {
+        row.push_back({j, std::nullopt, g_star});
+        return;
+      }
+      if (spec_.dropout > 0 && rng.uniform(Stream::sensor_dropout) < spec_.dropout) {
+        ++out.missing_dropout;
+        row.push_back({j, std::nullopt, g_star});
+        return;
+      }
+      const Bearing g = perturb(*truth, rng);
+      err2 += std::pow(std::acos(std::clamp(g.g().dot(truth->g()), -1.0, 1.0)), 2);
+      ++out.readings;
+      row.push_back({j, g, g_star});
+      graph.emplace_back(std::min(i, j), std::max(i, j));
+    };
+    for (std::size_t k = 0; k < nbs.size(); ++k) {
+      const int j = nbs[k].j;
+      const SenseReason why = classify(i, j, p, in.world);
+      now.push_back({j, why});
+      std::optional<Bearing> truth = Bearing::between(p[i], p[j]);
+      if (truth) {
+        st.held[s][k] = truth->g();
+      } else {
+        out.undefined.push_back({i, j});
+        truth = Bearing::from_unit(st.held[s][k]);
+      }
+      if (seen(why)) ++visible;
+      if (why == SenseReason::range) ++out.missing_range;
+      if (why == SenseReason::fov) ++out.missing_fov;
+      if (why == SenseReason::occluded) ++out.missing_occluded;
+      deliver(j, truth, f.g_star_from(i, nbs[k]), why);
+    }
+    if (spec_.switching == Switching::nearest && visible < spec_.min_neighbours) {
+      // Remark 3: gain the nearest visible robots that are not graph neighbours, with g* from the
+      // target formation, until min_neighbours are seen.
+      std::vector<std::pair<double, int>> cand;
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        if (std::any_of(nbs.begin(), nbs.end(), [j](const Neighbor& nb) { return nb.j == j; })) continue;
+        const double dist = (p[j] - p[i]).norm();
+        if (dist >= spec_.range_min && dist <= spec_.range_max) cand.emplace_back(dist, j);
+      }
+      std::sort(cand.begin(), cand.end());
+      for (const auto& [dist, j] : cand) {
+        if (visible >= spec_.min_neighbours) break;
+        if (classify(i, j, p, in.world) != SenseReason::visible) continue;
+        const auto g_star = Bearing::between(p_star_[i], p_star_[j]);
+        const auto truth = Bearing::between(p[i], p[j]);
+        if (!g_star || !truth) continue;
+        now.push_back({j, SenseReason::switched_in});
+        ++visible;
+        deliver(j, truth, *g_star, SenseReason::switched_in);
+      }
+    }
+    min_visible = std::min(min_visible, visible);
+    // Changes against the last tick (every edge at the first tick).
+    std::sort(now.begin(), now.end(), [](const EdgeStatus& a, const EdgeStatus& b) { return a.neighbour < b.neighbour; });
+    auto& before = st.edges[s];
+    if (!st.started) {
+      for (const EdgeStatus& e : now) out.changes.push_back({i, e.neighbour, seen(e.reason), e.reason});
+    } else {
+      std::size_t a = 0, b = 0;
+      while (a < before.size() || b < now.size()) {
+        if (b == now.size() || (a < before.size() && before[a].neighbour < now[b].neighbour)) {
+          // A switched-in edge no longer needed.
+          out.changes.push_back({i, before[a].neighbour, false, SenseReason::switched_out});
+          ++a;
+        } else if (a == before.size() || now[b].neighbour < before[a].neighbour) {
+          out.changes.push_back({i, now[b].neighbour, seen(now[b].reason), now[b].reason});
+          ++b;
+        } else {
+          if (seen(before[a].reason) != seen(now[b].reason) || before[a].reason != now[b].reason) {
+            out.changes.push_back({i, now[b].neighbour, seen(now[b].reason), now[b].reason});
+          }
+          ++a;
+          ++b;
+        }
+      }
+    }
+    before = now;
+  }
+  st.started = true;
+  out.bearing_error_rms = out.readings > 0 ? std::sqrt(err2 / static_cast<double>(out.readings)) : 0.0;
+  out.min_visible = f.followers.empty() ? 0 : min_visible;
+
+  // The sensed graph and its uniqueness, recomputed only when it changes.
+  std::sort(graph.begin(), graph.end());
+  graph.erase(std::unique(graph.begin(), graph.end()), graph.end());
+  out.graph_changed = graph != st.sensed_graph || st.sensed_graph.empty();
+  if (out.graph_changed) {
+    st.sensed_graph = graph;
+    st.lambda_min_sensed = lambda_min_for_edges(f, graph);
+  }
+  out.lambda_min_sensed = st.lambda_min_sensed;
+
+  // Latency: deliver the readings of `latency` ago (the oldest available during the first ticks).
+  if (latency_ticks_ > 0) {
+    st.delay_line.push_back(fresh);
+    if (static_cast<long>(st.delay_line.size()) > latency_ticks_ + 1) st.delay_line.erase(st.delay_line.begin());
+    out.measured = st.delay_line.front();
+  } else {
+    out.measured = std::move(fresh);
+  }
+}
+
+std::unique_ptr<SensorModel> make_sensor(const Scenario& sc, const Formation& f) {
+  if (!sc.sensing.present) return std::make_unique<IdealBearingSensor>();
+  return std::make_unique<CameraSensor>(sc, f);
+}
+
+}  // namespace bfsim
