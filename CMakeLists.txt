@@ -184,6 +184,7 @@ endif()
 if(BFSIM_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+add_subdirectory(python)  # the Python package, when pybind11 is found (python/CMakeLists.txt)
 
 # ---- benchmarks (run them from a Release build) -------------------------------------
 add_executable(bench_render tools/bench_render.cpp)

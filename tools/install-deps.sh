@@ -14,6 +14,7 @@ PACKAGES=(
   libstb-dev fonts-dejavu-core   # text in frames
   ffmpeg                   # MP4 encoding (the ffmpeg program) and ffprobe
   python3 python3-matplotlib python3-numpy   # plots (run with /usr/bin/python3)
+  pybind11-dev python3-dev python3-pytest   # the Python package bfsim and its tests
   clang libclang-rt-14-dev   # fuzzing (libFuzzer) in CI
 )
 

@@ -1,0 +1,86 @@
+#!/usr/bin/python3
+"""What a control law written in Python costs, and what two threads give (the GIL is released
+while stepping). Run from a Release build:
+
+    PYTHONPATH=build/python /usr/bin/python3 python/bench/bench_python.py [--smoke]
+
+Prints the paper scenario's wall time with the built-in finite-time law and with the same law
+written in Python (and their largest trajectory difference), then steps/s of one thread and of
+two threads stepping two models."""
+
+import argparse
+import pathlib
+import threading
+import time
+
+import numpy as np
+
+import bfsim
+
+SCENARIO = pathlib.Path(__file__).resolve().parents[2] / "scenarios" / "paper_square.yaml"
+
+
+class FiniteTime:
+    """Eq. (9): u_i = (a + b mu_dot/mu) U_i sum_j (g_ij - g*_ij), as the built-in law."""
+
+    def bind(self, info):
+        self.a, self.b, self.h, self.T, self.U, self.d = info.a, info.b, info.h, info.T, info.U, info.d
+
+    def command(self, slot, measurements, t):
+        s = np.zeros(self.d)
+        for _j, g, g_star in measurements:
+            if g is not None:
+                s += g - g_star
+        mdm = 0.0 if t >= self.T - 1e-9 * self.T else self.h / (self.T - t)
+        return (self.a + self.b * mdm) * (self.U[slot] * s)
+
+
+def timed(f):
+    t0 = time.perf_counter()
+    r = f()
+    return time.perf_counter() - t0, r
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--smoke", action="store_true", help="a short run (CI proves it works)")
+    args = ap.parse_args()
+    sets = {"duration": 2} if args.smoke else {}
+    sc = bfsim.load(SCENARIO, set=sets)
+
+    t_builtin, builtin = timed(lambda: bfsim.run(sc))
+    t_python, python = timed(lambda: bfsim.run(sc, law=FiniteTime()))
+    diff = float(np.max(np.abs(builtin.trajectory - python.trajectory)))
+    ticks = builtin.summary["ticks"] + 1
+    print("paper_square, %g s simulated, %d ticks, %d followers" % (sc.duration, ticks, 2))
+    print("  built-in finite_time law : %.3f s wall" % t_builtin)
+    print("  same law in Python       : %.3f s wall  (x%.2f; %.1f us per command() call)" %
+          (t_python, t_python / t_builtin, 1e6 * (t_python - t_builtin) / (2 * ticks)))
+    print("  largest trajectory difference: %.3g" % diff)
+
+    model = bfsim.Model(sc)
+    n = 2000 if args.smoke else 20000
+
+    def work(s):
+        bfsim.step(model, s, n=n)
+
+    s = bfsim.State(model)
+    t1, _ = timed(lambda: work(s))
+    states = [bfsim.State(model) for _ in range(2)]
+    threads = [threading.Thread(target=work, args=(x,)) for x in states]
+
+    def both():
+        for th in threads:
+            th.start()
+        for th in threads:
+            th.join()
+
+    t2, _ = timed(both)
+    print("stepping (%d physics steps per thread)" % n)
+    print("  one thread : %.0f steps/s" % (n / t1))
+    print("  two threads: %.0f steps/s in total (x%.2f)" % (2 * n / t2, (2 * n / t2) / (n / t1)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,169 @@
+"""Whole runs from Python: the CLI's run folder byte for byte, the arrays the recorder writes,
+control laws written in Python."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+import bfsim
+
+SHORT = {"duration": 8}  # the paper scenario, shortened to keep the test quick
+FILES = ["trajectory.csv", "metrics.csv", "events.csv", "scenario.yaml"]
+TIMING = {"wall_seconds", "real_time_factor"}
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def sets(d):
+    return [a for k, v in d.items() for a in ("--set", "%s=%s" % (k, v))]
+
+
+def test_run_with_out_writes_the_cli_folder_byte_for_byte(scenarios, cli, tmp_path):
+    path = scenarios / "paper_square.yaml"
+    cli("run", path, "--out", tmp_path / "cli", "--quiet", *sets(SHORT))
+    run = bfsim.run(bfsim.load(path, set=SHORT), out=tmp_path / "py")
+    assert run.out == str(tmp_path / "py")
+    for name in FILES:
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
+    mine = json.loads((tmp_path / "py" / "summary.json").read_text())
+    theirs = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert mine.keys() == theirs.keys()
+    assert {k: v for k, v in mine.items() if k not in TIMING} == {k: v for k, v in theirs.items() if k not in TIMING}
+    assert run.summary.keys() == theirs.keys()
+    assert {k: v for k, v in run.summary.items() if k not in TIMING} == \
+        {k: v for k, v in theirs.items() if k not in TIMING}
+
+
+def test_run_arrays_are_the_recorded_rows(scenarios, tmp_path):
+    sc = bfsim.load(scenarios / "paper_square.yaml", set={"duration": 3, "record.every": 7})
+    run = bfsim.run(sc, out=tmp_path / "r")
+    head, rows = read_csv(tmp_path / "r" / "trajectory.csv")
+    assert head[2:] == list(bfsim.TRAJECTORY_COLUMNS)
+    n = sc.n
+    assert run.trajectory.shape == (len(rows) // n, n, 9)
+    assert run.t.shape == (len(rows) // n,)
+    want = np.array([[float(x) for x in r[2:]] for r in rows]).reshape(-1, n, 9)
+    np.testing.assert_array_equal(run.trajectory, want)  # CSV numbers round-trip exactly
+    np.testing.assert_array_equal(run.t, [float(r[0]) for r in rows[::n]])
+    # every record_every ticks and the last
+    assert run.t[-1] == pytest.approx(sc.duration)
+    head, rows = read_csv(tmp_path / "r" / "metrics.csv")
+    assert sorted(run.metrics) == sorted(head)
+    for k, col in enumerate(head):
+        np.testing.assert_array_equal(run.metrics[col], [float(r[k]) for r in rows])
+    back = bfsim.load_run(tmp_path / "r")
+    np.testing.assert_array_equal(back.p, run.trajectory[..., :3])
+    np.testing.assert_array_equal(back.t, run.t)
+    np.testing.assert_array_equal(back.metrics["error"], run.metrics["error"])
+    assert back.scenario.name == sc.name and back.summary["ticks"] == run.summary["ticks"]
+
+
+def test_run_without_out_writes_nothing_and_seed_overrides(scenarios, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    run = bfsim.run(bfsim.load(scenarios / "paper_square.yaml", set={"duration": 1}), seed=7)
+    assert run.out is None and run.status == "completed"
+    assert run.summary["seed"] == 7
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_out_folder_errors_are_input_errors(scenarios, tmp_path):
+    sc = bfsim.load(scenarios / "paper_square.yaml", set={"duration": 0.5})
+    bfsim.run(sc, out=tmp_path / "r")
+    with pytest.raises(bfsim.InputError):
+        bfsim.run(sc, out=tmp_path / "r")  # a previous run: needs force
+    bfsim.run(sc, out=tmp_path / "r", force=True)
+
+
+class Proportional:
+    """Zhao & Zelazo's law u_i = -a U_i sum_j P_g g*_ij, from bearings only."""
+
+    def __init__(self):
+        self.info = None
+        self.binds = 0
+
+    def bind(self, info):
+        self.info = info
+        self.binds += 1
+
+    def command(self, slot, measurements, t):
+        s = np.zeros(self.info.d)
+        for j, g, g_star in measurements:
+            if g is not None:
+                s += g_star - g * (g @ g_star)  # P_g g* = (I - g g^T) g*
+        return -self.info.a * self.info.U[slot] * s
+
+
+def test_a_python_proportional_law_gives_the_builtin_trajectory(scenarios, cli, tmp_path):
+    path = scenarios / "paper_square.yaml"
+    over = dict(SHORT, **{"controller.law": "proportional"})
+    cli("run", path, "--out", tmp_path / "cli", "--quiet", *sets(over))
+    sc = bfsim.load(path, set=over)
+    law = Proportional()
+    mine = bfsim.run(sc, law=law)
+    builtin = bfsim.run(sc)
+    assert law.binds == 1
+    assert mine.trajectory.shape == builtin.trajectory.shape
+    np.testing.assert_allclose(mine.trajectory, builtin.trajectory, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(mine.metrics["error"], builtin.metrics["error"], rtol=0, atol=1e-12)
+    _, rows = read_csv(tmp_path / "cli" / "trajectory.csv")
+    want = np.array([[float(x) for x in r[2:]] for r in rows]).reshape(mine.trajectory.shape)
+    np.testing.assert_allclose(mine.trajectory, want, rtol=0, atol=1e-12)
+    assert mine.summary["error_final"] < mine.summary["error_initial"]
+
+
+def test_bind_gets_design_data_only(scenarios):
+    law = Proportional()
+    model = bfsim.Model(bfsim.load(scenarios / "paper_square.yaml"), law=law)
+    info = law.info
+    assert info.d == 2 and info.n == 4
+    assert info.followers == [2, 3]
+    assert len(info.U) == 2
+    np.testing.assert_array_equal(info.U[1], [0.5, 0.5])  # S = 2I
+    assert (info.a, info.b, info.h, info.T, info.tick) == (2, 5, 6, 50, 0.01)
+    assert not any("p" == k or "start" in k or "target" in k for k in vars(info))
+    assert model.law is law
+
+
+def test_the_law_sees_bearings_of_length_d_and_targets(scenarios):
+    seen = []
+
+    class Spy:
+        def command(self, slot, measurements, t):
+            seen.append((slot, t, measurements))
+            return (0.0, 0.0, 0.0)
+
+    model = bfsim.Model(bfsim.load(scenarios / "paper_square.yaml", set={"duration": 0.02}), law=Spy())
+    bfsim.run(model)
+    slots = {s for s, _, _ in seen}
+    assert slots == {0, 1}
+    for _, _, ms in seen:
+        assert len(ms) == 3  # complete graph of 4 robots
+        for j, g, g_star in ms:
+            assert isinstance(j, int)
+            assert g.shape == (2,) and g_star.shape == (2,)
+            assert np.linalg.norm(g) == pytest.approx(1) and np.linalg.norm(g_star) == pytest.approx(1)
+
+
+def test_law_errors_reach_the_caller(scenarios):
+    sc = bfsim.load(scenarios / "paper_square.yaml", set={"duration": 1})
+
+    class Broken:
+        def command(self, slot, measurements, t):
+            raise RuntimeError("no law today")
+
+    class WrongLength:
+        def command(self, slot, measurements, t):
+            return [1.0]
+
+    with pytest.raises(RuntimeError, match="no law today"):
+        bfsim.run(sc, law=Broken())
+    with pytest.raises(ValueError, match="length 2"):
+        bfsim.run(sc, law=WrongLength())
+    with pytest.raises(TypeError):
+        bfsim.Model(sc, law=object())

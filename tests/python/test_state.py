@@ -1,0 +1,135 @@
+"""Model and State from Python: stepping, numpy views without copies, copies, the GIL."""
+
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import bfsim
+
+
+@pytest.fixture
+def model(scenarios):
+    return bfsim.Model(bfsim.load(scenarios / "paper_square.yaml"))
+
+
+def test_a_new_state_is_at_the_starts(model):
+    s = bfsim.State(model)
+    assert s.t == 0 and s.tick == 0 and s.steps == 0
+    assert s.p.shape == (4, 3) and s.v.shape == (4, 3) and s.u.shape == (4, 3)
+    np.testing.assert_array_equal(s.p[2], [-1.5, -2, 0])
+    np.testing.assert_array_equal(s.v, 0)
+    assert model.n == 4 and model.d == 2 and model.followers == [2, 3]
+
+
+def test_views_share_the_states_memory_across_steps(model):
+    s = bfsim.State(model)
+    p, v, u = s.p, s.v, s.u
+    p0 = p.copy()
+    bfsim.step(model, s, n=50)
+    assert s.steps == 50 and s.t == pytest.approx(0.25)  # physics step 1/200 s
+    assert s.tick == 25  # control tick 0.01 s: a tick before every second step
+    for old, new in ((p, s.p), (v, s.v), (u, s.u)):
+        assert np.shares_memory(old, new)
+        assert old.ctypes.data == new.ctypes.data
+    assert not np.array_equal(p, p0)  # the old view sees the new positions: no copy
+    np.testing.assert_array_equal(p, s.p)
+    assert np.any(u != 0)
+
+
+def test_views_are_read_only(model):
+    s = bfsim.State(model)
+    for a in (s.p, s.v, s.u):
+        assert not a.flags.writeable
+        with pytest.raises(ValueError):
+            a[0, 0] = 1.0
+        with pytest.raises(ValueError):
+            a.setflags(write=True)
+
+
+def test_a_view_keeps_its_state_alive(model):
+    s = bfsim.State(model)
+    bfsim.step(model, s, n=10)
+    p = s.p
+    want = p.copy()
+    del s
+    import gc
+    gc.collect()
+    np.testing.assert_array_equal(p, want)
+    assert isinstance(p.base, bfsim.State)
+
+
+def test_copy_is_an_independent_snapshot(model):
+    s = bfsim.State(model)
+    bfsim.step(model, s, n=20)
+    c = s.copy()
+    assert not np.shares_memory(c.p, s.p)
+    np.testing.assert_array_equal(c.p, s.p)
+    bfsim.step(model, s, n=20)
+    bfsim.step(model, c, n=20)
+    # the copy continues exactly as the original (same values, same streams)
+    np.testing.assert_array_equal(c.p, s.p)
+    assert c.t == s.t
+
+
+def test_stepping_matches_a_run(scenarios):
+    sc = bfsim.load(scenarios / "paper_square.yaml", set={"duration": 1})
+    model = bfsim.Model(sc)
+    run = bfsim.run(model)
+    s = bfsim.State(model)
+    # the run's last record is tick `ticks`, taken before physics step ticks * steps_per_tick
+    bfsim.step(model, s, n=model.ticks * model.steps_per_tick)
+    np.testing.assert_array_equal(s.p, run.trajectory[-1, :, 0:3])
+    bfsim.step(model, s)  # takes tick `ticks`, then moves
+    np.testing.assert_array_equal(s.u, run.trajectory[-1, :, 6:9])
+    assert s.error == run.metrics["error"][-1]
+
+
+def test_step_refuses_a_state_of_another_model(model, scenarios):
+    other = bfsim.Model(bfsim.load(scenarios / "tetra_3d.yaml"))
+    if other.n == model.n:
+        pytest.skip("same size")
+    with pytest.raises(ValueError):
+        bfsim.step(model, bfsim.State(other))
+
+
+def test_step_releases_the_gil(model):
+    """Python keeps running while another thread steps in C++; two threads both progress."""
+    a, b = bfsim.State(model), bfsim.State(model)
+    done = threading.Event()
+
+    def work(s):
+        bfsim.step(model, s, n=4000)
+
+    ta = threading.Thread(target=work, args=(a,))
+    tb = threading.Thread(target=work, args=(b,))
+    counter = 0
+    ta.start()
+    tb.start()
+    while ta.is_alive() or tb.is_alive():
+        counter += 1
+        time.sleep(0.0005)
+    ta.join()
+    tb.join()
+    done.set()
+    assert a.steps == 4000 and b.steps == 4000
+    np.testing.assert_array_equal(a.p, b.p)  # same model, same start: same result
+    assert counter > 5  # the main thread ran Python code meanwhile
+
+
+def test_a_python_law_steps_from_threads(scenarios):
+    class Zero:
+        def command(self, slot, measurements, t):
+            return np.zeros(2)
+
+    model = bfsim.Model(bfsim.load(scenarios / "paper_square.yaml"), law=Zero())
+    states = [bfsim.State(model) for _ in range(2)]
+    threads = [threading.Thread(target=bfsim.step, args=(model, s, 500)) for s in states]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for s in states:
+        assert s.steps == 500
+        np.testing.assert_array_equal(s.u, 0)
