@@ -47,7 +47,9 @@ install(FILES bfsim/__init__.py DESTINATION ${BFSIM_PYTHON_INSTALL_DIR}/bfsim)
 # pytest (Debian: python3-pytest) on the build's package, and the quickstart example.
 if(BFSIM_BUILD_TESTS)
   set(_bfsim_pyenv "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "BFSIM_EXE=$<TARGET_FILE:bfsim>"
-                   "BFSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR}" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+                   "BFSIM_SOURCE_DIR=${CMAKE_SOURCE_DIR}" "BFSIM_BUILD_DIR=${CMAKE_BINARY_DIR}"
+                   "BFSIM_INSTALL_PREFIX=${CMAKE_INSTALL_PREFIX}" "BFSIM_PYTHON_INSTALL_DIR=${BFSIM_PYTHON_INSTALL_DIR}"
+                   "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
   add_test(NAME python_pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
   add_test(NAME python_quickstart

@@ -5,7 +5,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -150,9 +152,28 @@ PyModel make_py_model(bfsim::Scenario sc, const py::object& law, bool allow_nonu
   return pm;
 }
 
+// A State and the lock that one stepping thread holds (two threads stepping one State would race;
+// they wait for each other instead). The lock is always taken with the GIL released, so a thread
+// waiting for it never blocks a Python law running in the thread that holds it.
 struct PyState {
   bfsim::State s;
+  std::unique_ptr<std::mutex> mu = std::make_unique<std::mutex>();
+
+  explicit PyState(bfsim::State state) : s(std::move(state)) {}
+  PyState copy() const {
+    py::gil_scoped_release nogil;
+    std::lock_guard<std::mutex> lock(*mu);
+    return PyState(s);
+  }
 };
+
+// Ctrl-C while C++ runs without the GIL: the main thread's Python signal handlers, polled.
+// Returns the Python error they raised (KeyboardInterrupt), if any. Called without the GIL.
+std::optional<py::error_already_set> poll_signals() {
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() == 0) return std::nullopt;
+  return py::error_already_set();
+}
 
 void check_fits(const PyModel& pm, const PyState& st) {
   if (static_cast<int>(st.s.p_W.size()) != pm.m->formation.n) {
@@ -186,6 +207,14 @@ RunResult run_model(const PyModel& pm, const std::string& out, bool force) {
   bfsim::RunOptions ro;
   ro.out = out;
   ro.force = force;
+  // Ctrl-C stops the run as it stops the CLI's (status `interrupted`, the folder written), then
+  // raises KeyboardInterrupt.
+  std::atomic<bool> stop{false};
+  std::optional<py::error_already_set> interrupted;
+  ro.stop = &stop;
+  ro.on_progress = [&](double, double) {
+    if (!interrupted && (interrupted = poll_signals())) stop = true;
+  };
   // The recorder's rows: metrics every tick, the trajectory every record_every ticks and the last;
   // a tick that failed numerically is not recorded.
   auto observer = [&r](const bfsim::Model& mm, const bfsim::State& s) {
@@ -208,6 +237,7 @@ RunResult run_model(const PyModel& pm, const std::string& out, bool force) {
     py::gil_scoped_release nogil;
     s = bfsim::run_scenario(m, ro, observer);
   }
+  if (interrupted) throw *interrupted;
   r.summary_json = bfsim::summary_json(m, s);
   return r;
 }
@@ -311,7 +341,7 @@ PYBIND11_MODULE(_bfsim, mod) {
       });
 
   py::class_<PyState>(mod, "State", "The mutable half: time, positions, velocities, commands (a value)")
-      .def(py::init([](const PyModel& pm) { return PyState{bfsim::State(*pm.m)}; }), py::arg("model"))
+      .def(py::init([](const PyModel& pm) { return PyState(bfsim::State(*pm.m)); }), py::arg("model"))
       .def_property_readonly("t", [](const PyState& st) { return st.s.t; })
       .def_property_readonly("tick", [](const PyState& st) { return st.s.tick; })
       .def_property_readonly("steps", [](const PyState& st) { return st.s.step; })
@@ -321,8 +351,8 @@ PYBIND11_MODULE(_bfsim, mod) {
       .def_property_readonly("p", [](py::object self) { return view(self, self.cast<PyState&>().s.p_W); })
       .def_property_readonly("v", [](py::object self) { return view(self, self.cast<PyState&>().s.v_W); })
       .def_property_readonly("u", [](py::object self) { return view(self, self.cast<PyState&>().s.u); })
-      .def("copy", [](const PyState& st) { return PyState{st.s}; })
-      .def("__copy__", [](const PyState& st) { return PyState{st.s}; })
+      .def("copy", &PyState::copy, "An independent snapshot (as C++'s State copy)")
+      .def("__copy__", &PyState::copy)
       .def("__repr__", [](const PyState& st) {
         return "<bfsim.State t = " + std::to_string(st.s.t) + " s, " + std::to_string(st.s.p_W.size()) + " robots>";
       });
@@ -332,8 +362,16 @@ PYBIND11_MODULE(_bfsim, mod) {
       [](const PyModel& pm, PyState& st, long n) {
         check_fits(pm, st);
         if (n < 0) throw py::value_error("bfsim.step: n must be >= 0");
-        py::gil_scoped_release nogil;
-        for (long k = 0; k < n; ++k) bfsim::step(*pm.m, st.s);
+        std::optional<py::error_already_set> interrupted;
+        {
+          py::gil_scoped_release nogil;
+          std::lock_guard<std::mutex> lock(*st.mu);
+          for (long k = 0; k < n; ++k) {
+            bfsim::step(*pm.m, st.s);
+            if ((k + 1) % 8192 == 0 && (interrupted = poll_signals())) break;  // whole steps only
+          }
+        }
+        if (interrupted) throw *interrupted;
       },
       py::arg("model"), py::arg("state"), py::arg("n") = 1,
       "Advance `state` by n physics steps (control ticks when due); releases the GIL");

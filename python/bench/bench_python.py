@@ -9,6 +9,8 @@ written in Python (and their largest trajectory difference), then steps/s of one
 two threads stepping two models."""
 
 import argparse
+import multiprocessing
+import os
 import pathlib
 import threading
 import time
@@ -59,26 +61,28 @@ def main():
     print("  largest trajectory difference: %.3g" % diff)
 
     model = bfsim.Model(sc)
-    n = 2000 if args.smoke else 20000
+    n = 2000 if args.smoke else 40000
 
-    def work(s):
+    def work():
+        s = bfsim.State(model)
         bfsim.step(model, s, n=n)
 
-    s = bfsim.State(model)
-    t1, _ = timed(lambda: work(s))
-    states = [bfsim.State(model) for _ in range(2)]
-    threads = [threading.Thread(target=work, args=(x,)) for x in states]
+    def together(make):
+        workers = [make(target=work) for _ in range(2)]
+        for w in workers:
+            w.start()
+        for w in workers:
+            w.join()
 
-    def both():
-        for th in threads:
-            th.start()
-        for th in threads:
-            th.join()
-
-    t2, _ = timed(both)
-    print("stepping (%d physics steps per thread)" % n)
-    print("  one thread : %.0f steps/s" % (n / t1))
-    print("  two threads: %.0f steps/s in total (x%.2f)" % (2 * n / t2, (2 * n / t2) / (n / t1)))
+    t1, _ = timed(work)
+    t2, _ = timed(lambda: together(threading.Thread))
+    # Two processes: what the machine gives two workers when no GIL is shared at all.
+    t3, _ = timed(lambda: together(multiprocessing.get_context("fork").Process))
+    print("stepping (%d physics steps per worker; %d CPUs, load average %.1f)" %
+          (n, os.cpu_count(), os.getloadavg()[0]))
+    print("  one thread    : %.0f steps/s" % (n / t1))
+    print("  two threads   : %.0f steps/s in total (x%.2f)" % (2 * n / t2, t1 * 2 / t2))
+    print("  two processes : %.0f steps/s in total (x%.2f)" % (2 * n / t3, t1 * 2 / t3))
     return 0
 
 

@@ -167,3 +167,19 @@ def test_law_errors_reach_the_caller(scenarios):
         bfsim.run(sc, law=WrongLength())
     with pytest.raises(TypeError):
         bfsim.Model(sc, law=object())
+
+
+def test_ctrl_c_stops_a_run_as_it_stops_the_cli(scenarios, tmp_path):
+    import os
+    import signal
+    import threading
+
+    sc = bfsim.load(scenarios / "paper_square.yaml", set={"duration": 3000})
+    timer = threading.Timer(0.5, os.kill, args=(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        bfsim.run(sc, out=tmp_path / "r")
+    timer.join()
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    assert 0 < summary["sim_seconds"] < 3000

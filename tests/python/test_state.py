@@ -133,3 +133,29 @@ def test_a_python_law_steps_from_threads(scenarios):
     for s in states:
         assert s.steps == 500
         np.testing.assert_array_equal(s.u, 0)
+
+
+def test_two_threads_stepping_one_state_take_turns(model):
+    s = bfsim.State(model)
+    threads = [threading.Thread(target=bfsim.step, args=(model, s, 1000)) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert s.steps == 2000
+    alone = bfsim.State(model)
+    bfsim.step(model, alone, n=2000)
+    np.testing.assert_array_equal(s.p, alone.p)
+
+
+def test_ctrl_c_interrupts_stepping(model):
+    import os
+    import signal
+
+    s = bfsim.State(model)
+    timer = threading.Timer(0.3, os.kill, args=(os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        bfsim.step(model, s, n=10**9)
+    timer.join()
+    assert 0 < s.steps < 10**9 and s.steps % 8192 == 0
