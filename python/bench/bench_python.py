@@ -43,6 +43,13 @@ def timed(f):
     return time.perf_counter() - t0, r
 
 
+def cpu_timed(f):
+    """(wall s, this process's CPU s, result): CPU time is steadier on a busy machine."""
+    c0, t0 = time.process_time(), time.perf_counter()
+    r = f()
+    return time.perf_counter() - t0, time.process_time() - c0, r
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--smoke", action="store_true", help="a short run (CI proves it works)")
@@ -50,14 +57,21 @@ def main():
     sets = {"duration": 2} if args.smoke else {}
     sc = bfsim.load(SCENARIO, set=sets)
 
-    t_builtin, builtin = timed(lambda: bfsim.run(sc))
-    t_python, python = timed(lambda: bfsim.run(sc, law=FiniteTime()))
+    bfsim.run(sc)  # warm up
+    best = {}
+    for _ in range(1 if args.smoke else 3):  # the best of three of each, alternated
+        for name, law in (("builtin", None), ("python", FiniteTime())):
+            w, c, r = cpu_timed(lambda: bfsim.run(sc, law=law))
+            if name not in best or c < best[name][1]:
+                best[name] = (w, c, r)
+    (wb, cb, builtin), (wp, cp, python) = best["builtin"], best["python"]
     diff = float(np.max(np.abs(builtin.trajectory - python.trajectory)))
     ticks = builtin.summary["ticks"] + 1
-    print("paper_square, %g s simulated, %d ticks, %d followers" % (sc.duration, ticks, 2))
-    print("  built-in finite_time law : %.3f s wall" % t_builtin)
-    print("  same law in Python       : %.3f s wall  (x%.2f; %.1f us per command() call)" %
-          (t_python, t_python / t_builtin, 1e6 * (t_python - t_builtin) / (2 * ticks)))
+    calls = ticks * len(builtin.model.followers)
+    print("paper_square, %g s simulated, %d ticks, %d command() calls" % (sc.duration, ticks, calls))
+    print("  built-in finite_time law : %.3f s wall, %.3f s CPU" % (wb, cb))
+    print("  same law in Python       : %.3f s wall, %.3f s CPU  (CPU x%.2f, wall x%.2f; %.1f us CPU per call)" %
+          (wp, cp, cp / cb, wp / wb, 1e6 * (cp - cb) / calls))
     print("  largest trajectory difference: %.3g" % diff)
 
     model = bfsim.Model(sc)

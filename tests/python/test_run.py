@@ -183,3 +183,28 @@ def test_ctrl_c_stops_a_run_as_it_stops_the_cli(scenarios, tmp_path):
     summary = json.loads((tmp_path / "r" / "summary.json").read_text())
     assert summary["status"] == "interrupted"
     assert 0 < summary["sim_seconds"] < 3000
+
+
+class FiniteTime:
+    """Eq. (9) as the built-in law computes it: u_i = (a + b mu_dot/mu) U_i sum_j (g_ij - g*_ij)."""
+
+    def bind(self, info):
+        self.info = info
+
+    def command(self, slot, measurements, t):
+        i = self.info
+        s = np.zeros(i.d)
+        for _j, g, g_star in measurements:
+            if g is not None:
+                s += g - g_star
+        mdm = 0.0 if t >= i.T - 1e-9 * i.T else i.h / (i.T - t)
+        return (i.a + i.b * mdm) * (i.U[slot] * s)
+
+
+@pytest.mark.parametrize("name", ["paper_square.yaml", "tetra_3d.yaml"])
+def test_a_python_finite_time_law_is_the_builtin_law(scenarios, name):
+    sc = bfsim.load(scenarios / name, set={"duration": 5})
+    mine, builtin = bfsim.run(sc, law=FiniteTime()), bfsim.run(sc)
+    np.testing.assert_allclose(mine.trajectory, builtin.trajectory, rtol=0, atol=1e-12)
+    assert {k: v for k, v in mine.summary.items() if k not in TIMING} == \
+        {k: v for k, v in builtin.summary.items() if k not in TIMING}

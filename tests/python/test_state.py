@@ -100,7 +100,7 @@ def test_step_releases_the_gil(model):
     done = threading.Event()
 
     def work(s):
-        bfsim.step(model, s, n=4000)
+        bfsim.step(model, s, n=20000)
 
     ta = threading.Thread(target=work, args=(a,))
     tb = threading.Thread(target=work, args=(b,))
@@ -113,9 +113,9 @@ def test_step_releases_the_gil(model):
     ta.join()
     tb.join()
     done.set()
-    assert a.steps == 4000 and b.steps == 4000
+    assert a.steps == 20000 and b.steps == 20000
     np.testing.assert_array_equal(a.p, b.p)  # same model, same start: same result
-    assert counter > 5  # the main thread ran Python code meanwhile
+    assert counter > 10  # the main thread ran Python code meanwhile
 
 
 def test_a_python_law_steps_from_threads(scenarios):
