@@ -24,7 +24,7 @@ endif()
 message(STATUS "bfsim: Python module for ${Python_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
 
 set(BFSIM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/bfsim)
-pybind11_add_module(bfsim_python MODULE bindings.cpp)
+pybind11_add_module(bfsim_python MODULE NO_EXTRAS bindings.cpp)  # no LTO: the core is not LTO-built
 set_target_properties(bfsim_python PROPERTIES OUTPUT_NAME _bfsim
                                               LIBRARY_OUTPUT_DIRECTORY ${BFSIM_PYTHON_DIR})
 target_link_libraries(bfsim_python PRIVATE bfsim::core)

@@ -249,18 +249,19 @@ PYBIND11_MODULE(_bfsim, mod) {
   mod.attr("__version__") = bfsim::kVersion;
 
   // InputError: a Python exception (a ValueError) with the C++ error's fields.
-  static py::exception<bfsim::InputError> input_error(mod, "InputError", PyExc_ValueError);
+  // Held for the life of the process (never destroyed after the interpreter is gone).
+  static auto* input_error = new py::exception<bfsim::InputError>(mod, "InputError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const bfsim::InputError& e) {
-      py::object err = py::reinterpret_borrow<py::object>(input_error.ptr())(e.what());
+      py::object err = py::reinterpret_borrow<py::object>(input_error->ptr())(e.what());
       err.attr("file") = e.where().file;
       err.attr("line") = e.where().line;
       err.attr("column") = e.where().column;
       err.attr("field") = e.field();
       err.attr("problem") = e.problem();
-      PyErr_SetObject(input_error.ptr(), err.ptr());
+      PyErr_SetObject(input_error->ptr(), err.ptr());
     }
   });
 
