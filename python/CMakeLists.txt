@@ -41,8 +41,8 @@ else()
 endif()
 set(BFSIM_PYTHON_INSTALL_DIR ${_bfsim_site} CACHE STRING
     "Where `cmake --install` puts the Python package bfsim (relative to the prefix)")
-install(TARGETS bfsim_python LIBRARY DESTINATION ${BFSIM_PYTHON_INSTALL_DIR}/bfsim)
-install(FILES bfsim/__init__.py DESTINATION ${BFSIM_PYTHON_INSTALL_DIR}/bfsim)
+install(TARGETS bfsim_python LIBRARY DESTINATION ${BFSIM_PYTHON_INSTALL_DIR}/bfsim COMPONENT python)
+install(FILES bfsim/__init__.py DESTINATION ${BFSIM_PYTHON_INSTALL_DIR}/bfsim COMPONENT python)
 
 # pytest (Debian: python3-pytest) on the build's package, and the quickstart example.
 if(BFSIM_BUILD_TESTS)

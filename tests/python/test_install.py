@@ -16,8 +16,10 @@ needs_build = pytest.mark.skipif(not BUILD or not SITE, reason="run by ctest (BF
 
 @needs_build
 def test_the_installed_package_imports_and_runs(tmp_path, scenarios):
-    subprocess.run(["cmake", "--install", BUILD, "--prefix", str(tmp_path / "prefix")], check=True,
-                   capture_output=True)
+    # The python component only (its own install_manifest_python.txt: install_and_consume may be
+    # installing the whole build at the same time).
+    subprocess.run(["cmake", "--install", BUILD, "--component", "python", "--prefix", str(tmp_path / "prefix")],
+                   check=True, capture_output=True)
     site = tmp_path / "prefix" / SITE
     assert (site / "bfsim" / "__init__.py").is_file()
     assert list((site / "bfsim").glob("_bfsim*.so"))
