@@ -9,6 +9,7 @@ add_executable(bfsim_tests
   spec/test_scenario.cpp
   model/test_bearing.cpp
   model/test_formation.cpp
+  model/test_eigen.cpp
   physics/test_motor.cpp
   physics/test_world.cpp
   sensing/test_sensor.cpp

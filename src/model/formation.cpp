@@ -11,6 +11,12 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 #include <stdexcept>
 
 namespace bfsim {
@@ -19,50 +25,286 @@ namespace {
 
 using SpMat = Eigen::SparseMatrix<double>;
 
+// Sizes up to which the dense solver is the last resort once every sparse method has failed
+// (O(n^3): a few seconds at 4000).
+constexpr Eigen::Index kDenseFallbackLimit = 4000;
+// Accepted residual ||A v - lambda v||, relative to max|a_ii| (<= ||A|| <= Gershgorin's bound for
+// PSD A). Spectra is asked for 1e-12, so a converged answer passes with margin.
+constexpr double kResidualTol = 1e-10;
+// Spectra's tolerance on the retries: looser than the first attempt's 1e-12 (clustered spectra,
+// e.g. long paths and cycles, converge far faster) but still 10x inside kResidualTol.
+constexpr double kWideTol = 1e-11;
+
 double dense_extreme(const SpMat& A, bool smallest) {
   const Eigen::MatrixXd D(A);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(D, Eigen::EigenvaluesOnly);
+  if (es.info() != Eigen::Success) {
+    throw std::runtime_error(std::string(smallest ? "lambda_min" : "lambda_max") +
+                             ": dense SelfAdjointEigenSolver failed");
+  }
   return smallest ? es.eigenvalues()(0) : es.eigenvalues()(D.rows() - 1);
 }
 
+// Gershgorin's discs and the diagonal: for symmetric A every eigenvalue lies in [lo, hi], and
+// lambda_min <= min a_ii, lambda_max >= max a_ii (Rayleigh quotients of unit vectors).
+struct Bounds {
+  double lo = 0, hi = 0;          // Gershgorin
+  double diag_min = 0, diag_max = 0;
+  double scale = 0;               // max |a_ii| (0 only if the diagonal is zero)
+  double radius = 0;              // max over rows of sum |a_ij|
+};
+
+Bounds bounds_of(const SpMat& A) {
+  const Eigen::Index n = A.rows();
+  Eigen::VectorXd diag = Eigen::VectorXd::Zero(n), off = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd abs_sum = Eigen::VectorXd::Zero(n);
+  for (int col = 0; col < A.outerSize(); ++col) {
+    for (SpMat::InnerIterator it(A, col); it; ++it) {
+      abs_sum[it.row()] += std::abs(it.value());
+      if (it.row() == it.col()) {
+        diag[it.row()] += it.value();
+      } else {
+        off[it.row()] += std::abs(it.value());
+      }
+    }
+  }
+  Bounds b;
+  b.lo = (diag - off).minCoeff();
+  b.hi = (diag + off).maxCoeff();
+  b.diag_min = diag.minCoeff();
+  b.diag_max = diag.maxCoeff();
+  b.scale = diag.cwiseAbs().maxCoeff();
+  b.radius = abs_sum.maxCoeff();
+  return b;
+}
+
+// Accepts (value, v) when v is a unit-ish vector with a small residual and value is inside the
+// bounds that the extreme eigenvalue must satisfy. Returns the residual, or an empty optional
+// with `why` set.
+std::optional<double> verify(const SpMat& A, const Bounds& b, double value, Eigen::VectorXd v,
+                             bool smallest, std::string& why) {
+  std::ostringstream o;
+  const double nv = v.norm();
+  if (!std::isfinite(value) || !(nv > 0) || !std::isfinite(nv)) {
+    o << "non-finite result (" << value << ")";
+    why = o.str();
+    return std::nullopt;
+  }
+  v /= nv;
+  const double r = (A * v - value * v).norm();
+  const double tol = kResidualTol * std::max(b.scale, std::numeric_limits<double>::min());
+  const double slack = tol + 1e-12 * b.radius;
+  if (!(r <= tol)) {
+    o << "residual " << r << " > " << tol << " (value " << value << ")";
+  } else if (value > b.hi + slack || value < b.lo - slack) {
+    o << "value " << value << " outside Gershgorin's [" << b.lo << ", " << b.hi << "]";
+  } else if (smallest && value > b.diag_min + slack) {
+    o << "value " << value << " above min a_ii = " << b.diag_min << ": not the smallest";
+  } else if (!smallest && value < b.diag_max - slack) {
+    o << "value " << value << " below max a_ii = " << b.diag_max << ": not the largest";
+  } else {
+    return r;
+  }
+  why = o.str();
+  return std::nullopt;
+}
+
+Eigen::VectorXd start_vector(Eigen::Index n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  Eigen::VectorXd v(n);
+  for (Eigen::Index i = 0; i < n; ++i) v[i] = u(rng);
+  return v;
+}
+
+// One Spectra run; returns (value, vector) or sets `why`.
+template <class Solver>
+std::optional<std::pair<double, Eigen::VectorXd>> run_spectra(Solver& eigs, Spectra::SortRule rule,
+                                                              int maxit, double tol,
+                                                              const Eigen::VectorXd* v0,
+                                                              std::string& why) {
+  try {
+    if (v0) {
+      eigs.init(v0->data());
+    } else {
+      eigs.init();
+    }
+    eigs.compute(rule, maxit, tol);
+    if (eigs.info() != Spectra::CompInfo::Successful) {
+      why = "did not converge in " + std::to_string(maxit) + " restarts";
+      return std::nullopt;
+    }
+    return std::make_pair(eigs.eigenvalues()(0), Eigen::VectorXd(eigs.eigenvectors().col(0)));
+  } catch (const std::exception& e) {
+    why = std::string("threw: ") + e.what();
+    return std::nullopt;
+  }
+}
+
 int krylov_size(Eigen::Index n) { return static_cast<int>(std::min<Eigen::Index>(n, 20)); }
+int wide_krylov_size(Eigen::Index n) { return static_cast<int>(std::min<Eigen::Index>(n, 64)); }
+
+// Power iteration on A + s I (s >= 0 makes it PSD) with the Rayleigh quotient of A; stops once
+// the residual passes `verify`. Work capped at ~4e9 multiply-adds.
+std::optional<EigenEstimate> power_max(const SpMat& A, const Bounds& b, std::string& why) {
+  const double s = std::max(0.0, -b.lo);
+  const double nnz = std::max<double>(1.0, static_cast<double>(A.nonZeros() + A.rows()));
+  const int maxit = static_cast<int>(std::clamp(4e9 / nnz, 200.0, 20000.0));
+  Eigen::VectorXd v = start_vector(A.rows(), 7);
+  v.normalize();
+  Eigen::VectorXd w;
+  std::string last;
+  for (int it = 0; it < maxit; ++it) {
+    w = A * v;
+    const double rho = v.dot(w);
+    if (it % 8 == 0 || it + 1 == maxit) {
+      if (auto r = verify(A, b, rho, v, false, last)) return EigenEstimate{rho, *r, EigenMethod::power};
+    }
+    w += s * v;
+    const double nw = w.norm();
+    if (!(nw > 0) || !std::isfinite(nw)) break;
+    v = w / nw;
+  }
+  why = "no verified value in " + std::to_string(maxit) + " iterations (last: " + last + ")";
+  return std::nullopt;
+}
+
+[[noreturn]] void fail(const char* what, Eigen::Index n, const std::vector<std::string>& trail) {
+  std::ostringstream o;
+  o << what << ": no method gave a verified eigenvalue for a " << n << "x" << n << " matrix";
+  for (const std::string& t : trail) o << "; " << t;
+  throw std::runtime_error(o.str());
+}
 
 }  // namespace
 
-double lambda_max_sym(const SpMat& A, int dense_limit) {
-  if (A.rows() == 0) return 0;
-  if (A.rows() <= dense_limit || A.rows() < 3) return dense_extreme(A, false);
-  Spectra::SparseSymMatProd<double> op(A);
-  Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, krylov_size(A.rows()));
-  eigs.init();
-  eigs.compute(Spectra::SortRule::LargestAlge, 2000, 1e-12);
-  if (eigs.info() != Spectra::CompInfo::Successful) {
-    throw std::runtime_error("lambda_max: Spectra did not converge");
+const char* to_string(EigenMethod m) {
+  switch (m) {
+    case EigenMethod::trivial: return "trivial";
+    case EigenMethod::dense: return "dense";
+    case EigenMethod::lanczos: return "lanczos";
+    case EigenMethod::lanczos_wide: return "lanczos_wide";
+    case EigenMethod::lanczos_plain: return "lanczos_plain";
+    case EigenMethod::power: return "power";
+    case EigenMethod::dense_fallback: return "dense_fallback";
+    case EigenMethod::gershgorin_bound: return "gershgorin_bound";
   }
-  return eigs.eigenvalues()(0);
+  return "?";
+}
+
+EigenEstimate lambda_max_psd_verified(const SpMat& A, int dense_limit) {
+  const Eigen::Index n = A.rows();
+  if (n == 0) return {0, 0, EigenMethod::trivial};
+  if (n <= dense_limit || n < 3) return {dense_extreme(A, false), 0, EigenMethod::dense};
+  const Bounds b = bounds_of(A);
+  if (b.radius == 0) return {0, 0, EigenMethod::trivial};
+  std::vector<std::string> trail;
+  std::string why;
+  {
+    Spectra::SparseSymMatProd<double> op(A);
+    Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, krylov_size(n));
+    if (auto got = run_spectra(eigs, Spectra::SortRule::LargestAlge, 2000, 1e-12, nullptr, why)) {
+      if (auto r = verify(A, b, got->first, got->second, false, why)) {
+        return {got->first, *r, EigenMethod::lanczos};
+      }
+    }
+    trail.push_back("Spectra (ncv " + std::to_string(krylov_size(n)) + "): " + why);
+  }
+  {
+    Spectra::SparseSymMatProd<double> op(A);
+    Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, wide_krylov_size(n));
+    const Eigen::VectorXd v0 = start_vector(n, 12345);
+    if (auto got = run_spectra(eigs, Spectra::SortRule::LargestAlge, 10000, kWideTol, &v0, why)) {
+      if (auto r = verify(A, b, got->first, got->second, false, why)) {
+        return {got->first, *r, EigenMethod::lanczos_wide};
+      }
+    }
+    trail.push_back("Spectra (ncv " + std::to_string(wide_krylov_size(n)) + "): " + why);
+  }
+  if (auto got = power_max(A, b, why)) return *got;
+  trail.push_back("power iteration: " + why);
+  if (n <= kDenseFallbackLimit) {
+    try {
+      return {dense_extreme(A, false), 0, EigenMethod::dense_fallback};
+    } catch (const std::exception& e) {
+      trail.push_back(e.what());
+    }
+  }
+  // Every eigensolver failed: Gershgorin's upper bound, marked as a bound. The trail is lost on
+  // purpose only in this return; lambda_max_sym rethrows it.
+  (void)trail;
+  return {b.hi, std::numeric_limits<double>::infinity(), EigenMethod::gershgorin_bound};
+}
+
+double lambda_max_sym(const SpMat& A, int dense_limit) {
+  const EigenEstimate e = lambda_max_psd_verified(A, dense_limit);
+  if (e.is_bound()) {
+    throw std::runtime_error("lambda_max: every eigensolver failed on a " +
+                             std::to_string(A.rows()) + "x" + std::to_string(A.rows()) +
+                             " matrix (only Gershgorin's upper bound " + std::to_string(e.value) +
+                             " is known)");
+  }
+  return e.value;
+}
+
+EigenEstimate lambda_min_psd_verified(const SpMat& A, int dense_limit) {
+  const Eigen::Index n = A.rows();
+  if (n == 0) return {0, 0, EigenMethod::trivial};
+  if (n <= dense_limit || n < 3) return {dense_extreme(A, true), 0, EigenMethod::dense};
+  const Bounds b = bounds_of(A);
+  if (b.radius == 0) return {0, 0, EigenMethod::trivial};
+  std::vector<std::string> trail;
+  std::string why;
+  // Shift-invert just below 0: A - sigma I is positive definite even when A is singular, and the
+  // eigenvalue nearest sigma is lambda_min because A >= 0. Scale from Gershgorin's bound
+  // (>= lambda_max): no second eigensolve.
+  const double sigma = -1e-3 * b.radius;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int ncv = attempt == 0 ? krylov_size(n) : wide_krylov_size(n);
+    try {
+      Spectra::SparseSymShiftSolve<double> op(A);
+      Spectra::SymEigsShiftSolver<Spectra::SparseSymShiftSolve<double>> eigs(op, 1, ncv, sigma);
+      const Eigen::VectorXd v0 = start_vector(n, 54321);
+      if (auto got = run_spectra(eigs, Spectra::SortRule::LargestMagn, attempt == 0 ? 2000 : 10000,
+                                 attempt == 0 ? 1e-12 : kWideTol, attempt == 0 ? nullptr : &v0,
+                                 why)) {
+        if (auto r = verify(A, b, got->first, got->second, true, why)) {
+          return {got->first, *r, attempt == 0 ? EigenMethod::lanczos : EigenMethod::lanczos_wide};
+        }
+      }
+    } catch (const std::exception& e) {
+      why = std::string("threw: ") + e.what();
+    }
+    trail.push_back("Spectra shift-invert (ncv " + std::to_string(ncv) + "): " + why);
+  }
+  {
+    // Plain Lanczos for the smallest algebraic eigenvalue (slow for clustered small eigenvalues,
+    // but needs no factorisation).
+    Spectra::SparseSymMatProd<double> op(A);
+    Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, wide_krylov_size(n));
+    const Eigen::VectorXd v0 = start_vector(n, 999);
+    if (auto got = run_spectra(eigs, Spectra::SortRule::SmallestAlge, 20000, kWideTol, &v0, why)) {
+      if (auto r = verify(A, b, got->first, got->second, true, why)) {
+        return {got->first, *r, EigenMethod::lanczos_plain};
+      }
+    }
+    trail.push_back("Spectra smallest algebraic (ncv " + std::to_string(wide_krylov_size(n)) +
+                    "): " + why);
+  }
+  if (n <= kDenseFallbackLimit) {
+    try {
+      return {dense_extreme(A, true), 0, EigenMethod::dense_fallback};
+    } catch (const std::exception& e) {
+      trail.push_back(e.what());
+    }
+  } else {
+    trail.push_back("too large for the dense fallback (> " + std::to_string(kDenseFallbackLimit) + ")");
+  }
+  fail("lambda_min", n, trail);
 }
 
 double lambda_min_psd(const SpMat& A, int dense_limit) {
-  if (A.rows() == 0) return 0;
-  if (A.rows() <= dense_limit || A.rows() < 3) return dense_extreme(A, true);
-  // Shift-invert just below 0: A - sigma I is positive definite even when A is singular, and the
-  // eigenvalue nearest sigma is lambda_min because A >= 0.
-  // Scale from Gershgorin's bound (max absolute row sum >= lambda_max): no second eigensolve.
-  Eigen::VectorXd row_sum = Eigen::VectorXd::Zero(A.rows());
-  for (int col = 0; col < A.outerSize(); ++col) {
-    for (SpMat::InnerIterator it(A, col); it; ++it) row_sum[it.row()] += std::abs(it.value());
-  }
-  const double scale = row_sum.maxCoeff();
-  const double sigma = -1e-3 * std::max(scale, 1e-300);
-  Spectra::SparseSymShiftSolve<double> op(A);
-  Spectra::SymEigsShiftSolver<Spectra::SparseSymShiftSolve<double>> eigs(
-      op, 1, krylov_size(A.rows()), sigma);
-  eigs.init();
-  eigs.compute(Spectra::SortRule::LargestMagn, 2000, 1e-12);
-  if (eigs.info() != Spectra::CompInfo::Successful) {
-    throw std::runtime_error("lambda_min: Spectra did not converge");
-  }
-  return eigs.eigenvalues()(0);
+  return lambda_min_psd_verified(A, dense_limit).value;
 }
 
 Condition13 condition13_for(const Formation& f, double gamma) {
@@ -148,8 +390,12 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   // Lemma 1. B depends on bearings only, so it is invariant to the formation's scale; the
   // singularity threshold is relative to ||B_ff|| (= lambda_max), i.e. to the graph's degree.
   Uniqueness& u = f.uniqueness;
-  u.lambda_max_Bff = lambda_max_sym(f.B_ff, opt.dense_limit);
-  u.lambda_min_Bff = lambda_min_psd(f.B_ff, opt.dense_limit);
+  const EigenEstimate bff_max = lambda_max_psd_verified(f.B_ff, opt.dense_limit);
+  const EigenEstimate bff_min = lambda_min_psd_verified(f.B_ff, opt.dense_limit);
+  u.lambda_max_Bff = bff_max.value;
+  u.lambda_max_method = bff_max.method;
+  u.lambda_min_Bff = bff_min.value;
+  u.lambda_min_method = bff_min.method;
   u.threshold = 1e-9 * std::max(u.lambda_max_Bff, 1.0);
   u.holds = u.lambda_min_Bff > u.threshold;
 
@@ -165,7 +411,9 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   for (int i = 0; i < f.n; ++i) lt.emplace_back(i, i, degree[i]);
   SpMat L(f.n, f.n);
   L.setFromTriplets(lt.begin(), lt.end());
-  f.H_norm = std::sqrt(std::max(0.0, lambda_max_sym(L, opt.dense_limit)));
+  const EigenEstimate l_max = lambda_max_psd_verified(L, opt.dense_limit);
+  f.H_norm = std::sqrt(std::max(0.0, l_max.value));
+  f.H_norm_method = l_max.method;
 
   // p~* = p* - 1 (x) centroid.
   Vec3 centroid = Vec3::Zero();

@@ -12,6 +12,30 @@
 
 namespace bfsim {
 
+// How an extreme eigenvalue was obtained. Every method but `gershgorin_bound` yields an eigenvalue
+// verified by its residual; `gershgorin_bound` is only a safe upper bound on lambda_max, used when
+// every solver failed, and must be reported as such.
+enum class EigenMethod {
+  trivial,           // zero matrix (Gershgorin radius 0): every eigenvalue is 0
+  dense,             // dense SelfAdjointEigenSolver (size <= dense_limit, or as a fallback)
+  lanczos,           // Spectra, default Krylov size
+  lanczos_wide,      // Spectra again: wider Krylov space, more restarts, another start vector
+  lanczos_plain,     // lambda_min only: Spectra on A itself (no shift-invert), smallest algebraic
+  power,             // lambda_max only: power iteration with Rayleigh quotient
+  dense_fallback,    // dense solver beyond dense_limit because every sparse method failed
+  gershgorin_bound,  // lambda_max only: an upper bound, NOT an eigenvalue
+};
+const char* to_string(EigenMethod m);
+
+struct EigenEstimate {
+  double value = 0;
+  // ||A v - value v|| for the unit vector v returned with it (0 for dense / trivial): some
+  // eigenvalue of A lies within `residual` of `value`.
+  double residual = 0;
+  EigenMethod method = EigenMethod::dense;
+  bool is_bound() const { return method == EigenMethod::gershgorin_bound; }
+};
+
 struct Neighbor {
   int j = 0;     // neighbour's robot index
   int edge = 0;  // oriented edge k with e_k = p_head - p_tail
@@ -22,6 +46,8 @@ struct Uniqueness {
   bool holds = false;
   double lambda_min_Bff = 0;  // smallest eigenvalue of B_ff (B_ff >= 0)
   double lambda_max_Bff = 0;
+  EigenMethod lambda_min_method = EigenMethod::dense;
+  EigenMethod lambda_max_method = EigenMethod::dense;  // gershgorin_bound: lambda_max_Bff is a bound
   double threshold = 0;       // lambda_min <= threshold counts as singular (relative to lambda_max)
 };
 
@@ -58,6 +84,8 @@ struct Formation {
   Eigen::SparseMatrix<double> B_ff;  // follower block, d n_f x d n_f, eq. (6)
 
   double H_norm = 0;       // ||H_bar|| = ||H|| (spectral), = sqrt(lambda_max(H^T H))
+  // gershgorin_bound: H_norm is an upper bound only (conservative for (14), a_bar, b_bar).
+  EigenMethod H_norm_method = EigenMethod::dense;
   double ptilde_norm = 0;  // [m] ||p* - 1 (x) centroid||
   double min_target_separation = 0;  // [m] min over pairs ||p*_i - p*_j||
   std::pair<int, int> min_target_pair{0, 0};
@@ -82,9 +110,16 @@ struct FormationOptions {
 // Throws InputError when two targets coincide (a desired bearing would be undefined).
 Formation build_formation(const Scenario& sc, const FormationOptions& opt = {});
 
-// Smallest / largest eigenvalue of a symmetric PSD sparse matrix (dense or Spectra).
+// Smallest / largest eigenvalue of a symmetric PSD sparse matrix (both triangles stored): dense
+// up to dense_limit, Spectra beyond. Every sparse result is verified (Spectra's status, the
+// residual ||A v - lambda v|| <= 1e-10 * max|a_ii|, Gershgorin's bounds); on failure the next
+// method is tried (see EigenMethod). Throws std::runtime_error naming what failed when no method
+// yields a verified eigenvalue; the _verified lambda_max instead returns Gershgorin's upper bound
+// marked `gershgorin_bound`.
+EigenEstimate lambda_min_psd_verified(const Eigen::SparseMatrix<double>& A, int dense_limit);
+EigenEstimate lambda_max_psd_verified(const Eigen::SparseMatrix<double>& A, int dense_limit);
 double lambda_min_psd(const Eigen::SparseMatrix<double>& A, int dense_limit);
-double lambda_max_sym(const Eigen::SparseMatrix<double>& A, int dense_limit);
+double lambda_max_sym(const Eigen::SparseMatrix<double>& A, int dense_limit);  // throws on bound
 
 // Condition (13) for a given gamma (used for the scenario's gamma and by tools).
 Condition13 condition13_for(const Formation& f, double gamma);
