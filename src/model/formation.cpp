@@ -192,13 +192,15 @@ const char* to_string(EigenMethod m) {
   return "?";
 }
 
-EigenEstimate lambda_max_psd_verified(const SpMat& A, int dense_limit) {
+namespace {
+
+// lambda_max with the failures of every method collected in `trail` (for lambda_max_sym's error).
+EigenEstimate lambda_max_impl(const SpMat& A, int dense_limit, std::vector<std::string>& trail) {
   const Eigen::Index n = A.rows();
   if (n == 0) return {0, 0, EigenMethod::trivial};
   if (n <= dense_limit || n < 3) return {dense_extreme(A, false), 0, EigenMethod::dense};
   const Bounds b = bounds_of(A);
   if (b.radius == 0) return {0, 0, EigenMethod::trivial};
-  std::vector<std::string> trail;
   std::string why;
   {
     Spectra::SparseSymMatProd<double> op(A);
@@ -230,19 +232,23 @@ EigenEstimate lambda_max_psd_verified(const SpMat& A, int dense_limit) {
       trail.push_back(e.what());
     }
   }
-  // Every eigensolver failed: Gershgorin's upper bound, marked as a bound. The trail is lost on
-  // purpose only in this return; lambda_max_sym rethrows it.
-  (void)trail;
+  // Every eigensolver failed: Gershgorin's upper bound, marked as a bound (never an eigenvalue).
   return {b.hi, std::numeric_limits<double>::infinity(), EigenMethod::gershgorin_bound};
 }
 
+}  // namespace
+
+EigenEstimate lambda_max_psd_verified(const SpMat& A, int dense_limit) {
+  std::vector<std::string> trail;
+  return lambda_max_impl(A, dense_limit, trail);
+}
+
 double lambda_max_sym(const SpMat& A, int dense_limit) {
-  const EigenEstimate e = lambda_max_psd_verified(A, dense_limit);
+  std::vector<std::string> trail;
+  const EigenEstimate e = lambda_max_impl(A, dense_limit, trail);
   if (e.is_bound()) {
-    throw std::runtime_error("lambda_max: every eigensolver failed on a " +
-                             std::to_string(A.rows()) + "x" + std::to_string(A.rows()) +
-                             " matrix (only Gershgorin's upper bound " + std::to_string(e.value) +
-                             " is known)");
+    trail.push_back("only Gershgorin's upper bound " + std::to_string(e.value) + " is known");
+    fail("lambda_max", A.rows(), trail);
   }
   return e.value;
 }
