@@ -13,6 +13,8 @@ add_executable(bfsim_tests
   physics/test_motor.cpp
   physics/test_world.cpp
   sensing/test_sensor.cpp
+  sensing/test_noise.cpp
+  sensing/test_camera.cpp
   control/test_law.cpp
   control/test_registry.cpp
   sim/test_clearance.cpp

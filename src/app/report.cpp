@@ -37,6 +37,10 @@ nlohmann::json check_object(const Scenario& sc, const Formation& f) {
                       {"rhs", f.condition14.rhs},
                       {"applies", sc.finite_time()}};
   j["H_norm"] = f.H_norm;
+  // How each eigenvalue was obtained (dense, lanczos, ..., gershgorin_bound: a bound, not a value).
+  j["eigen_methods"] = {{"lambda_min_Bff", to_string(f.uniqueness.lambda_min_method)},
+                        {"lambda_max_Bff", to_string(f.uniqueness.lambda_max_method)},
+                        {"H_norm", to_string(f.H_norm_method)}};
   j["ptilde_norm"] = f.ptilde_norm;
   j["min_target_separation"] = f.min_target_separation;
   j["min_target_pair"] = {sc.robots[f.min_target_pair.first].name,
@@ -89,6 +93,10 @@ std::string check_text(const Scenario& sc, const Formation& f) {
     << sc.robots[f.min_target_pair.first].name << "-" << sc.robots[f.min_target_pair.second].name
     << ")\n";
   o << "  (13) and (14) are sufficient conditions only; bfsim simulates either way.\n";
+  if (f.H_norm_method == EigenMethod::gershgorin_bound || f.uniqueness.lambda_max_method == EigenMethod::gershgorin_bound) {
+    o << "  note: ||H|| or lambda_max(B_ff) is Gershgorin's upper bound (no eigensolver converged):\n"
+         "        a_bar, b_bar and condition (14) are conservative\n";
+  }
   return o.str();
 }
 

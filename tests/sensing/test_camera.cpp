@@ -1,0 +1,224 @@
+// The camera sensor model: field of view, range, occlusion, dropout, latency, switching, seeds.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+#include "bfsim/physics/world.hpp"
+#include "bfsim/sim/simulate.hpp"
+
+using namespace bfsim;
+
+namespace {
+
+// A follower F at the origin and neighbours placed by the caller, all on one complete graph.
+Scenario team(int d, const std::vector<Vec3>& others, double radius = 0.05) {
+  Scenario sc;
+  sc.name = "cam";
+  sc.dimension = d;
+  sc.duration = 1;
+  sc.controller = {kFiniteTimeLaw, 1, 1, 1, 10, 0.01};
+  sc.collision = {0.0, radius};
+  RobotSpec f;
+  f.name = "F";
+  f.role = Role::follower;
+  f.target_W = Vec3(0.01, 0, 0);  // any target apart from the others
+  sc.robots.push_back(f);
+  for (std::size_t k = 0; k < others.size(); ++k) {
+    RobotSpec r;
+    r.name = "N" + std::to_string(k);
+    r.role = Role::leader;
+    r.start_W = r.target_W = others[k];
+    sc.robots.push_back(r);
+  }
+  sc.complete_graph = true;
+  for (int i = 0; i < sc.n(); ++i) {
+    for (int j = i + 1; j < sc.n(); ++j) sc.edges.push_back({i, j});
+  }
+  sc.sensing.present = true;
+  return sc;
+}
+
+struct Sensed {
+  SenseOutput out;
+  SensorState st;
+};
+
+// One sensing of the scenario's starts.
+Sensed sense_once(const Scenario& sc, std::uint64_t seed = 0) {
+  const Model m = make_model(sc, true);
+  Sensed r{{}, m.sensor->initial_state(m.formation)};
+  std::vector<Vec3> p;
+  for (const RobotSpec& rb : sc.robots) p.push_back(rb.start_W);
+  World w(sc);
+  RandomStreams rng(seed);
+  SenseInput in;
+  in.p_W = &p;
+  in.world = &w;
+  m.sensor->sense(m.formation, in, r.st, rng, r.out);
+  return r;
+}
+
+const Measurement* of(const SenseOutput& o, int neighbour) {
+  for (const Measurement& ms : o.measured[0]) {
+    if (ms.neighbour == neighbour) return &ms;
+  }
+  return nullptr;
+}
+
+Vec3 at_angle(double deg, double r = 2.0) {
+  return {r * std::cos(deg * std::numbers::pi / 180), r * std::sin(deg * std::numbers::pi / 180), 0};
+}
+
+}  // namespace
+
+TEST_CASE("an edge just inside the field of view is seen, just outside it is not", "[camera]") {
+  const double eps = 1e-6;  // [deg]
+  Scenario sc = team(2, {at_angle(60 - eps), at_angle(-60 + eps), at_angle(60 + eps), at_angle(180)});
+  sc.sensing.fov_deg = 120;  // heading +x: half-angle 60 deg
+  const Sensed s = sense_once(sc);
+  CHECK(of(s.out, 1)->g.has_value());
+  CHECK(of(s.out, 2)->g.has_value());
+  CHECK_FALSE(of(s.out, 3)->g.has_value());
+  CHECK_FALSE(of(s.out, 4)->g.has_value());
+  CHECK(s.out.missing_fov == 2);
+  // Turning the camera (heading 90 deg) sees the one at 60 + eps, not the one at -60 + eps.
+  sc.robots[0].heading = Vec3(0, 1, 0);
+  const Sensed t = sense_once(sc);
+  CHECK(of(t.out, 3)->g.has_value());
+  CHECK_FALSE(of(t.out, 2)->g.has_value());
+}
+
+TEST_CASE("range limits: closer than range_min or farther than range_max is not seen", "[camera]") {
+  Scenario sc = team(2, {Vec3(0.5, 0, 0), Vec3(0, 3, 0), Vec3(-6, 0, 0)});
+  sc.sensing.range_min = 1;
+  sc.sensing.range_max = 5;
+  const Sensed s = sense_once(sc);
+  CHECK_FALSE(of(s.out, 1)->g);
+  CHECK(of(s.out, 2)->g);
+  CHECK_FALSE(of(s.out, 3)->g);
+  CHECK(s.out.missing_range == 2);
+}
+
+TEST_CASE("three collinear robots: the middle one hides the far one, in 2-D and 3-D", "[camera]") {
+  for (int d : {2, 3}) {
+    const Vec3 dir = d == 2 ? Vec3(0.6, 0.8, 0) : Vec3(0.48, 0.6, 0.64);
+    Scenario sc = team(d, {2 * dir, 4 * dir, Vec3(0, 0, 0) - 3 * dir}, 0.2);
+    sc.sensing.occlusion = true;
+    const Sensed s = sense_once(sc);
+    INFO("d = " << d);
+    CHECK(of(s.out, 1)->g);         // the middle one
+    CHECK_FALSE(of(s.out, 2)->g);   // behind it
+    CHECK(of(s.out, 3)->g);         // the other side
+    CHECK(s.out.missing_occluded == 1);
+    // A sideways step of the middle one (more than the two radii) uncovers the far one.
+    sc.robots[1].start_W += (d == 2 ? Vec3(0.8, -0.6, 0) : Vec3(0.8, -0.64, 0).normalized()) * 0.5;
+    sc.robots[1].target_W = sc.robots[1].start_W;
+    CHECK(of(sense_once(sc).out, 2)->g);
+  }
+}
+
+TEST_CASE("dropout removes readings at the set rate, within 3 sigma", "[camera]") {
+  Scenario sc = team(2, {at_angle(0), at_angle(90), at_angle(180), at_angle(270)});
+  sc.sensing.dropout = 0.3;
+  const Model m = make_model(sc, true);
+  SensorState st = m.sensor->initial_state(m.formation);
+  std::vector<Vec3> p;
+  for (const RobotSpec& rb : sc.robots) p.push_back(rb.start_W);
+  RandomStreams rng(5);
+  SenseInput in;
+  in.p_W = &p;
+  SenseOutput out;
+  long dropped = 0, total = 0;
+  for (int tick = 0; tick < 5000; ++tick) {
+    m.sensor->sense(m.formation, in, st, rng, out);
+    dropped += out.missing_dropout;
+    total += 4;
+  }
+  const double rate = static_cast<double>(dropped) / static_cast<double>(total);
+  CHECK(std::abs(rate - 0.3) < 3 * std::sqrt(0.3 * 0.7 / static_cast<double>(total)));
+}
+
+TEST_CASE("latency delays readings by exactly the set number of ticks", "[camera]") {
+  // A follower moving in a run: with latency 0.05 s (5 ticks) each tick's reading equals the
+  // undelayed sensor's reading of 5 ticks before.
+  const std::string base_yaml = "";
+  Scenario sc = team(2, {Vec3(3, 0, 0), Vec3(0, 3, 0)});
+  sc.robots[0].target_W = Vec3(1, 1, 0);
+  Scenario delayed = sc;
+  delayed.sensing.latency = 0.05;
+  const Model a = make_model(sc, true), b = make_model(delayed, true);
+  std::vector<std::vector<Vec3>> seen_a, seen_b;
+  auto record = [](std::vector<std::vector<Vec3>>& to) {
+    return [&to](const Model&, const State& s) {
+      std::vector<Vec3> g;
+      for (const Measurement& ms : s.measured()[0]) g.push_back(ms.g->g());
+      to.push_back(g);
+    };
+  };
+  // Drive both with the undelayed run's trajectory: record a's readings and b's; b's motion
+  // differs (it acts on old readings), so compare b against a sensor fed b's own past.
+  RunControl ca, cb;
+  ca.on_tick = record(seen_a);
+  cb.on_tick = record(seen_b);
+  (void)simulate(a, ca);
+  (void)simulate(b, cb);
+  REQUIRE(seen_b.size() > 20);
+  // Ticks 0..5 deliver the t = 0 reading (nothing older exists).
+  for (int k = 0; k <= 5; ++k) CHECK(seen_b[k] == seen_a[0]);
+  // Both runs start identically, and b's first reading that is not the t = 0 one is at tick 6.
+  State s(b);
+  std::vector<std::vector<Vec3>> truth;  // b's true bearings per tick
+  for (long k = 0; k < 30; ++k) {
+    std::vector<Vec3> g;
+    for (int j : {1, 2}) g.push_back((s.p_W[j] - s.p_W[0]).normalized());
+    truth.push_back(g);
+    for (long st = 0; st < b.steps_per_tick; ++st) step(b, s);
+  }
+  for (int k = 6; k < 30; ++k) {
+    for (int e = 0; e < 2; ++e) CHECK((seen_b[k][e] - truth[k - 5][e]).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("switching keeps every follower at min_neighbours when candidates allow", "[camera]") {
+  // F's two graph neighbours are out of view; three other robots are in view: with
+  // switching: nearest and min_neighbours 2 it gains the two nearest, with g* from the targets.
+  Scenario sc = team(2, {at_angle(180, 2), at_angle(170, 2), at_angle(10, 3), at_angle(-10, 4), at_angle(0, 5)});
+  sc.edges = {{0, 1}, {0, 2}, {1, 2}, {1, 3}, {2, 3}, {3, 4}, {4, 5}, {3, 5}, {1, 4}, {2, 5}};
+  sc.complete_graph = false;
+  sc.sensing.fov_deg = 90;
+  sc.sensing.switching = Switching::nearest;
+  sc.sensing.min_neighbours = 2;
+  const Sensed s = sense_once(sc);
+  REQUIRE(s.out.measured[0].size() == 4);  // 2 own (missing) + 2 switched in
+  CHECK_FALSE(of(s.out, 1)->g);
+  CHECK_FALSE(of(s.out, 2)->g);
+  CHECK(of(s.out, 3)->g);  // nearest visible (3 m)
+  CHECK(of(s.out, 4)->g);  // next (4 m)
+  CHECK(of(s.out, 5) == nullptr);
+  CHECK(s.out.min_visible == 2);
+  const Vec3 g_star = (sc.robots[3].target_W - sc.robots[0].target_W).normalized();
+  CHECK((of(s.out, 3)->g_star.g() - g_star).norm() < 1e-12);
+  // Sensing log at t = 0: one row per edge, with its reason.
+  int switched = 0, fov = 0;
+  for (const EdgeChange& c : s.out.changes) {
+    switched += c.reason == SenseReason::switched_in;
+    fov += c.reason == SenseReason::fov;
+  }
+  CHECK(switched == 2);
+  CHECK(fov == 2);
+  // With switching off the follower sees nothing and holds still.
+  sc.sensing.switching = Switching::none;
+  CHECK(sense_once(sc).out.min_visible == 0);
+}
+
+TEST_CASE("noise: the same seed gives identical readings, another seed different ones", "[camera]") {
+  Scenario sc = team(3, {Vec3(2, 0, 0), Vec3(0, 2, 1)});
+  sc.sensing.noise = NoiseModel::vmf;
+  sc.sensing.kappa = 500;
+  const Sensed a = sense_once(sc, 1), b = sense_once(sc, 1), c = sense_once(sc, 2);
+  CHECK(a.out.measured == b.out.measured);
+  CHECK_FALSE(a.out.measured == c.out.measured);
+  CHECK(a.out.bearing_error_rms > 0);
+  CHECK(a.out.bearing_error_rms < 0.2);  // kappa 500: about 1/sqrt(kappa) = 0.045 rad
+}
