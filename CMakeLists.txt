@@ -78,6 +78,7 @@ endforeach()
 # ---- core library: spec -> model -> physics -> sensing -> control -> sim -> io -> app ----------
 add_library(bfsim_core STATIC
   src/spec/error.cpp
+  src/spec/geometry.cpp
   src/spec/scenario.cpp
   src/spec/validate.cpp
   src/model/bearing.cpp

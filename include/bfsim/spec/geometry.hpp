@@ -1,0 +1,14 @@
+// The one definition of "two points coincide" (their bearing is undefined), shared by the
+// validator (no two targets or starts may coincide) and the bearing model (Bearing::between).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace bfsim {
+
+// True when p and q are too close for the direction q - p to be more than rounding noise:
+// |q - p|^2 <= 1e-24 * max(1, |p|^2, |q|^2), i.e. closer than 1e-12 of the coordinates' magnitude.
+// Also true if a coordinate is not finite (no direction then either).
+bool coincident(const Eigen::Vector3d& p, const Eigen::Vector3d& q);
+
+}  // namespace bfsim
