@@ -1,8 +1,14 @@
-// Scenario file reader: YAML -> validated Scenario. Every rejection is one InputError naming
-// the file, line, column and dotted field, so a user can jump straight to the mistake.
+// Scenario file reader: YAML -> Scenario, then validate(). The reader checks form only (a number,
+// a list, a map with known fields given once, robot names in edges); every value's range and
+// every relation is validate()'s, which finds the file, line and column of a field in the
+// locations the reader records. Every rejection is one InputError naming the file, line, column
+// and dotted field, so a user can jump straight to the mistake.
 #include "bfsim/spec/scenario.hpp"
 
-#include "bfsim/control/registry.hpp"
+#include "bfsim/spec/limits.hpp"
+#include "bfsim/spec/validate.hpp"
+#include "checks.hpp"
+#include "text.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -13,6 +19,7 @@
 #include <filesystem>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <set>
 #include <unordered_map>
@@ -93,14 +100,24 @@ bool Scenario::uniform_bodies() const {
   return true;
 }
 
+const Location* SourceMap::find(const std::string& path) const {
+  const auto it = at.find(path);
+  return it == at.end() ? nullptr : &it->second;
+}
+
+Location Scenario::location_of(const std::string& path, const std::string& fallback) const {
+  if (const Location* l = locations.find(path)) return *l;
+  if (!fallback.empty()) {
+    if (const Location* l = locations.find(fallback)) return *l;
+  }
+  return {source, 0, 0};
+}
+
 namespace {
 
-std::string fmt_num(double v) {
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
+using spec_text::printable;
+using spec_text::quoted;
+using spec_text::valid_identifier;
 
 // Levenshtein distance, for "did you mean" hints on misspelt field names.
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -139,10 +156,14 @@ struct OverrideSite {
   int value_column;  // 1-based column of the value inside arg
 };
 
-// Everything the reader needs to say *where* a bad value is.
+// How a --set argument is named in messages (printable, cut if very long).
+std::string set_site(const std::string& arg) { return "--set '" + printable(arg, 256) + "'"; }
+
+// Everything the reader needs to say *where* a bad value is, and the record of where each field
+// was read (Scenario::locations) so validate() can say it too.
 class Context {
  public:
-  explicit Context(std::string file) : file_(std::move(file)) {}
+  Context(std::string file, SourceMap& map) : file_(std::move(file)), map_(map) {}
 
   void add_override(OverrideSite site) { overrides_.push_back(std::move(site)); }
 
@@ -150,12 +171,15 @@ class Context {
     for (const auto& o : overrides_) {
       if (path == o.path || path.rfind(o.path + ".", 0) == 0 || path.rfind(o.path + "[", 0) == 0) {
         const int col = (n.IsDefined() && !n.Mark().is_null()) ? n.Mark().column : 0;
-        return {"--set '" + o.arg + "'", 1, o.value_column + col};
+        return {set_site(o.arg), 1, o.value_column + col};
       }
     }
     if (!n.IsDefined() || n.Mark().is_null()) return {file_, 0, 0};
     return {file_, n.Mark().line + 1, n.Mark().column + 1};
   }
+
+  // Records where the field at `path` was read.
+  void note(const YAML::Node& n, const std::string& path) const { map_.note(path, where(n, path)); }
 
   [[noreturn]] void fail(const YAML::Node& n, const std::string& path,
                          const std::string& problem) const {
@@ -166,6 +190,7 @@ class Context {
 
  private:
   std::string file_;
+  SourceMap& map_;
   std::vector<OverrideSite> overrides_;
 };
 
@@ -182,17 +207,19 @@ class MapReader {
     if (!node_.IsMap()) {
       ctx_.fail(node_, path_, std::string("expected a map of fields, got ") + kind_name(node_));
     }
+    if (!path_.empty()) ctx_.note(node_, path_);
     std::set<std::string> seen;
     for (const auto& kv : node_) {
       if (!kv.first.IsScalar()) ctx_.fail(kv.first, path_, "field names must be plain words");
       const std::string key = kv.first.Scalar();
       if (!seen.insert(key).second) {
-        ctx_.fail(kv.first, join(path_, key), "field given twice");
+        ctx_.fail(kv.first, join(path_, printable(key)), "field given twice");
       }
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string hint;
         std::size_t best = 3;
         for (const auto& a : allowed) {
+          if (key.size() > a.size() + best) continue;  // too far (and a huge key stays cheap)
           const std::size_t dist = edit_distance(key, a);
           if (dist < best) {
             best = dist;
@@ -204,7 +231,7 @@ class MapReader {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
         msg += "; allowed here: " + list;
-        ctx_.fail(kv.first, join(path_, key), msg);
+        ctx_.fail(kv.first, join(path_, printable(key)), msg);
       }
     }
   }
@@ -226,42 +253,33 @@ class MapReader {
   std::string path_;
 };
 
+// ---- values: the reader checks form (a number, a list of d numbers, text), validate() ranges --
+
 double as_number(const Context& ctx, const YAML::Node& n, const std::string& path) {
+  ctx.note(n, path);
   if (!n.IsScalar()) ctx.fail(n, path, std::string("expected a number, got ") + kind_name(n));
   double v = 0;
   if (!YAML::convert<double>::decode(n, v)) {
-    ctx.fail(n, path, "expected a number, got '" + n.Scalar() + "'");
+    ctx.fail(n, path, "expected a number, got " + quoted(n.Scalar()));
   }
-  if (!std::isfinite(v)) ctx.fail(n, path, "must be a finite number, got '" + n.Scalar() + "'");
+  if (!std::isfinite(v)) ctx.fail(n, path, "must be a finite number, got " + quoted(n.Scalar()));
   return v;
 }
 
 long as_integer(const Context& ctx, const YAML::Node& n, const std::string& path) {
+  ctx.note(n, path);
   if (!n.IsScalar()) ctx.fail(n, path, std::string("expected an integer, got ") + kind_name(n));
   long v = 0;
   if (!YAML::convert<long>::decode(n, v)) {
-    ctx.fail(n, path, "expected an integer, got '" + n.Scalar() + "'");
+    ctx.fail(n, path, "expected an integer, got " + quoted(n.Scalar()));
   }
   return v;
 }
 
 std::string as_string(const Context& ctx, const YAML::Node& n, const std::string& path) {
+  ctx.note(n, path);
   if (!n.IsScalar()) ctx.fail(n, path, std::string("expected text, got ") + kind_name(n));
   return n.Scalar();
-}
-
-// Limits of the simulator: beyond these, double precision in Bullet/FCL stops being meaningful.
-constexpr double kMaxMagnitude = 1e9;   // gains, forces, times, masses, S entries
-constexpr double kMaxCoordinate = 1e6;  // [m] positions
-constexpr double kMinPeriod = 1e-6;     // [s] tick and physics step
-
-double positive(const Context& ctx, const YAML::Node& n, const std::string& path,
-                double hi = kMaxMagnitude, double lo = 0) {
-  const double v = as_number(ctx, n, path);
-  if (!(v > 0)) ctx.fail(n, path, "must be > 0, got " + fmt_num(v));
-  if (v < lo) ctx.fail(n, path, "must be >= " + fmt_num(lo) + ", got " + fmt_num(v));
-  if (v > hi) ctx.fail(n, path, "must be <= " + fmt_num(hi) + " (simulator limit), got " + fmt_num(v));
-  return v;
 }
 
 double number_or(const Context& ctx, const MapReader& m, const std::string& key, double dflt) {
@@ -269,55 +287,30 @@ double number_or(const Context& ctx, const MapReader& m, const std::string& key,
   return n ? as_number(ctx, n, m.path(key)) : dflt;
 }
 
-double positive_or(const Context& ctx, const MapReader& m, const std::string& key, double dflt,
-                   double hi = kMaxMagnitude, double lo = 0) {
-  const YAML::Node n = m.optional(key);
-  return n ? positive(ctx, n, m.path(key), hi, lo) : dflt;
-}
-
-// A d-vector written as a list [x, y] or [x, y, z]; unused axes are filled with `fill`.
+// A list of `d` numbers [x, y] or [x, y, z]; unused axes are filled with `fill`.
 Vec3 as_vector(const Context& ctx, const YAML::Node& n, const std::string& path, int d,
-               double fill, bool coordinates = true) {
+               double fill) {
+  ctx.note(n, path);
   if (!n.IsSequence()) {
     ctx.fail(n, path, "expected a list of " + std::to_string(d) + " numbers, got " + kind_name(n));
   }
-  if (static_cast<int>(n.size()) != d) {
+  if (n.size() != static_cast<std::size_t>(d)) {
     ctx.fail(n, path,
              "expected " + std::to_string(d) + " entries (dimension is " + std::to_string(d) +
                  "), got " + std::to_string(n.size()));
   }
   Vec3 v = Vec3::Constant(fill);
-  for (int k = 0; k < d; ++k) {
-    const std::string at = path + "[" + std::to_string(k) + "]";
-    v[k] = as_number(ctx, n[k], at);
-    if (coordinates && std::abs(v[k]) > kMaxCoordinate) {
-      ctx.fail(n[k], at, "must be within +-" + fmt_num(kMaxCoordinate) + " (simulator limit), got " + fmt_num(v[k]));
-    }
-  }
+  for (int k = 0; k < d; ++k) v[k] = as_number(ctx, n[k], path + "[" + std::to_string(k) + "]");
   return v;
 }
 
-Vec3 as_positive_diagonal(const Context& ctx, const YAML::Node& n, const std::string& path,
-                          int d) {
-  const Vec3 v = as_vector(ctx, n, path, d, 1.0, /*coordinates=*/false);
-  for (int k = 0; k < d; ++k) {
-    if (!(v[k] > 0)) {
-      ctx.fail(n[k], path + "[" + std::to_string(k) + "]",
-               "diagonal entries must be > 0, got " + fmt_num(v[k]));
-    }
-    if (v[k] < 1 / kMaxMagnitude || v[k] > kMaxMagnitude) {
-      ctx.fail(n[k], path + "[" + std::to_string(k) + "]",
-               "diagonal entries must be within [1e-9, 1e9] (simulator limit), got " + fmt_num(v[k]));
-    }
+// A list the reader walks: refused before walking when longer than its limit.
+void check_length(const Context& ctx, const YAML::Node& n, const std::string& path,
+                  std::size_t limit, const char* what) {
+  if (n.size() > limit) {
+    ctx.fail(n, path, std::to_string(n.size()) + " " + what + ", more than the limit of " +
+                          std::to_string(limit));
   }
-  return v;
-}
-
-bool valid_identifier(const std::string& s) {
-  if (s.empty() || s.size() > 64) return false;
-  return std::all_of(s.begin(), s.end(), [](unsigned char c) {
-    return std::isalnum(c) || c == '_' || c == '-' || c == '.';
-  }) && s != "." && s != "..";
 }
 
 // ---- --set overrides --------------------------------------------------------------------
@@ -333,21 +326,34 @@ std::string robot_path(const YAML::Node& robot, std::size_t idx) {
 
 void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
   const std::string& arg = ov.text;
-  const Location here{"--set '" + arg + "'", 1, 1};
+  const Location here{set_site(arg), 1, 1};
   const auto eq = arg.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw InputError(here, "--set", "expected key=value, e.g. controller.T=30");
   }
   const std::string key = arg.substr(0, eq);
+  if (key.size() > limits::kMaxSetKeyChars) {
+    throw InputError(here, "--set",
+                     "the key is " + std::to_string(key.size()) + " characters long, more than the "
+                     "limit of " + std::to_string(limits::kMaxSetKeyChars));
+  }
+  if (static_cast<std::size_t>(std::count(key.begin(), key.end(), '.')) >=
+      limits::kMaxSetKeySegments) {
+    throw InputError(here, "--set",
+                     "the key has " + std::to_string(std::count(key.begin(), key.end(), '.') + 1) +
+                         " dotted segments, more than the limit of " +
+                         std::to_string(limits::kMaxSetKeySegments));
+  }
   const std::string text = arg.substr(eq + 1);
+  const std::string shown = printable(key, limits::kMaxSetKeyChars);  // the key as FIELD
   if (text.find_first_not_of(" \t") == std::string::npos) {
-    throw InputError({here.file, 1, static_cast<int>(eq) + 2}, key, "missing value after '='");
+    throw InputError({here.file, 1, static_cast<int>(eq) + 2}, shown, "missing value after '='");
   }
   YAML::Node value;
   try {
     value = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InputError({here.file, 1, static_cast<int>(eq) + 2 + e.mark.column}, key,
+    throw InputError({here.file, 1, static_cast<int>(eq) + 2 + e.mark.column}, shown,
                      "value is not valid YAML: " + e.msg);
   }
 
@@ -355,25 +361,32 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
   std::stringstream ss(key);
   for (std::string s; std::getline(ss, s, '.');) segs.push_back(s);
   if (key.back() == '.' || std::any_of(segs.begin(), segs.end(), [](auto& s) { return s.empty(); })) {
-    throw InputError(here, key, "empty path segment; use dotted paths like controller.T");
+    throw InputError(here, shown, "empty path segment; use dotted paths like controller.T");
   }
 
-  if (!root.IsMap()) throw InputError(here, key, "the scenario is not a map of fields");
+  if (!root.IsMap()) throw InputError(here, shown, "the scenario is not a map of fields");
   YAML::Node cur;
   cur.reset(root);  // reset() rebinds; operator= would overwrite the tree
-  std::string norm;
+  // A robot has two paths: by name ("robots.F1", the fields) and by index ("robots[2]", its name):
+  // both are blamed on this argument.
+  std::string norm, alt;
+  auto blame = [&](int column) {
+    ctx.add_override({norm, arg, column});
+    if (alt != norm) ctx.add_override({alt, arg, column});
+  };
   for (std::size_t s = 0; s < segs.size(); ++s) {
     const std::string& seg = segs[s];
     const bool last = s + 1 == segs.size();
     if (cur.IsMap()) {
       norm = join(norm, seg);
+      alt = join(alt, seg);
       if (last) {
-        if (!cur[seg]) ctx.add_override({norm, arg, 1});  // a field the override created
+        if (!cur[seg]) blame(1);  // a field the override created
         cur[seg] = value;
       } else {
         if (!cur[seg]) {
           cur[seg] = YAML::Node(YAML::NodeType::Map);
-          ctx.add_override({norm, arg, 1});  // a section the override created
+          blame(1);  // a section the override created
         }
         YAML::Node next = cur[seg];
         cur.reset(next);
@@ -392,10 +405,11 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
         }
       }
       if (idx >= cur.size()) {
-        throw InputError(here, key,
-                         "'" + seg + "' names no element of '" + norm + "' (give a robot name or "
+        throw InputError(here, shown,
+                         quoted(seg) + " names no element of '" + norm + "' (give a robot name or "
                          "a 0-based index below " + std::to_string(cur.size()) + ")");
       }
+      alt = alt + "[" + std::to_string(idx) + "]";
       norm = (norm == "robots") ? robot_path(cur[idx], idx) : norm + "[" + std::to_string(idx) + "]";
       if (last) {
         cur[idx] = value;
@@ -404,83 +418,43 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
         cur.reset(next);
       }
     } else {
-      throw InputError(here, key, "'" + norm + "' is a single value, it has no field '" + seg + "'");
+      throw InputError(here, shown, "'" + norm + "' is a single value, it has no field " + quoted(seg));
     }
   }
-  ctx.add_override({norm, arg, static_cast<int>(eq) + 2});
+  blame(static_cast<int>(eq) + 2);
 }
 
 // ---- sections ----------------------------------------------------------------------------
 
-std::string parse_law(const Context& ctx, const YAML::Node& n, const std::string& path) {
-  const std::string s = as_string(ctx, n, path);
-  if (law_registered(s)) return s;
-  std::string list;
-  for (const auto& name : registered_laws()) list += (list.empty() ? "" : ", ") + name;
-  ctx.fail(n, path, "unknown law '" + s + "'; expected one of: " + list);
-}
-
 void read_controller(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   const MapReader m(ctx, n, "controller", {"law", "a", "b", "h", "T", "tick"});
   ControllerSpec& c = sc.controller;
-  c.law = parse_law(ctx, m.required("law"), m.path("law"));
-  c.a = positive(ctx, m.required("a"), m.path("a"));
+  c.law = as_string(ctx, m.required("law"), m.path("law"));
+  c.a = as_number(ctx, m.required("a"), m.path("a"));
   if (c.law == kFiniteTimeLaw) {
-    c.b = positive(ctx, m.required("b"), m.path("b"));
-    c.h = positive(ctx, m.required("h"), m.path("h"), 1e3);
+    c.b = as_number(ctx, m.required("b"), m.path("b"));
+    c.h = as_number(ctx, m.required("h"), m.path("h"));
   } else {
-    c.b = positive_or(ctx, m, "b", 1.0);
-    c.h = positive_or(ctx, m, "h", 1.0);
+    c.b = number_or(ctx, m, "b", 1.0);
+    c.h = number_or(ctx, m, "h", 1.0);
   }
-  c.T = positive(ctx, m.required("T"), m.path("T"));
-  const YAML::Node tick = m.required("tick");
-  c.tick = positive(ctx, tick, m.path("tick"), kMaxMagnitude, kMinPeriod);
-  if (c.tick > c.T) {
-    ctx.fail(tick, m.path("tick"),
-             "tick " + fmt_num(c.tick) + " s is longer than T = " + fmt_num(c.T) + " s");
-  }
+  c.T = as_number(ctx, m.required("T"), m.path("T"));
+  c.tick = as_number(ctx, m.required("tick"), m.path("tick"));
 }
 
 void read_collision(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   const MapReader m(ctx, n, "collision", {"gamma", "radius"});
-  const YAML::Node g = m.required("gamma");
-  sc.collision.gamma = as_number(ctx, g, m.path("gamma"));
-  if (sc.collision.gamma < 0) {
-    ctx.fail(g, m.path("gamma"), "must be >= 0, got " + fmt_num(sc.collision.gamma));
-  }
-  sc.collision.radius = positive(ctx, m.required("radius"), m.path("radius"), 1e3);
-  if (sc.collision.gamma > kMaxCoordinate) {
-    ctx.fail(g, m.path("gamma"), "must be <= 1e6 (simulator limit), got " + fmt_num(sc.collision.gamma));
-  }
+  sc.collision.gamma = as_number(ctx, m.required("gamma"), m.path("gamma"));
+  sc.collision.radius = as_number(ctx, m.required("radius"), m.path("radius"));
 }
 
 void read_physics(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   const MapReader m(ctx, n, "physics", {"step", "max_force", "motor_tau", "height"});
   PhysicsSpec& p = sc.physics;
-  p.step = positive_or(ctx, m, "step", p.step, 1.0, kMinPeriod);
-  p.max_force = positive_or(ctx, m, "max_force", p.max_force);
-  p.motor_tau = positive_or(ctx, m, "motor_tau", p.motor_tau, 1e6);
+  p.step = number_or(ctx, m, "step", p.step);
+  p.max_force = number_or(ctx, m, "max_force", p.max_force);
+  p.motor_tau = number_or(ctx, m, "motor_tau", p.motor_tau);
   p.height = number_or(ctx, m, "height", p.height);
-  if (p.height < 0 || p.height > 1e3) {
-    ctx.fail(m.optional("height"), m.path("height"), "must be within [0, 1000], got " + fmt_num(p.height));
-  }
-  if (p.motor_tau < p.step) {
-    ctx.fail(m.optional("motor_tau") ? m.optional("motor_tau") : m.optional("step"),
-             m.path(m.has("motor_tau") ? "motor_tau" : "step"),
-             "motor_tau " + fmt_num(p.motor_tau) + " s is shorter than the physics step " +
-                 fmt_num(p.step) + " s (the discrete motor would overshoot)");
-  }
-}
-
-void check_tick_multiple(const Context& ctx, const YAML::Node& root, const Scenario& sc) {
-  const double ratio = sc.controller.tick / sc.physics.step;
-  const double whole = std::round(ratio);
-  if (whole < 1 || std::abs(ratio - whole) > 1e-9 * ratio) {
-    const YAML::Node tick = root["controller"]["tick"];
-    ctx.fail(tick, "controller.tick",
-             "tick " + fmt_num(sc.controller.tick) + " s is not a whole multiple of physics.step " +
-                 fmt_num(sc.physics.step) + " s");
-  }
 }
 
 RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, int d) {
@@ -491,13 +465,9 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
     const YAML::Node nm = n["name"];
     if (!nm) ctx.fail(n, fallback + ".name", "required field is missing");
     r.name = as_string(ctx, nm, fallback + ".name");
-    if (!valid_identifier(r.name)) {
-      ctx.fail(nm, fallback + ".name",
-               "robot names use letters, digits, '_', '-' or '.' (at most 64), got '" + r.name +
-                   "'");
-    }
   }
-  const MapReader m(ctx, n, "robots." + r.name,
+  // Fields are named by the robot's name; a name validate() will refuse is not used in paths.
+  const MapReader m(ctx, n, valid_identifier(r.name) ? "robots." + r.name : fallback,
                     {"name", "role", "start", "target", "S", "S_model", "mass", "body", "shape",
                      "radius", "size"});
   const YAML::Node role = m.required("role");
@@ -507,28 +477,22 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
   } else if (role_s == "follower") {
     r.role = Role::follower;
   } else {
-    ctx.fail(role, m.path("role"), "expected leader or follower, got '" + role_s + "'");
+    ctx.fail(role, m.path("role"), "expected leader or follower, got " + quoted(role_s));
   }
   r.start_W = as_vector(ctx, m.required("start"), m.path("start"), d, 0.0);
   if (r.role == Role::follower) {
     r.target_W = as_vector(ctx, m.required("target"), m.path("target"), d, 0.0);
   } else {
-    r.target_W = r.start_W;
-    if (const YAML::Node t = m.optional("target")) {
-      const Vec3 tv = as_vector(ctx, t, m.path("target"), d, 0.0);
-      const double scale = 1.0 + r.start_W.norm();
-      if ((tv - r.start_W).norm() > 1e-12 * scale) {
-        ctx.fail(t, m.path("target"),
-                 "leaders are stationary: a leader's target must equal its start");
-      }
-    }
+    // validate() checks a leader's target equals its start; parse_scenario() then uses the start.
+    const YAML::Node t = m.optional("target");
+    r.target_W = t ? as_vector(ctx, t, m.path("target"), d, 0.0) : r.start_W;
   }
-  if (const YAML::Node s = m.optional("S")) r.S = as_positive_diagonal(ctx, s, m.path("S"), d);
+  if (const YAML::Node s = m.optional("S")) r.S = as_vector(ctx, s, m.path("S"), d, 1.0);
   r.S_model = r.S;
   if (const YAML::Node s = m.optional("S_model")) {
-    r.S_model = as_positive_diagonal(ctx, s, m.path("S_model"), d);
+    r.S_model = as_vector(ctx, s, m.path("S_model"), d, 1.0);
   }
-  r.mass = positive_or(ctx, m, "mass", 1.0);
+  r.mass = number_or(ctx, m, "mass", 1.0);
   if (const YAML::Node b = m.optional("body")) {
     const std::string k = as_string(ctx, b, m.path("body"));
     if (k == "static") {
@@ -538,7 +502,7 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
     } else if (k == "dynamic") {
       r.body = BodyKind::dynamic;
     } else {
-      ctx.fail(b, m.path("body"), "expected static, kinematic or dynamic, got '" + k + "'");
+      ctx.fail(b, m.path("body"), "expected static, kinematic or dynamic, got " + quoted(k));
     }
   }
   if (const YAML::Node sh = m.optional("shape")) {
@@ -550,104 +514,65 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
     } else if (k == "box") {
       r.shape = Shape::box;
     } else {
-      ctx.fail(sh, m.path("shape"), "expected sphere, cylinder or box, got '" + k + "'");
+      ctx.fail(sh, m.path("shape"), "expected sphere, cylinder or box, got " + quoted(k));
     }
   }
-  if (const YAML::Node rad = m.optional("radius")) r.radius = positive(ctx, rad, m.path("radius"), 1e3, 1e-6);
-  if (const YAML::Node sz = m.optional("size")) {
-    if (r.shape != Shape::box) ctx.fail(sz, m.path("size"), "size is for shape: box (edge lengths)");
-    // Edge lengths x, y, z: three entries in either dimension (a box has a height in 2-D too).
-    Vec3 v = as_vector(ctx, sz, m.path("size"), 3, 0.0, /*coordinates=*/false);
-    for (int k = 0; k < 3; ++k) {
-      if (!(v[k] >= 1e-6 && v[k] <= 2e3)) {
-        ctx.fail(sz[k], m.path("size") + "[" + std::to_string(k) + "]",
-                 "edge lengths must be within [1e-6, 2000] m, got " + fmt_num(v[k]));
-      }
-    }
-    r.size = v;
-  }
-  if (r.radius && r.shape == Shape::box) {
-    ctx.fail(m.optional("radius"), m.path("radius"), "a box has a size, not a radius");
-  }
+  if (const YAML::Node rad = m.optional("radius")) r.radius = as_number(ctx, rad, m.path("radius"));
+  // Edge lengths x, y, z: three entries in either dimension (a box has a height in 2-D too).
+  if (const YAML::Node sz = m.optional("size")) r.size = as_vector(ctx, sz, m.path("size"), 3, 0.0);
   return r;
-}
-
-// Two bodies closer than 2 radius overlap. Sweep-and-prune on x: O(n log n) for spread teams.
-void check_spacing(const Context& ctx, const YAML::Node& robots, const Scenario& sc, bool targets) {
-  const bool uniform = sc.uniform_bodies();
-  double r_max = 0;
-  for (int i = 0; i < sc.n(); ++i) r_max = std::max(r_max, sc.bounding_radius(i));
-  const double max_gap = 2.0 * r_max;
-  std::vector<int> order(sc.robots.size());
-  std::iota(order.begin(), order.end(), 0);
-  auto pos = [&](int i) -> const Vec3& {
-    return targets ? sc.robots[i].target_W : sc.robots[i].start_W;
-  };
-  std::sort(order.begin(), order.end(), [&](int x, int y) { return pos(x).x() < pos(y).x(); });
-  for (std::size_t a = 0; a < order.size(); ++a) {
-    for (std::size_t b = a + 1; b < order.size(); ++b) {
-      const int i = order[a], j = order[b];
-      if (pos(j).x() - pos(i).x() >= max_gap) break;
-      const double min_gap = sc.bounding_radius(i) + sc.bounding_radius(j);
-      const double dist = (pos(j) - pos(i)).norm();
-      if (dist < min_gap) {
-        const int later = std::max(i, j), earlier = std::min(i, j);
-        const char* what = targets ? "target" : "start";
-        YAML::Node at = robots[later][what] ? robots[later][what] : robots[later]["start"];
-        const std::string bound = uniform ? "2*radius = " + fmt_num(min_gap)
-                                          : "the sum of their bounding radii, " + fmt_num(min_gap);
-        ctx.fail(at, "robots." + sc.robots[later].name + "." + what,
-                 std::string(what) + " is " + fmt_num(dist) + " m from robot '" +
-                     sc.robots[earlier].name + "', closer than " + bound +
-                     " m (the bodies would overlap)");
-      }
-    }
-  }
 }
 
 void read_graph(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   if (n.IsScalar()) {
+    ctx.note(n, "graph");
     if (n.Scalar() != "complete") {
-      ctx.fail(n, "graph", "expected 'complete' or {edges: [[A, B], ...]}, got '" + n.Scalar() + "'");
+      ctx.fail(n, "graph", "expected 'complete' or {edges: [[A, B], ...]}, got " + quoted(n.Scalar()));
     }
     sc.complete_graph = true;
-    const int nr = sc.n();
-    for (int i = 0; i < nr; ++i) {
-      for (int j = i + 1; j < nr; ++j) sc.edges.push_back({i, j});
+    const std::size_t nr = sc.robots.size();
+    // n(n-1)/2 refused before it is allocated (nr <= kMaxRobots: no overflow).
+    const std::size_t count = nr * (nr - std::min<std::size_t>(nr, 1)) / 2;
+    if (count > limits::kMaxEdges) {
+      ctx.fail(n, "graph",
+               "complete with " + std::to_string(nr) + " robots is " + std::to_string(count) +
+                   " edges, more than the limit of " + std::to_string(limits::kMaxEdges) +
+                   "; list the edges instead");
+    }
+    sc.edges.reserve(count);
+    for (int i = 0; i < sc.n(); ++i) {
+      for (int j = i + 1; j < sc.n(); ++j) sc.edges.push_back({i, j});
     }
     return;
   }
   const MapReader m(ctx, n, "graph", {"edges"});
   const YAML::Node edges = m.required("edges");
+  ctx.note(edges, "graph.edges");
   if (!edges.IsSequence()) {
     ctx.fail(edges, "graph.edges", std::string("expected a list of [A, B] pairs, got ") +
                                        kind_name(edges));
   }
+  check_length(ctx, edges, "graph.edges", limits::kMaxEdges, "edges");
   std::unordered_map<std::string, int> by_name;  // edges of large teams: no O(n) lookups
   for (int k = 0; k < sc.n(); ++k) by_name.emplace(sc.robots[k].name, k);
   auto index_of = [&](const YAML::Node& e, const std::string& path) {
     const std::string nm = as_string(ctx, e, path);
     const auto it = by_name.find(nm);
-    if (it == by_name.end()) ctx.fail(e, path, "unknown robot '" + nm + "'");
+    if (it == by_name.end()) ctx.fail(e, path, "unknown robot " + quoted(nm));
     return it->second;
   };
-  std::set<std::pair<int, int>> seen;
+  sc.edges.reserve(edges.size());
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const std::string path = "graph.edges[" + std::to_string(k) + "]";
     const YAML::Node e = edges[k];
+    ctx.note(e, path);
     if (!e.IsSequence() || e.size() != 2) {
       ctx.fail(e, path, "an edge is a pair of robot names [A, B]");
     }
     const int i = index_of(e[0], path + "[0]");
     const int j = index_of(e[1], path + "[1]");
-    if (i == j) ctx.fail(e, path, "self-loop: robot '" + sc.robots[i].name + "' joined to itself");
-    if (!seen.insert({std::min(i, j), std::max(i, j)}).second) {
-      ctx.fail(e, path, "duplicate edge between '" + sc.robots[i].name + "' and '" +
-                            sc.robots[j].name + "' (edges are undirected)");
-    }
     sc.edges.push_back({i, j});
   }
-  if (sc.edges.empty()) ctx.fail(edges, "graph.edges", "the graph has no edges");
 }
 
 void read_expect(const Context& ctx, const YAML::Node& n, Scenario& sc) {
@@ -660,108 +585,109 @@ void read_expect(const Context& ctx, const YAML::Node& n, Scenario& sc) {
     if (const YAML::Node v = m.optional(f.key)) e.*f.field = as_number(ctx, v, m.path(f.key));
   }
   for (const auto& f : Expectation::kCounts) {
-    if (const YAML::Node v = m.optional(f.key)) {
-      e.*f.field = as_integer(ctx, v, m.path(f.key));
-      if (*(e.*f.field) < 0) ctx.fail(v, m.path(f.key), "must be >= 0");
-    }
+    if (const YAML::Node v = m.optional(f.key)) e.*f.field = as_integer(ctx, v, m.path(f.key));
   }
   if (e.empty()) ctx.fail(n, "expect", "an expect block needs at least one check");
 }
 
-Scenario read_root(const Context& ctx, const YAML::Node& root) {
+void read_root(const Context& ctx, const YAML::Node& root, Scenario& sc) {
   if (root.IsNull() || !root.IsDefined()) {
     throw InputError({ctx.file(), 0, 0}, "", "the scenario file is empty");
   }
   const MapReader m(ctx, root, "",
                     {"name", "description", "seed", "dimension", "duration", "controller",
                      "collision", "physics", "record", "metrics", "graph", "robots", "expect"});
-  Scenario sc;
   sc.source = ctx.file();
-  {
-    const YAML::Node nm = m.required("name");
-    sc.name = as_string(ctx, nm, "name");
-    if (!valid_identifier(sc.name)) {
-      ctx.fail(nm, "name",
-               "used as a folder name: letters, digits, '_', '-' or '.' (at most 64), got '" +
-                   sc.name + "'");
-    }
-  }
+  sc.name = as_string(ctx, m.required("name"), "name");
   if (const YAML::Node dsc = m.optional("description")) {
     sc.description = as_string(ctx, dsc, "description");
   }
   if (const YAML::Node sd = m.optional("seed")) {
-    const long seed = as_integer(ctx, sd, "seed");
-    if (seed < 0) ctx.fail(sd, "seed", "must be >= 0, got " + std::to_string(seed));
-    sc.seed = static_cast<std::uint64_t>(seed);
+    // Any value of the 64-bit seed; a sign is an error (a seed is not a quantity).
+    ctx.note(sd, "seed");
+    const bool negative = sd.IsScalar() && !sd.Scalar().empty() && sd.Scalar()[0] == '-';
+    std::uint64_t seed = 0;
+    if (!negative && sd.IsScalar() && YAML::convert<std::uint64_t>::decode(sd, seed)) {
+      sc.seed = seed;
+    } else {
+      const long v = as_integer(ctx, sd, "seed");
+      if (v < 0) ctx.fail(sd, "seed", "must be >= 0, got " + std::to_string(v));
+      sc.seed = static_cast<std::uint64_t>(v);
+    }
   }
   {
     const YAML::Node dn = m.required("dimension");
     const long d = as_integer(ctx, dn, "dimension");
-    if (d != 2 && d != 3) ctx.fail(dn, "dimension", "must be 2 or 3, got " + std::to_string(d));
+    if (d < std::numeric_limits<int>::min() || d > std::numeric_limits<int>::max()) {
+      ctx.fail(dn, "dimension", "must be 2 or 3, got " + std::to_string(d));  // as validate() says
+    }
     sc.dimension = static_cast<int>(d);
+    spec_checks::check_dimension(sc);  // vectors cannot be read without it
   }
-  sc.duration = positive(ctx, m.required("duration"), "duration");
+  sc.duration = as_number(ctx, m.required("duration"), "duration");
   read_controller(ctx, m.required("controller"), sc);
-  if (sc.duration / sc.controller.tick > 1e9) {
-    ctx.fail(m.required("duration"), "duration",
-             "more than 1e9 control ticks (duration / controller.tick); shorten it or lengthen the tick");
-  }
   read_collision(ctx, m.required("collision"), sc);
   if (const YAML::Node p = m.optional("physics")) read_physics(ctx, p, sc);
-  check_tick_multiple(ctx, root, sc);
   if (const YAML::Node r = m.optional("record")) {
     const MapReader rm(ctx, r, "record", {"every", "format"});
     if (const YAML::Node fm = rm.optional("format")) {
       const std::string f = as_string(ctx, fm, "record.format");
-      if (f != "csv" && f != "binary") ctx.fail(fm, "record.format", "expected csv or binary, got '" + f + "'");
+      if (f != "csv" && f != "binary") {
+        ctx.fail(fm, "record.format", "expected csv or binary, got " + quoted(f));
+      }
       sc.record_binary = f == "binary";
     }
     if (const YAML::Node ev = rm.optional("every")) {
+      // Clamped into [0, 2^30]: 0 stands for every value < 1, which validate() refuses.
       const long every = as_integer(ctx, ev, "record.every");
-      if (every < 1) ctx.fail(ev, "record.every", "must be >= 1 (a stride in control ticks)");
-      sc.record_every = static_cast<int>(std::min<long>(every, 1L << 30));
+      sc.record_every = static_cast<int>(std::clamp<long>(every, 0, limits::kMaxRecordEvery));
     }
   }
   if (const YAML::Node mt = m.optional("metrics")) {
     const MapReader mm(ctx, mt, "metrics", {"tolerance"});
-    sc.tolerance = positive_or(ctx, mm, "tolerance", sc.tolerance, kMaxCoordinate);
+    sc.tolerance = number_or(ctx, mm, "tolerance", sc.tolerance);
   }
 
   const YAML::Node robots = m.required("robots");
+  ctx.note(robots, "robots");
   if (!robots.IsSequence()) {
     ctx.fail(robots, "robots", std::string("expected a list of robots, got ") + kind_name(robots));
   }
-  std::set<std::string> names;
+  check_length(ctx, robots, "robots", limits::kMaxRobots, "robots");
+  sc.robots.reserve(robots.size());
   for (std::size_t k = 0; k < robots.size(); ++k) {
-    RobotSpec r = read_robot(ctx, robots[k], k, sc.dimension);
-    if (!names.insert(r.name).second) {
-      ctx.fail(robots[k]["name"], "robots[" + std::to_string(k) + "].name",
-               "duplicate robot name '" + r.name + "'");
-    }
-    sc.robots.push_back(std::move(r));
+    sc.robots.push_back(read_robot(ctx, robots[k], k, sc.dimension));
   }
-  const auto leaders = std::count_if(sc.robots.begin(), sc.robots.end(),
-                                     [](const RobotSpec& r) { return r.role == Role::leader; });
-  if (leaders == 0) ctx.fail(robots, "robots", "no leader: at least one robot needs role: leader");
-  if (leaders == static_cast<long>(sc.robots.size())) {
-    ctx.fail(robots, "robots", "no follower: at least one robot needs role: follower");
-  }
-  check_spacing(ctx, robots, sc, /*targets=*/false);
-  check_spacing(ctx, robots, sc, /*targets=*/true);
-
   read_graph(ctx, m.required("graph"), sc);
   if (const YAML::Node e = m.optional("expect")) read_expect(ctx, e, sc);
-  return sc;
+}
+
+// Old Mac files end lines with a lone CR, which YAML does not read as a line break.
+std::string normalise_line_ends(const std::string& text) {
+  if (text.find('\r') == std::string::npos) return text;
+  std::string out = text;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    if (out[k] == '\r' && (k + 1 == out.size() || out[k + 1] != '\n')) out[k] = '\n';
+  }
+  return out;
 }
 
 }  // namespace
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                         const std::vector<Override>& overrides) {
-  Context ctx(source);
+  Scenario sc;
+  sc.source = source;
+  Context ctx(source, sc.locations);
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    std::vector<YAML::Node> docs = YAML::LoadAll(normalise_line_ends(yaml_text));
+    if (docs.size() > 1) {
+      const YAML::Mark at = docs[1].Mark();
+      throw InputError(at.is_null() ? Location{source, 0, 0} : Location{source, at.line + 1, at.column + 1},
+                       "", "a second YAML document ('---'): a scenario file holds one scenario");
+    }
+    if (!docs.empty()) root = docs[0];
   } catch (const YAML::Exception& e) {
     const Location at = e.mark.is_null() ? Location{source, 0, 0}
                                          : Location{source, e.mark.line + 1, e.mark.column + 1};
@@ -769,13 +695,18 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   }
   try {
     for (const auto& ov : overrides) apply_override(ctx, root, ov);
-    return read_root(ctx, root);
+    read_root(ctx, root, sc);
   } catch (const YAML::Exception& e) {
     // A shape the reader did not anticipate: still one line, never an exception dump.
     throw InputError({source, e.mark.is_null() ? 0 : e.mark.line + 1,
                       e.mark.is_null() ? 0 : e.mark.column + 1},
                      "", "unexpected structure: " + e.msg);
   }
+  validate(sc);
+  for (RobotSpec& r : sc.robots) {
+    if (r.role == Role::leader) r.target_W = r.start_W;  // validated equal (to rounding)
+  }
+  return sc;
 }
 
 std::string scenario_yaml(const Scenario& sc) {
@@ -862,18 +793,42 @@ std::string scenario_yaml(const Scenario& sc) {
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
+  const fs::file_status st = fs::status(path, ec);
+  if (fs::is_directory(st)) {
     throw InputError({path, 0, 0}, "", "is a folder, not a scenario file");
+  }
+  // A FIFO, a device (/dev/zero) or a socket could be read forever: regular files only.
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st)) {
+    throw InputError({path, 0, 0}, "", "is not a regular file (a pipe, device or socket); give a scenario file");
+  }
+  if (!ec && fs::exists(st)) {
+    const auto size = fs::file_size(path, ec);
+    if (!ec && size > limits::kMaxFileBytes) {
+      throw InputError({path, 0, 0}, "",
+                       "the file is " + std::to_string(size) + " bytes, more than the limit of " +
+                           std::to_string(limits::kMaxFileBytes) + " (64 MiB) for a scenario file");
+    }
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError({path, 0, 0}, "", std::string("cannot read the file: ") + std::strerror(errno));
   }
-  std::stringstream buf;
-  buf << in.rdbuf();
+  // Read at most one chunk past the limit, even if the file grew since it was measured.
+  std::string text;
+  std::vector<char> chunk(1 << 16);
+  while (in && text.size() <= limits::kMaxFileBytes) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+  }
   if (in.bad()) throw InputError({path, 0, 0}, "", "cannot read the file");
-  return parse_scenario(buf.str(), path, overrides);
+  if (text.size() > limits::kMaxFileBytes) {
+    throw InputError({path, 0, 0}, "",
+                     "the file is more than the limit of " + std::to_string(limits::kMaxFileBytes) +
+                         " bytes (64 MiB) for a scenario file");
+  }
+  return parse_scenario(text, path, overrides);
 }
 
 }  // namespace bfsim

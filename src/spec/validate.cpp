@@ -1,9 +1,330 @@
+// validate(): every range, limit and relation a Scenario must satisfy, whoever built it. The YAML
+// reader only checks form and records where each field was written (Scenario::locations); the
+// messages here are the ones the reader used to give, located through that record.
 #include "bfsim/spec/validate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <unordered_set>
+
+#include "bfsim/control/registry.hpp"
+#include "bfsim/spec/geometry.hpp"
+#include "bfsim/spec/limits.hpp"
+#include "checks.hpp"
+#include "text.hpp"
 
 namespace bfsim {
 
-// The YAML reader still checks as it reads; the checks move here (issue: validation separate
-// from parsing).
-void validate(const Scenario&) {}
+namespace {
+
+using namespace limits;
+using spec_text::fmt_near;
+using spec_text::fmt_num;
+using spec_text::quoted;
+using spec_text::valid_identifier;
+
+class Checker {
+ public:
+  explicit Checker(const Scenario& sc) : sc_(sc) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& problem,
+                         const std::string& fallback = "") const {
+    throw InputError(sc_.location_of(path, fallback), path, problem);
+  }
+
+  bool given(const std::string& path) const { return sc_.locations.has(path); }
+
+  // A number in (0, hi] and >= lo.
+  void positive(const std::string& path, double v, double hi = kMaxMagnitude, double lo = 0) const {
+    if (!(v > 0)) fail(path, "must be > 0, got " + fmt_num(v));
+    if (v < lo) fail(path, "must be >= " + fmt_num(lo) + ", got " + fmt_near(v, lo));
+    if (!(v <= hi)) {
+      fail(path, "must be <= " + fmt_num(hi) + " (simulator limit), got " + fmt_near(v, hi));
+    }
+  }
+
+  void finite(const std::string& path, double v) const {
+    if (!std::isfinite(v)) fail(path, "must be a finite number, got " + fmt_num(v));
+  }
+
+  // d coordinates within +-kMaxCoordinate.
+  void coordinates(const std::string& path, const Vec3& v) const {
+    for (int k = 0; k < sc_.dimension; ++k) {
+      const std::string at = path + "[" + std::to_string(k) + "]";
+      finite(at, v[k]);
+      if (std::abs(v[k]) > kMaxCoordinate) {
+        fail(at, "must be within +-" + fmt_num(kMaxCoordinate) + " (simulator limit), got " +
+                     fmt_near(v[k], std::copysign(kMaxCoordinate, v[k])));
+      }
+    }
+  }
+
+  // A diagonal (S, S_model): d entries within [1e-9, 1e9].
+  void diagonal(const std::string& path, const Vec3& v) const {
+    for (int k = 0; k < sc_.dimension; ++k) {
+      const std::string at = path + "[" + std::to_string(k) + "]";
+      finite(at, v[k]);
+      if (!(v[k] > 0)) fail(at, "diagonal entries must be > 0, got " + fmt_num(v[k]));
+      if (v[k] < kMinMagnitude || v[k] > kMaxMagnitude) {
+        fail(at, "diagonal entries must be within [1e-9, 1e9] (simulator limit), got " +
+                     fmt_near(v[k], v[k] < 1 ? kMinMagnitude : kMaxMagnitude));
+      }
+    }
+  }
+
+ private:
+  const Scenario& sc_;
+};
+
+void check_controller(const Checker& ck, const Scenario& sc) {
+  const ControllerSpec& c = sc.controller;
+  if (!law_registered(c.law)) {
+    std::string list;
+    for (const auto& name : registered_laws()) list += (list.empty() ? "" : ", ") + name;
+    ck.fail("controller.law", "unknown law " + quoted(c.law) + "; expected one of: " + list);
+  }
+  ck.positive("controller.a", c.a, kMaxMagnitude, kMinMagnitude);
+  ck.positive("controller.b", c.b, kMaxMagnitude, kMinMagnitude);
+  ck.positive("controller.h", c.h, sc.finite_time() ? kMaxExponent : kMaxMagnitude, kMinMagnitude);
+  ck.positive("controller.T", c.T);
+  ck.positive("controller.tick", c.tick, kMaxMagnitude, kMinPeriod);
+  if (c.tick > c.T) {
+    ck.fail("controller.tick", "tick " + fmt_near(c.tick, c.T) + " s is longer than T = " +
+                                   fmt_num(c.T) + " s");
+  }
+}
+
+void check_collision(const Checker& ck, const Scenario& sc) {
+  const double g = sc.collision.gamma;
+  ck.finite("collision.gamma", g);
+  if (g < 0) ck.fail("collision.gamma", "must be >= 0, got " + fmt_num(g));
+  ck.positive("collision.radius", sc.collision.radius, kMaxRadius);
+  if (g > kMaxCoordinate) {
+    ck.fail("collision.gamma", "must be <= 1e6 (simulator limit), got " + fmt_near(g, kMaxCoordinate));
+  }
+}
+
+void check_physics(const Checker& ck, const Scenario& sc) {
+  const PhysicsSpec& p = sc.physics;
+  ck.positive("physics.step", p.step, kMaxPhysicsStep, kMinPeriod);
+  ck.positive("physics.max_force", p.max_force, kMaxMagnitude, kMinMagnitude);
+  ck.positive("physics.motor_tau", p.motor_tau, kMaxMotorTau);
+  if (!(p.height >= 0 && p.height <= kMaxHeight)) {
+    ck.fail("physics.height", "must be within [0, 1000], got " +
+                                  fmt_near(p.height, p.height < 0 ? 0.0 : kMaxHeight));
+  }
+  if (p.motor_tau < p.step) {
+    // Blame the field the user wrote (a file that sets only step is told about step).
+    const bool tau = ck.given("physics.motor_tau") || !ck.given("physics.step");
+    ck.fail(tau ? "physics.motor_tau" : "physics.step",
+            "motor_tau " + fmt_near(p.motor_tau, p.step) + " s is shorter than the physics step " +
+                fmt_num(p.step) + " s (the discrete motor would overshoot)");
+  }
+}
+
+void check_time_steps(const Checker& ck, const Scenario& sc) {
+  const double tick = sc.controller.tick, step = sc.physics.step;
+  const double ratio = tick / step;
+  const double whole = std::round(ratio);
+  if (whole < 1 || std::abs(ratio - whole) > 1e-9 * ratio) {
+    ck.fail("controller.tick", "tick " + fmt_num(tick) + " s is not a whole multiple of physics.step " +
+                                   fmt_num(step) + " s");
+  }
+  if (ratio > kMaxStepsPerTick) {
+    ck.fail("controller.tick", "tick / physics.step = " + fmt_num(whole) +
+                                   " physics steps per control tick, more than the limit of 1e7");
+  }
+  if (sc.duration / step > kMaxPhysicsSteps) {
+    ck.fail("duration", "more than 1e10 physics steps (duration / physics.step); shorten it or "
+                        "lengthen the step");
+  }
+}
+
+void check_robot(const Checker& ck, const Scenario& sc, int k) {
+  const RobotSpec& r = sc.robots[k];
+  const std::string base = "robots." + r.name;
+  ck.coordinates(base + ".start", r.start_W);
+  ck.coordinates(base + ".target", r.target_W);
+  if (r.role == Role::leader) {
+    const double scale = 1.0 + r.start_W.norm();
+    if (!((r.target_W - r.start_W).norm() <= 1e-12 * scale)) {
+      ck.fail(base + ".target", "leaders are stationary: a leader's target must equal its start",
+              base + ".start");
+    }
+  }
+  ck.diagonal(base + ".S", r.S);
+  ck.diagonal(base + ".S_model", r.S_model);
+  ck.positive(base + ".mass", r.mass, kMaxMagnitude, kMinMagnitude);
+  if (r.radius) ck.positive(base + ".radius", *r.radius, kMaxRadius, kMinRobotRadius);
+  if (r.size) {
+    if (r.shape != Shape::box) ck.fail(base + ".size", "size is for shape: box (edge lengths)");
+    for (int c = 0; c < 3; ++c) {
+      const double v = (*r.size)[c];
+      if (!(v >= kMinBoxEdge && v <= kMaxBoxEdge)) {
+        ck.fail(base + ".size[" + std::to_string(c) + "]",
+                "edge lengths must be within [1e-6, 2000] m, got " +
+                    fmt_near(v, v < 1 ? kMinBoxEdge : kMaxBoxEdge));
+      }
+    }
+  }
+  if (r.radius && r.shape == Shape::box) ck.fail(base + ".radius", "a box has a size, not a radius");
+}
+
+// Two bodies closer than the sum of their bounding radii overlap; two points that coincide
+// (spec/geometry.hpp) have no bearing, whatever the radii. Sweep-and-prune on x: O(n log n) for
+// spread teams.
+void check_spacing(const Checker& ck, const Scenario& sc, bool targets) {
+  const bool uniform = sc.uniform_bodies();
+  auto pos = [&](int i) -> const Vec3& {
+    return targets ? sc.robots[i].target_W : sc.robots[i].start_W;
+  };
+  double r_max = 0, p_max = 1;
+  for (int i = 0; i < sc.n(); ++i) {
+    r_max = std::max(r_max, sc.bounding_radius(i));
+    p_max = std::max(p_max, pos(i).norm());
+  }
+  // Coincident points are within 1e-12 * max(1, |p|) of each other (a little margin on top).
+  const double window = std::max(2.0 * r_max, 2e-12 * p_max);
+  std::vector<int> order(sc.robots.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return pos(x).x() < pos(y).x(); });
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    for (std::size_t b = a + 1; b < order.size(); ++b) {
+      const int i = order[a], j = order[b];
+      if (pos(j).x() - pos(i).x() >= window) break;
+      const double min_gap = sc.bounding_radius(i) + sc.bounding_radius(j);
+      const double dist = (pos(j) - pos(i)).norm();
+      const bool overlap = dist < min_gap;
+      if (!overlap && !coincident(pos(i), pos(j))) continue;
+      const int later = std::max(i, j), earlier = std::min(i, j);
+      const char* what = targets ? "target" : "start";
+      const std::string base = "robots." + sc.robots[later].name;
+      std::string problem = std::string(what) + " is " + fmt_near(dist, min_gap) + " m from robot '" +
+                            sc.robots[earlier].name + "', ";
+      if (overlap) {
+        problem += "closer than " + (uniform ? "2*radius = " + fmt_num(min_gap)
+                                             : "the sum of their bounding radii, " + fmt_num(min_gap)) +
+                   " m (the bodies would overlap)";
+      } else {
+        problem += "so close the bearing between them is undefined (they coincide within 1e-12 of "
+                   "their coordinates' magnitude)";
+      }
+      ck.fail(base + "." + what, problem, base + ".start");
+    }
+  }
+}
+
+void check_graph(const Checker& ck, const Scenario& sc) {
+  const std::size_t n = sc.robots.size();
+  if (sc.edges.empty()) ck.fail("graph.edges", "the graph has no edges", "graph");
+  if (sc.edges.size() > kMaxEdges) {
+    ck.fail("graph.edges", std::to_string(sc.edges.size()) + " edges, more than the limit of " +
+                               std::to_string(kMaxEdges), "graph");
+  }
+  if (sc.complete_graph) {
+    bool canonical = sc.edges.size() == n * (n - 1) / 2;
+    for (std::size_t i = 0, k = 0; canonical && i < n; ++i) {
+      for (std::size_t j = i + 1; canonical && j < n; ++j, ++k) {
+        canonical = sc.edges[k].i == static_cast<int>(i) && sc.edges[k].j == static_cast<int>(j);
+      }
+    }
+    if (canonical) return;  // every pair once, in order: nothing more to check
+    if (sc.edges.size() != n * (n - 1) / 2) {
+      ck.fail("graph", "a complete graph of " + std::to_string(n) + " robots has " +
+                           std::to_string(n * (n - 1) / 2) + " edges, got " +
+                           std::to_string(sc.edges.size()));
+    }
+  }
+  std::unordered_set<std::uint64_t> seen;
+  seen.reserve(sc.edges.size());
+  for (std::size_t k = 0; k < sc.edges.size(); ++k) {
+    const std::string path = "graph.edges[" + std::to_string(k) + "]";
+    const Edge& e = sc.edges[k];
+    for (int end : {e.i, e.j}) {
+      if (end < 0 || static_cast<std::size_t>(end) >= n) {
+        ck.fail(path, "robot index " + std::to_string(end) + " is not below the number of robots, " +
+                          std::to_string(n), "graph");
+      }
+    }
+    if (e.i == e.j) {
+      ck.fail(path, "self-loop: robot '" + sc.robots[e.i].name + "' joined to itself", "graph");
+    }
+    const auto lo = static_cast<std::uint64_t>(std::min(e.i, e.j));
+    const auto hi = static_cast<std::uint64_t>(std::max(e.i, e.j));
+    if (!seen.insert(lo * n + hi).second) {
+      ck.fail(path, "duplicate edge between '" + sc.robots[e.i].name + "' and '" +
+                        sc.robots[e.j].name + "' (edges are undirected)", "graph");
+    }
+  }
+}
+
+void check_expect(const Checker& ck, const Scenario& sc) {
+  const Expectation& e = sc.expect;
+  for (const auto& f : Expectation::kNumbers) {
+    if (e.*f.field) ck.finite(std::string("expect.") + f.key, *(e.*f.field));
+  }
+  for (const auto& f : Expectation::kCounts) {
+    if (e.*f.field && *(e.*f.field) < 0) ck.fail(std::string("expect.") + f.key, "must be >= 0");
+  }
+}
+
+}  // namespace
+
+namespace spec_checks {
+
+void check_dimension(const Scenario& sc) {
+  if (sc.dimension != 2 && sc.dimension != 3) {
+    Checker(sc).fail("dimension", "must be 2 or 3, got " + std::to_string(sc.dimension));
+  }
+}
+
+}  // namespace spec_checks
+
+void validate(const Scenario& sc) {
+  const Checker ck(sc);
+  if (!valid_identifier(sc.name)) {
+    ck.fail("name", "used as a folder name: letters, digits, '_', '-' or '.' (at most 64), got " +
+                        quoted(sc.name));
+  }
+  spec_checks::check_dimension(sc);
+  ck.positive("duration", sc.duration);
+  check_controller(ck, sc);
+  if (sc.duration / sc.controller.tick > kMaxTicks) {
+    ck.fail("duration",
+            "more than 1e9 control ticks (duration / controller.tick); shorten it or lengthen the tick");
+  }
+  check_collision(ck, sc);
+  check_physics(ck, sc);
+  check_time_steps(ck, sc);
+  if (sc.record_every < 1) ck.fail("record.every", "must be >= 1 (a stride in control ticks)");
+  ck.positive("metrics.tolerance", sc.tolerance, kMaxCoordinate);
+
+  if (sc.robots.size() > kMaxRobots) {
+    ck.fail("robots", std::to_string(sc.robots.size()) + " robots, more than the limit of " +
+                          std::to_string(kMaxRobots));
+  }
+  std::unordered_set<std::string> names;
+  names.reserve(sc.robots.size());
+  for (int k = 0; k < sc.n(); ++k) {
+    const RobotSpec& r = sc.robots[k];
+    const std::string at = "robots[" + std::to_string(k) + "].name";
+    if (!valid_identifier(r.name)) {
+      ck.fail(at, "robot names use letters, digits, '_', '-' or '.' (at most 64), got " + quoted(r.name));
+    }
+    if (!names.insert(r.name).second) ck.fail(at, "duplicate robot name '" + r.name + "'");
+    check_robot(ck, sc, k);
+  }
+  const auto leaders = std::count_if(sc.robots.begin(), sc.robots.end(),
+                                     [](const RobotSpec& r) { return r.role == Role::leader; });
+  if (leaders == 0) ck.fail("robots", "no leader: at least one robot needs role: leader");
+  if (leaders == static_cast<long>(sc.robots.size())) {
+    ck.fail("robots", "no follower: at least one robot needs role: follower");
+  }
+  check_spacing(ck, sc, /*targets=*/false);
+  check_spacing(ck, sc, /*targets=*/true);
+  check_graph(ck, sc);
+  check_expect(ck, sc);
+}
 
 }  // namespace bfsim

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -101,8 +102,20 @@ struct Edge {
   int j = 0;  // head
 };
 
+// Where the fields of a Scenario were written. Filled by the YAML reader; optional: a Scenario
+// built in C++ has an empty map and validate() then reports {source, 0, 0}. Keys are the dotted
+// field paths messages use ("controller.T", "robots.F1.start", "robots.F1.start[0]",
+// "robots[2].name", "graph.edges[3]"); values are file, line and column, or the --set argument
+// that supplied the value.
+struct SourceMap {
+  std::map<std::string, Location> at;  // the first location recorded for a path wins
+  const Location* find(const std::string& path) const;
+  bool has(const std::string& path) const { return find(path) != nullptr; }
+  void note(const std::string& path, Location where) { at.emplace(path, std::move(where)); }
+};
+
 struct Scenario {
-  std::string source;  // file path the scenario came from (for messages)
+  std::string source;  // file path the scenario came from (for messages), kept as given
   std::string name;
   std::string description;
   std::uint64_t seed = 0;  // run seed: every random stream derives from it (sim/random.hpp)
@@ -118,6 +131,11 @@ struct Scenario {
   std::vector<Edge> edges;     // undirected, each stored once with the orientation given
   std::vector<RobotSpec> robots;
   Expectation expect;
+  SourceMap locations;  // filled by the reader (optional, see SourceMap)
+
+  // Where `path` was written: its recorded location, else that of `fallback` (if given and
+  // recorded), else {source, 0, 0}.
+  Location location_of(const std::string& path, const std::string& fallback = "") const;
 
   int n() const { return static_cast<int>(robots.size()); }
   long ticks_per_step_ratio() const;  // physics steps per control tick
@@ -140,7 +158,7 @@ struct Override {
   std::string text;
 };
 
-// Parse + validate. Throws InputError (one line: FILE:LINE:COL: FIELD: problem).
+// Read + validate() (spec/validate.hpp). Throws InputError (one line: FILE:LINE:COL: FIELD: problem).
 Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides = {});
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                         const std::vector<Override>& overrides = {});
