@@ -6,7 +6,7 @@ include(Catch)
 add_executable(bfsim_tests
   main.cpp
   support.cpp
-  spec/test_scenario.cpp spec/test_validate.cpp
+  spec/test_scenario.cpp spec/test_validate.cpp spec/test_limits.cpp
   model/test_bearing.cpp
   model/test_formation.cpp
   physics/test_motor.cpp
