@@ -100,15 +100,30 @@ bool Scenario::uniform_bodies() const {
   return true;
 }
 
-const Location* SourceMap::find(const std::string& path) const {
-  const auto it = at.find(path);
-  return it == at.end() ? nullptr : &it->second;
+std::optional<Location> SourceMap::find(const std::string& path) const {
+  const auto it = at_.find(path);
+  if (it == at_.end()) return std::nullopt;
+  return Location{files_[it->second.file], it->second.line, it->second.column};
+}
+
+void SourceMap::note(const std::string& path, const Location& where) {
+  if (at_.count(path)) return;
+  std::size_t f = files_.size();
+  // Few distinct files (the scenario and each --set argument); the latest is the likeliest.
+  for (std::size_t k = files_.size(); k-- > 0;) {
+    if (files_[k] == where.file) {
+      f = k;
+      break;
+    }
+  }
+  if (f == files_.size()) files_.push_back(where.file);
+  at_.emplace(path, Site{static_cast<std::uint32_t>(f), where.line, where.column});
 }
 
 Location Scenario::location_of(const std::string& path, const std::string& fallback) const {
-  if (const Location* l = locations.find(path)) return *l;
+  if (auto l = locations.find(path)) return *l;
   if (!fallback.empty()) {
-    if (const Location* l = locations.find(fallback)) return *l;
+    if (auto l = locations.find(fallback)) return *l;
   }
   return {source, 0, 0};
 }
@@ -276,8 +291,9 @@ long as_integer(const Context& ctx, const YAML::Node& n, const std::string& path
   return v;
 }
 
+// Text is not recorded (validate() reports few text fields, and edges name two robots each):
+// callers note() the ones validate() needs.
 std::string as_string(const Context& ctx, const YAML::Node& n, const std::string& path) {
-  ctx.note(n, path);
   if (!n.IsScalar()) ctx.fail(n, path, std::string("expected text, got ") + kind_name(n));
   return n.Scalar();
 }
@@ -429,7 +445,9 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
 void read_controller(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   const MapReader m(ctx, n, "controller", {"law", "a", "b", "h", "T", "tick"});
   ControllerSpec& c = sc.controller;
-  c.law = as_string(ctx, m.required("law"), m.path("law"));
+  const YAML::Node law = m.required("law");
+  ctx.note(law, m.path("law"));
+  c.law = as_string(ctx, law, m.path("law"));
   c.a = as_number(ctx, m.required("a"), m.path("a"));
   if (c.law == kFiniteTimeLaw) {
     c.b = as_number(ctx, m.required("b"), m.path("b"));
@@ -464,6 +482,7 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
   {
     const YAML::Node nm = n["name"];
     if (!nm) ctx.fail(n, fallback + ".name", "required field is missing");
+    ctx.note(nm, fallback + ".name");
     r.name = as_string(ctx, nm, fallback + ".name");
   }
   // Fields are named by the robot's name; a name validate() will refuse is not used in paths.
@@ -598,7 +617,11 @@ void read_root(const Context& ctx, const YAML::Node& root, Scenario& sc) {
                     {"name", "description", "seed", "dimension", "duration", "controller",
                      "collision", "physics", "record", "metrics", "graph", "robots", "expect"});
   sc.source = ctx.file();
-  sc.name = as_string(ctx, m.required("name"), "name");
+  {
+    const YAML::Node nm = m.required("name");
+    ctx.note(nm, "name");
+    sc.name = as_string(ctx, nm, "name");
+  }
   if (const YAML::Node dsc = m.optional("description")) {
     sc.description = as_string(ctx, dsc, "description");
   }
@@ -679,9 +702,22 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   Scenario sc;
   sc.source = source;
   Context ctx(source, sc.locations);
+  const std::string text = normalise_line_ends(yaml_text);
+  {
+    // An upper bound on the number of YAML values (each ends at one of these), before yaml-cpp
+    // allocates them: "[0,0,0,...]" would otherwise cost ~500 bytes of memory per 2 file bytes.
+    const auto values = static_cast<std::size_t>(std::count_if(text.begin(), text.end(), [](char c) {
+      return c == ',' || c == ':' || c == '[' || c == '{' || c == '\n';
+    }));
+    if (values > limits::kMaxYamlValues) {
+      throw InputError({source, 0, 0}, "",
+                       "the file could hold " + std::to_string(values) + " YAML values (counted by "
+                       "separators), more than the limit of " + std::to_string(limits::kMaxYamlValues));
+    }
+  }
   YAML::Node root;
   try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(normalise_line_ends(yaml_text));
+    std::vector<YAML::Node> docs = YAML::LoadAll(text);
     if (docs.size() > 1) {
       const YAML::Mark at = docs[1].Mark();
       throw InputError(at.is_null() ? Location{source, 0, 0} : Location{source, at.line + 1, at.column + 1},

@@ -101,6 +101,16 @@ TEST_CASE("regression: a complete graph over the edge limit is refused before it
   CHECK(message(y + more).find("complete with 3163 robots is 5000703 edges") != std::string::npos);
 }
 
+TEST_CASE("regression: a file with more YAML values than the reader can hold is refused before parsing", "[limits]") {
+  // 10 MB of "0," is 5 000 001 values: ~2.5 GB in yaml-cpp, refused up front.
+  std::string list;
+  list.reserve(10'000'100);
+  for (int k = 0; k < 5'000'000; ++k) list += "0,";
+  CHECK(message(kBase + "description: [" + list + "0]\n") ==
+        "f.yaml: the file could hold 5000064 YAML values (counted by separators), more than the "
+        "limit of 5000000");
+}
+
 TEST_CASE("regression: a robots list over 1 000 000 entries is refused before it is walked", "[limits]") {
   std::string y = edit(kBase, "  - {name: L1,", "  - &r {name: L1,");
   std::string more;

@@ -156,8 +156,8 @@ TEST_CASE("validate: a Scenario built in C++ with valid values passes", "[valida
   const Scenario y = parse_scenario(kYaml, "twin.yaml");
   CHECK(y.robots[2].target_W == sc.robots[2].target_W);
   CHECK(y.edges.size() == sc.edges.size());
-  CHECK_FALSE(y.locations.at.empty());
-  CHECK(sc.locations.at.empty());
+  CHECK_FALSE(y.locations.empty());
+  CHECK(sc.locations.empty());
 }
 
 TEST_CASE("validate: a C++-built Scenario gets the field path and the YAML reader's problem text",
@@ -205,15 +205,15 @@ TEST_CASE("validate: a C++-built Scenario gets the field path and the YAML reade
 TEST_CASE("validate: the reader records where fields were written, --set arguments included",
           "[validate]") {
   const Scenario sc = parse_scenario(kYaml, "loc.yaml", {{"controller.a=3"}});
-  const Location* t = sc.locations.find("controller.T");
+  const auto t = sc.locations.find("controller.T");
   REQUIRE(t);
   CHECK(t->file == "loc.yaml");
   CHECK(t->line == 9);
   CHECK(t->column == 6);
-  const Location* s = sc.locations.find("robots.F1.start[1]");
+  const auto s = sc.locations.find("robots.F1.start[1]");
   REQUIRE(s);
   CHECK(s->line == 18);
-  const Location* a = sc.locations.find("controller.a");
+  const auto a = sc.locations.find("controller.a");
   REQUIRE(a);
   CHECK(a->file == "--set 'controller.a=3'");
   CHECK(a->column == 14);

@@ -9,7 +9,9 @@ namespace bfsim::limits {
 
 // ---- input size (checked by the reader before allocating) -------------------------------------
 inline constexpr std::size_t kMaxFileBytes = 64u << 20;   // a scenario file: 64 MiB, regular files only
-inline constexpr std::size_t kMaxListItems = 10'000'000;  // any YAML list the reader walks
+// yaml-cpp holds about 500 bytes per YAML value: a file is refused before parsing when it could
+// hold more values than this (counted as separators , : [ { and line breaks), ~2.5 GB at most.
+inline constexpr std::size_t kMaxYamlValues = 5'000'000;
 inline constexpr std::size_t kMaxRobots = 1'000'000;      // robots
 inline constexpr std::size_t kMaxEdges = 5'000'000;       // graph edges, listed or n(n-1)/2 of `complete`
 inline constexpr std::size_t kMaxSetKeyChars = 4096;      // a --set key (the part before '=')

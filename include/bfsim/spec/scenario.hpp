@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <map>
+#include <unordered_map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -107,11 +107,23 @@ struct Edge {
 // field paths messages use ("controller.T", "robots.F1.start", "robots.F1.start[0]",
 // "robots[2].name", "graph.edges[3]"); values are file, line and column, or the --set argument
 // that supplied the value.
-struct SourceMap {
-  std::map<std::string, Location> at;  // the first location recorded for a path wins
-  const Location* find(const std::string& path) const;
-  bool has(const std::string& path) const { return find(path) != nullptr; }
-  void note(const std::string& path, Location where) { at.emplace(path, std::move(where)); }
+class SourceMap {
+ public:
+  std::optional<Location> find(const std::string& path) const;
+  bool has(const std::string& path) const { return at_.count(path) > 0; }
+  bool empty() const { return at_.empty(); }
+  std::size_t size() const { return at_.size(); }
+  // Records where `path` was written; the first location recorded for a path wins.
+  void note(const std::string& path, const Location& where);
+
+ private:
+  struct Site {
+    std::uint32_t file;  // index in files_
+    int line;
+    int column;
+  };
+  std::vector<std::string> files_;  // the distinct file names: the scenario file, --set arguments
+  std::unordered_map<std::string, Site> at_;
 };
 
 struct Scenario {
