@@ -23,13 +23,13 @@ inline std::string fmt_num(double v) {
 inline std::string fmt_near(double v, double limit) {
   std::string s = fmt_num(v);
   if (v == limit || s != fmt_num(limit)) return s;
-  char buf[64];
+  char mine[32], theirs[32];
   for (int p = 11; p <= 17; ++p) {
-    std::snprintf(buf, sizeof buf, "%.*g", p, v);
-    std::snprintf(buf + 32, 32, "%.*g", p, limit);
-    if (std::string(buf) != std::string(buf + 32)) break;
+    std::snprintf(mine, sizeof mine, "%.*g", p, v);
+    std::snprintf(theirs, sizeof theirs, "%.*g", p, limit);
+    if (std::string(mine) != theirs) break;
   }
-  return buf;
+  return mine;
 }
 
 // Length of the valid UTF-8 sequence starting at s[i], or 0 if it is not one.

@@ -172,27 +172,34 @@ void check_robot(const Checker& ck, const Scenario& sc, int k) {
 }
 
 // Two bodies closer than the sum of their bounding radii overlap; two points that coincide
-// (spec/geometry.hpp) have no bearing, whatever the radii. Sweep-and-prune on x: O(n log n) for
-// spread teams.
+// (spec/geometry.hpp) have no bearing, whatever the radii. Sweep-and-prune along the axis of
+// widest spread (a team on a line x = 0 must not make it O(n^2)): O(n log n) for spread teams.
 void check_spacing(const Checker& ck, const Scenario& sc, bool targets) {
   const bool uniform = sc.uniform_bodies();
   auto pos = [&](int i) -> const Vec3& {
     return targets ? sc.robots[i].target_W : sc.robots[i].start_W;
   };
   double r_max = 0, p_max = 1;
+  Vec3 lo = Vec3::Constant(0), hi = Vec3::Constant(0);
   for (int i = 0; i < sc.n(); ++i) {
     r_max = std::max(r_max, sc.bounding_radius(i));
     p_max = std::max(p_max, pos(i).norm());
+    lo = i == 0 ? pos(i) : Vec3(lo.cwiseMin(pos(i)));
+    hi = i == 0 ? pos(i) : Vec3(hi.cwiseMax(pos(i)));
+  }
+  int axis = 0;
+  for (int k = 1; k < sc.dimension; ++k) {
+    if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
   }
   // Coincident points are within 1e-12 * max(1, |p|) of each other (a little margin on top).
   const double window = std::max(2.0 * r_max, 2e-12 * p_max);
   std::vector<int> order(sc.robots.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int x, int y) { return pos(x).x() < pos(y).x(); });
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return pos(x)[axis] < pos(y)[axis]; });
   for (std::size_t a = 0; a < order.size(); ++a) {
     for (std::size_t b = a + 1; b < order.size(); ++b) {
       const int i = order[a], j = order[b];
-      if (pos(j).x() - pos(i).x() >= window) break;
+      if (pos(j)[axis] - pos(i)[axis] >= window) break;
       const double min_gap = sc.bounding_radius(i) + sc.bounding_radius(j);
       const double dist = (pos(j) - pos(i)).norm();
       const bool overlap = dist < min_gap;

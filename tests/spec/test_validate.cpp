@@ -1,6 +1,7 @@
 // validate(), separate from reading: a Scenario built in C++ gets the same checks and the same
 // problem text as one read from YAML, with the field path, and {source, 0, 0} for a location.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <functional>
 
 #include "bfsim/model/model.hpp"
@@ -249,4 +250,28 @@ TEST_CASE("validate: C++-only mistakes (edge indices, an inconsistent complete g
   sc = built();
   sc.collision.gamma = std::nan("");
   CHECK_THROWS_WITH(validate(sc), "built-in-cpp: collision.gamma: must be a finite number, got nan");
+}
+
+TEST_CASE("regression: a team on the line x = 0 is spacing-checked in O(n log n), not O(n^2)",
+          "[validate][attack]") {
+  // The sweep ran along x only: 100 000 robots with x = 0 made it 5e9 distance checks.
+  Scenario sc = built();
+  sc.robots.clear();
+  sc.edges.clear();
+  sc.complete_graph = false;
+  const int n = 100000;
+  for (int k = 0; k < n; ++k) {
+    RobotSpec r;
+    r.name = "R" + std::to_string(k);
+    r.role = k < 2 ? Role::leader : Role::follower;
+    r.start_W = Vec3(0, k, 0);
+    r.target_W = Vec3(0, k + 0.5, 0);
+    if (r.role == Role::leader) r.target_W = r.start_W;
+    sc.robots.push_back(r);
+    if (k > 0) sc.edges.push_back({k - 1, k});
+  }
+  sc.duration = 0.01;
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_NOTHROW(validate(sc));
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10));
 }
