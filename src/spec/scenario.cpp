@@ -10,6 +10,7 @@
 #include "checks.hpp"
 #include "text.hpp"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -163,6 +164,13 @@ const char* kind_name(const YAML::Node& n) {
     default:
       return "nothing";
   }
+}
+
+// yaml-cpp's message, printable (it can quote the offending byte, a NUL or a line break), and
+// with a plain word for its depth guard (which says "bad file").
+std::string yaml_problem(const YAML::Exception& e) {
+  if (dynamic_cast<const YAML::DeepRecursion*>(&e)) return "nested too deeply for the YAML reader";
+  return printable(e.msg, 200);
 }
 
 struct OverrideSite {
@@ -370,7 +378,7 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
     value = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError({here.file, 1, static_cast<int>(eq) + 2 + e.mark.column}, shown,
-                     "value is not valid YAML: " + e.msg);
+                     "value is not valid YAML: " + yaml_problem(e));
   }
 
   std::vector<std::string> segs;
@@ -727,7 +735,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   } catch (const YAML::Exception& e) {
     const Location at = e.mark.is_null() ? Location{source, 0, 0}
                                          : Location{source, e.mark.line + 1, e.mark.column + 1};
-    throw InputError(at, "", "not valid YAML: " + e.msg);
+    throw InputError(at, "", "not valid YAML: " + yaml_problem(e));
   }
   try {
     for (const auto& ov : overrides) apply_override(ctx, root, ov);
@@ -736,7 +744,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     // A shape the reader did not anticipate: still one line, never an exception dump.
     throw InputError({source, e.mark.is_null() ? 0 : e.mark.line + 1,
                       e.mark.is_null() ? 0 : e.mark.column + 1},
-                     "", "unexpected structure: " + e.msg);
+                     "", "unexpected structure: " + yaml_problem(e));
   }
   validate(sc);
   for (RobotSpec& r : sc.robots) {

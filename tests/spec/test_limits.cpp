@@ -331,6 +331,16 @@ TEST_CASE("regression: deeply nested flow collections are an error, not a stack 
   CHECK(m.find("not valid YAML") != std::string::npos);
   const std::string maps = std::string(100000, '{') + std::string(100000, '}');
   CHECK(message("x: " + maps + "\n").find("not valid YAML") != std::string::npos);
+  // Block maps nested 5000 deep: yaml-cpp's depth guard said "bad file".
+  std::string block = kBase;
+  for (int k = 0; k < 5000; ++k) block += std::string(2 * k, ' ') + "a:\n";
+  CHECK(message(block).find(": not valid YAML: nested too deeply for the YAML reader") != std::string::npos);
+}
+
+TEST_CASE("regression: a NUL byte in the file: yaml-cpp quotes a line break, the message stays one line",
+          "[limits][attack]") {
+  const std::string m = message(kBase + std::string(1, '\0') + "\n");
+  CHECK(m == "f.yaml:20:1: not valid YAML: unknown escape character: \\n");
 }
 
 TEST_CASE("regression: exotic whitespace and encodings are read or refused with a located line", "[limits][attack]") {
