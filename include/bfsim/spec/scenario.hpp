@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <unordered_map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -107,8 +108,32 @@ struct Edge {
   int j = 0;  // head
 };
 
+// Where the fields of a Scenario were written. Filled by the YAML reader; optional: a Scenario
+// built in C++ has an empty map and validate() then reports {source, 0, 0}. Keys are the dotted
+// field paths messages use ("controller.T", "robots.F1.start", "robots.F1.start[0]",
+// "robots[2].name", "graph.edges[3]"); values are file, line and column, or the --set argument
+// that supplied the value.
+class SourceMap {
+ public:
+  std::optional<Location> find(const std::string& path) const;
+  bool has(const std::string& path) const { return at_.count(path) > 0; }
+  bool empty() const { return at_.empty(); }
+  std::size_t size() const { return at_.size(); }
+  // Records where `path` was written; the first location recorded for a path wins.
+  void note(const std::string& path, const Location& where);
+
+ private:
+  struct Site {
+    std::uint32_t file;  // index in files_
+    int line;
+    int column;
+  };
+  std::vector<std::string> files_;  // the distinct file names: the scenario file, --set arguments
+  std::unordered_map<std::string, Site> at_;
+};
+
 struct Scenario {
-  std::string source;  // file path the scenario came from (for messages)
+  std::string source;  // file path the scenario came from (for messages), kept as given
   std::string name;
   std::string description;
   std::uint64_t seed = 0;  // run seed: every random stream derives from it (sim/random.hpp)
@@ -126,6 +151,11 @@ struct Scenario {
   Expectation expect;
   SensingSpec sensing;
   std::vector<DisturbanceSpec> disturbances;
+  SourceMap locations;  // filled by the reader (optional, see SourceMap)
+
+  // Where `path` was written: its recorded location, else that of `fallback` (if given and
+  // recorded), else {source, 0, 0}.
+  Location location_of(const std::string& path, const std::string& fallback = "") const;
 
   int n() const { return static_cast<int>(robots.size()); }
   long ticks_per_step_ratio() const;  // physics steps per control tick
@@ -148,7 +178,7 @@ struct Override {
   std::string text;
 };
 
-// Parse + validate. Throws InputError (one line: FILE:LINE:COL: FIELD: problem).
+// Read + validate() (spec/validate.hpp). Throws InputError (one line: FILE:LINE:COL: FIELD: problem).
 Scenario load_scenario(const std::string& path, const std::vector<Override>& overrides = {});
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                         const std::vector<Override>& overrides = {});
