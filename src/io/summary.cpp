@@ -76,6 +76,29 @@ std::string summary_json(const Model& m, const Summary& s) {
   j["real_time_factor"] = s.real_time_factor;
   j["status"] = to_string(s.status);
   j["seed"] = sc.seed;
+  // Sensing and disturbances: keys only for runs that have those blocks (others stay as before).
+  if (sc.sensing.present) {
+    const SensingSpec& se = sc.sensing;
+    j["sensing"] = {{"noise", {{"model", to_string(se.noise)}, {"kappa", se.kappa}, {"sigma_deg", se.sigma_deg}}},
+                    {"bias_deg", se.bias_deg},
+                    {"dropout", se.dropout},
+                    {"latency", se.latency},
+                    {"range", {se.range_min, json_number(se.range_max)}},
+                    {"fov_deg", se.fov_deg},
+                    {"occlusion", se.occlusion},
+                    {"switching", to_string(se.switching)},
+                    {"min_neighbours", se.min_neighbours}};
+    j["readings"] = s.readings;
+    j["readings_missing"] = {{"range", s.missing_range},
+                             {"fov", s.missing_fov},
+                             {"occluded", s.missing_occluded},
+                             {"dropout", s.missing_dropout}};
+    j["edge_changes"] = s.edge_changes;
+    j["min_visible_neighbours"] = s.min_visible_neighbours;
+    j["ticks_sensed_nonunique"] = s.ticks_sensed_nonunique;
+    j["lambda_min_sensed_min"] = s.lambda_min_sensed_min;
+  }
+  if (!sc.disturbances.empty()) j["disturbance_impulse_total"] = s.disturbance_impulse_total;
   return j.dump(2) + "\n";
 }
 

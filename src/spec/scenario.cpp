@@ -46,6 +46,26 @@ const char* to_string(Shape sh) {
   return "sphere";
 }
 
+const char* to_string(NoiseModel m) {
+  switch (m) {
+    case NoiseModel::none: return "none";
+    case NoiseModel::vmf: return "vmf";
+    case NoiseModel::angle: return "angle";
+  }
+  return "none";
+}
+const char* to_string(Switching sw) { return sw == Switching::nearest ? "nearest" : "none"; }
+const char* to_string(DisturbanceKind k) {
+  switch (k) {
+    case DisturbanceKind::constant: return "constant";
+    case DisturbanceKind::step: return "step";
+    case DisturbanceKind::impulse: return "impulse";
+    case DisturbanceKind::sine: return "sine";
+    case DisturbanceKind::white: return "white";
+  }
+  return "constant";
+}
+
 bool Expectation::empty() const {
   for (const auto& n : kNumbers) {
     if (this->*n.field) return false;
@@ -306,6 +326,27 @@ std::string as_string(const Context& ctx, const YAML::Node& n, const std::string
   return n.Scalar();
 }
 
+// A number that may also be written .inf (a cap that is off): +infinity is kept, NaN and -inf are not.
+double as_number_or_inf(const Context& ctx, const YAML::Node& n, const std::string& path) {
+  if (n.IsScalar()) {
+    double v = 0;
+    if (YAML::convert<double>::decode(n, v) && std::isinf(v) && v > 0) {
+      ctx.note(n, path);
+      return v;
+    }
+  }
+  return as_number(ctx, n, path);
+}
+
+bool as_bool(const Context& ctx, const YAML::Node& n, const std::string& path) {
+  ctx.note(n, path);
+  bool v = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+    ctx.fail(n, path, "expected true or false, got " + (n.IsScalar() ? quoted(n.Scalar()) : std::string(kind_name(n))));
+  }
+  return v;
+}
+
 double number_or(const Context& ctx, const MapReader& m, const std::string& key, double dflt) {
   const YAML::Node n = m.optional(key);
   return n ? as_number(ctx, n, m.path(key)) : dflt;
@@ -451,7 +492,7 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
 // ---- sections ----------------------------------------------------------------------------
 
 void read_controller(const Context& ctx, const YAML::Node& n, Scenario& sc) {
-  const MapReader m(ctx, n, "controller", {"law", "a", "b", "h", "T", "tick"});
+  const MapReader m(ctx, n, "controller", {"law", "a", "b", "h", "T", "tick", "max_gain"});
   ControllerSpec& c = sc.controller;
   const YAML::Node law = m.required("law");
   ctx.note(law, m.path("law"));
@@ -466,6 +507,124 @@ void read_controller(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   }
   c.T = as_number(ctx, m.required("T"), m.path("T"));
   c.tick = as_number(ctx, m.required("tick"), m.path("tick"));
+  if (const YAML::Node g = m.optional("max_gain")) c.max_gain = as_number_or_inf(ctx, g, m.path("max_gain"));
+}
+
+void read_sensing(const Context& ctx, const YAML::Node& n, Scenario& sc) {
+  const MapReader m(ctx, n, "sensing",
+                    {"noise", "bias_deg", "dropout", "latency", "range", "fov_deg", "occlusion",
+                     "switching", "min_neighbours"});
+  SensingSpec& s = sc.sensing;
+  s.present = true;
+  if (const YAML::Node nz = m.optional("noise")) {
+    const MapReader nm(ctx, nz, "sensing.noise", {"model", "kappa", "sigma_deg"});
+    const YAML::Node model = nm.required("model");
+    ctx.note(model, "sensing.noise.model");
+    const std::string k = as_string(ctx, model, "sensing.noise.model");
+    if (k == "vmf") {
+      s.noise = NoiseModel::vmf;
+      s.kappa = as_number(ctx, nm.required("kappa"), "sensing.noise.kappa");
+    } else if (k == "angle") {
+      s.noise = NoiseModel::angle;
+      s.sigma_deg = as_number(ctx, nm.required("sigma_deg"), "sensing.noise.sigma_deg");
+    } else if (k == "none") {
+      s.noise = NoiseModel::none;
+    } else {
+      ctx.fail(model, "sensing.noise.model", "expected vmf, angle or none, got " + quoted(k));
+    }
+  }
+  s.bias_deg = number_or(ctx, m, "bias_deg", s.bias_deg);
+  s.dropout = number_or(ctx, m, "dropout", s.dropout);
+  s.latency = number_or(ctx, m, "latency", s.latency);
+  if (const YAML::Node r = m.optional("range")) {
+    ctx.note(r, "sensing.range");
+    if (!r.IsSequence() || r.size() != 2) ctx.fail(r, "sensing.range", "expected [min, max] in metres (max may be .inf)");
+    s.range_min = as_number(ctx, r[0], "sensing.range[0]");
+    s.range_max = as_number_or_inf(ctx, r[1], "sensing.range[1]");
+  }
+  s.fov_deg = number_or(ctx, m, "fov_deg", s.fov_deg);
+  if (const YAML::Node o = m.optional("occlusion")) s.occlusion = as_bool(ctx, o, "sensing.occlusion");
+  if (const YAML::Node sw = m.optional("switching")) {
+    ctx.note(sw, "sensing.switching");
+    const std::string k = as_string(ctx, sw, "sensing.switching");
+    if (k == "none") {
+      s.switching = Switching::none;
+    } else if (k == "nearest") {
+      s.switching = Switching::nearest;
+    } else {
+      ctx.fail(sw, "sensing.switching", "expected none or nearest, got " + quoted(k));
+    }
+  }
+  if (const YAML::Node mn = m.optional("min_neighbours")) {
+    const long v = as_integer(ctx, mn, "sensing.min_neighbours");
+    s.min_neighbours = static_cast<int>(std::clamp<long>(v, 0, 1L << 30));
+  }
+}
+
+// robots: all | [names]; names are resolved to indices (an unknown name is a form error).
+std::vector<int> read_robot_set(const Context& ctx, const YAML::Node& n, const std::string& path,
+                                const Scenario& sc) {
+  ctx.note(n, path);
+  if (n.IsScalar() && n.Scalar() == "all") return {};
+  if (!n.IsSequence()) ctx.fail(n, path, "expected all or a list of robot names");
+  check_length(ctx, n, path, limits::kMaxRobots, "robots");
+  std::unordered_map<std::string, int> by_name;
+  for (int k = 0; k < sc.n(); ++k) by_name.emplace(sc.robots[k].name, k);
+  std::vector<int> out;
+  for (std::size_t k = 0; k < n.size(); ++k) {
+    const std::string at = path + "[" + std::to_string(k) + "]";
+    const std::string nm = as_string(ctx, n[k], at);
+    const auto it = by_name.find(nm);
+    if (it == by_name.end()) ctx.fail(n[k], at, "unknown robot " + quoted(nm));
+    out.push_back(it->second);
+  }
+  if (out.empty()) ctx.fail(n, path, "an empty list of robots (write all for every follower)");
+  return out;
+}
+
+void read_disturbances(const Context& ctx, const YAML::Node& n, Scenario& sc) {
+  ctx.note(n, "disturbances");
+  if (!n.IsSequence()) ctx.fail(n, "disturbances", std::string("expected a list of disturbances, got ") + kind_name(n));
+  check_length(ctx, n, "disturbances", 10000, "disturbances");
+  const int d = sc.dimension;
+  for (std::size_t k = 0; k < n.size(); ++k) {
+    const std::string path = "disturbances[" + std::to_string(k) + "]";
+    const MapReader m(ctx, n[k], path,
+                      {"kind", "robots", "force", "from", "until", "t", "impulse", "amplitude", "period", "sigma"});
+    DisturbanceSpec ds;
+    const YAML::Node kind = m.required("kind");
+    ctx.note(kind, m.path("kind"));
+    const std::string kn = as_string(ctx, kind, m.path("kind"));
+    if (kn == "constant") {
+      ds.kind = DisturbanceKind::constant;
+      ds.force = as_vector(ctx, m.required("force"), m.path("force"), d, 0.0);
+    } else if (kn == "step") {
+      ds.kind = DisturbanceKind::step;
+      ds.force = as_vector(ctx, m.required("force"), m.path("force"), d, 0.0);
+      ds.from = as_number(ctx, m.required("from"), m.path("from"));
+      ds.until = as_number_or_inf(ctx, m.required("until"), m.path("until"));
+    } else if (kn == "impulse") {
+      ds.kind = DisturbanceKind::impulse;
+      ds.t = as_number(ctx, m.required("t"), m.path("t"));
+      ds.impulse = as_vector(ctx, m.required("impulse"), m.path("impulse"), d, 0.0);
+    } else if (kn == "sine") {
+      ds.kind = DisturbanceKind::sine;
+      ds.amplitude = as_vector(ctx, m.required("amplitude"), m.path("amplitude"), d, 0.0);
+      ds.period = as_number(ctx, m.required("period"), m.path("period"));
+    } else if (kn == "white") {
+      ds.kind = DisturbanceKind::white;
+      ds.sigma = as_number(ctx, m.required("sigma"), m.path("sigma"));
+    } else {
+      ctx.fail(kind, m.path("kind"), "expected constant, step, impulse, sine or white, got " + quoted(kn));
+    }
+    if (kn != "step") {
+      if (const YAML::Node f = m.optional("from")) ds.from = as_number(ctx, f, m.path("from"));
+      if (const YAML::Node u = m.optional("until")) ds.until = as_number_or_inf(ctx, u, m.path("until"));
+    }
+    const YAML::Node rs = m.required("robots");
+    ds.robots = read_robot_set(ctx, rs, m.path("robots"), sc);
+    sc.disturbances.push_back(std::move(ds));
+  }
 }
 
 void read_collision(const Context& ctx, const YAML::Node& n, Scenario& sc) {
@@ -496,7 +655,7 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
   // Fields are named by the robot's name; a name validate() will refuse is not used in paths.
   const MapReader m(ctx, n, valid_identifier(r.name) ? "robots." + r.name : fallback,
                     {"name", "role", "start", "target", "S", "S_model", "mass", "body", "shape",
-                     "radius", "size"});
+                     "radius", "size", "heading", "max_speed"});
   const YAML::Node role = m.required("role");
   const std::string role_s = as_string(ctx, role, m.path("role"));
   if (role_s == "leader") {
@@ -547,6 +706,17 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
   if (const YAML::Node rad = m.optional("radius")) r.radius = as_number(ctx, rad, m.path("radius"));
   // Edge lengths x, y, z: three entries in either dimension (a box has a height in 2-D too).
   if (const YAML::Node sz = m.optional("size")) r.size = as_vector(ctx, sz, m.path("size"), 3, 0.0);
+  if (const YAML::Node h = m.optional("heading")) {
+    if (d == 2) {
+      // [deg] the camera axis in the plane, counter-clockwise from +x.
+      const double deg = as_number(ctx, h, m.path("heading"));
+      const double rad = deg * 3.14159265358979323846 / 180;
+      r.heading = Vec3(std::cos(rad), std::sin(rad), 0);
+    } else {
+      r.heading = as_vector(ctx, h, m.path("heading"), 3, 0.0);  // a direction; validate() normalises
+    }
+  }
+  if (const YAML::Node ms = m.optional("max_speed")) r.max_speed = as_number_or_inf(ctx, ms, m.path("max_speed"));
   return r;
 }
 
@@ -623,7 +793,8 @@ void read_root(const Context& ctx, const YAML::Node& root, Scenario& sc) {
   }
   const MapReader m(ctx, root, "",
                     {"name", "description", "seed", "dimension", "duration", "controller",
-                     "collision", "physics", "record", "metrics", "graph", "robots", "expect"});
+                     "collision", "physics", "record", "metrics", "graph", "robots", "expect",
+                     "sensing", "disturbances"});
   sc.source = ctx.file();
   {
     const YAML::Node nm = m.required("name");
@@ -691,6 +862,8 @@ void read_root(const Context& ctx, const YAML::Node& root, Scenario& sc) {
   }
   read_graph(ctx, m.required("graph"), sc);
   if (const YAML::Node e = m.optional("expect")) read_expect(ctx, e, sc);
+  if (const YAML::Node sn = m.optional("sensing")) read_sensing(ctx, sn, sc);
+  if (const YAML::Node ds = m.optional("disturbances")) read_disturbances(ctx, ds, sc);
 }
 
 // Old Mac files end lines with a lone CR, which YAML does not read as a line break.
@@ -772,7 +945,9 @@ std::string scenario_yaml(const Scenario& sc) {
   y << YAML::Key << "controller" << YAML::Value << YAML::BeginMap << YAML::Key << "law"
     << YAML::Value << c.law << YAML::Key << "a" << YAML::Value << c.a << YAML::Key
     << "b" << YAML::Value << c.b << YAML::Key << "h" << YAML::Value << c.h << YAML::Key << "T"
-    << YAML::Value << c.T << YAML::Key << "tick" << YAML::Value << c.tick << YAML::EndMap;
+    << YAML::Value << c.T << YAML::Key << "tick" << YAML::Value << c.tick;
+  if (std::isfinite(c.max_gain)) y << YAML::Key << "max_gain" << YAML::Value << c.max_gain;
+  y << YAML::EndMap;
   y << YAML::Key << "collision" << YAML::Value << YAML::BeginMap << YAML::Key << "gamma"
     << YAML::Value << sc.collision.gamma << YAML::Key << "radius" << YAML::Value
     << sc.collision.radius << YAML::EndMap;
@@ -810,6 +985,15 @@ std::string scenario_yaml(const Scenario& sc) {
     y << YAML::Key << "S_model" << YAML::Value;
     vec(r.S_model);
     y << YAML::Key << "mass" << YAML::Value << r.mass;
+    if (r.heading) {
+      y << YAML::Key << "heading" << YAML::Value;
+      if (d == 2) {
+        y << std::atan2(r.heading->y(), r.heading->x()) * 180 / 3.14159265358979323846;
+      } else {
+        y << YAML::Flow << YAML::BeginSeq << r.heading->x() << r.heading->y() << r.heading->z() << YAML::EndSeq;
+      }
+    }
+    if (std::isfinite(r.max_speed)) y << YAML::Key << "max_speed" << YAML::Value << r.max_speed;
     // Body fields only when given: runs that use none keep a byte-identical scenario.yaml.
     if (r.body) y << YAML::Key << "body" << YAML::Value << to_string(*r.body);
     if (r.shape) y << YAML::Key << "shape" << YAML::Value << to_string(*r.shape);
@@ -821,6 +1005,57 @@ std::string scenario_yaml(const Scenario& sc) {
     y << YAML::EndMap;
   }
   y << YAML::EndSeq;
+  if (sc.sensing.present) {
+    const SensingSpec& se = sc.sensing;
+    y << YAML::Key << "sensing" << YAML::Value << YAML::BeginMap;
+    y << YAML::Key << "noise" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "model"
+      << YAML::Value << to_string(se.noise);
+    if (se.noise == NoiseModel::vmf) y << YAML::Key << "kappa" << YAML::Value << se.kappa;
+    if (se.noise == NoiseModel::angle) y << YAML::Key << "sigma_deg" << YAML::Value << se.sigma_deg;
+    y << YAML::EndMap;
+    y << YAML::Key << "bias_deg" << YAML::Value << se.bias_deg << YAML::Key << "dropout" << YAML::Value
+      << se.dropout << YAML::Key << "latency" << YAML::Value << se.latency << YAML::Key << "range"
+      << YAML::Value << YAML::Flow << YAML::BeginSeq << se.range_min << se.range_max << YAML::EndSeq
+      << YAML::Key << "fov_deg" << YAML::Value << se.fov_deg << YAML::Key << "occlusion" << YAML::Value
+      << se.occlusion << YAML::Key << "switching" << YAML::Value << to_string(se.switching) << YAML::Key
+      << "min_neighbours" << YAML::Value << se.min_neighbours << YAML::EndMap;
+  }
+  if (!sc.disturbances.empty()) {
+    y << YAML::Key << "disturbances" << YAML::Value << YAML::BeginSeq;
+    auto vec3 = [&](const Vec3& v) {
+      y << YAML::Flow << YAML::BeginSeq;
+      for (int k = 0; k < d; ++k) y << v[k];
+      y << YAML::EndSeq;
+    };
+    for (const DisturbanceSpec& ds : sc.disturbances) {
+      y << YAML::Flow << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << to_string(ds.kind);
+      y << YAML::Key << "robots" << YAML::Value;
+      if (ds.robots.empty()) {
+        y << "all";
+      } else {
+        y << YAML::Flow << YAML::BeginSeq;
+        for (int i : ds.robots) y << sc.robots[i].name;
+        y << YAML::EndSeq;
+      }
+      switch (ds.kind) {
+        case DisturbanceKind::constant: y << YAML::Key << "force" << YAML::Value; vec3(ds.force); break;
+        case DisturbanceKind::step: y << YAML::Key << "force" << YAML::Value; vec3(ds.force); break;
+        case DisturbanceKind::impulse:
+          y << YAML::Key << "t" << YAML::Value << ds.t << YAML::Key << "impulse" << YAML::Value;
+          vec3(ds.impulse);
+          break;
+        case DisturbanceKind::sine:
+          y << YAML::Key << "amplitude" << YAML::Value;
+          vec3(ds.amplitude);
+          y << YAML::Key << "period" << YAML::Value << ds.period;
+          break;
+        case DisturbanceKind::white: y << YAML::Key << "sigma" << YAML::Value << ds.sigma; break;
+      }
+      y << YAML::Key << "from" << YAML::Value << ds.from << YAML::Key << "until" << YAML::Value << ds.until
+        << YAML::EndMap;
+    }
+    y << YAML::EndSeq;
+  }
   if (!sc.expect.empty()) {
     const Expectation& e = sc.expect;
     y << YAML::Key << "expect" << YAML::Value << YAML::BeginMap;

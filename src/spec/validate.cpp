@@ -93,6 +93,70 @@ void check_controller(const Checker& ck, const Scenario& sc) {
     ck.fail("controller.tick", "tick " + fmt_near(c.tick, c.T) + " s is longer than T = " +
                                    fmt_num(c.T) + " s");
   }
+  if (!std::isinf(c.max_gain) || !(c.max_gain > 0)) ck.positive("controller.max_gain", c.max_gain, kMaxMagnitude, kMinMagnitude);
+}
+
+void check_sensing(const Checker& ck, const Scenario& sc) {
+  const SensingSpec& s = sc.sensing;
+  if (s.noise == NoiseModel::vmf) ck.positive("sensing.noise.kappa", s.kappa, kMaxMagnitude, kMinMagnitude);
+  if (s.noise == NoiseModel::angle) {
+    ck.finite("sensing.noise.sigma_deg", s.sigma_deg);
+    if (!(s.sigma_deg >= 0 && s.sigma_deg <= 180)) {
+      ck.fail("sensing.noise.sigma_deg", "must be within [0, 180] degrees, got " + fmt_num(s.sigma_deg));
+    }
+  }
+  ck.finite("sensing.bias_deg", s.bias_deg);
+  if (!(std::abs(s.bias_deg) <= 180)) ck.fail("sensing.bias_deg", "must be within [-180, 180] degrees, got " + fmt_num(s.bias_deg));
+  if (!(s.dropout >= 0 && s.dropout <= 1)) ck.fail("sensing.dropout", "a probability: must be within [0, 1], got " + fmt_num(s.dropout));
+  ck.finite("sensing.latency", s.latency);
+  if (!(s.latency >= 0)) ck.fail("sensing.latency", "must be >= 0 s, got " + fmt_num(s.latency));
+  const double ratio = s.latency / sc.controller.tick;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * std::max(1.0, ratio)) {
+    ck.fail("sensing.latency", "latency " + fmt_num(s.latency) + " s is not a whole multiple of controller.tick " +
+                                   fmt_num(sc.controller.tick) + " s");
+  }
+  if (ratio > 1e6) ck.fail("sensing.latency", "more than 1e6 control ticks of latency (simulator limit)");
+  if (!(s.range_min >= 0 && s.range_min <= kMaxCoordinate)) {
+    ck.fail("sensing.range[0]", "must be within [0, 1e6] m, got " + fmt_num(s.range_min));
+  }
+  if (!(s.range_max > s.range_min)) {
+    ck.fail("sensing.range[1]", "must be > range[0] = " + fmt_num(s.range_min) + " m, got " + fmt_num(s.range_max));
+  }
+  if (!(s.fov_deg > 0 && s.fov_deg <= 360)) ck.fail("sensing.fov_deg", "must be within (0, 360] degrees, got " + fmt_num(s.fov_deg));
+  if (s.min_neighbours < 1 || s.min_neighbours > std::max(1, sc.n() - 1)) {
+    ck.fail("sensing.min_neighbours", "must be within [1, robots - 1], got " + std::to_string(s.min_neighbours));
+  }
+}
+
+void check_disturbances(const Checker& ck, const Scenario& sc) {
+  for (std::size_t k = 0; k < sc.disturbances.size(); ++k) {
+    const DisturbanceSpec& d = sc.disturbances[k];
+    const std::string base = "disturbances[" + std::to_string(k) + "]";
+    auto force = [&](const std::string& key, const Vec3& v) {
+      for (int a = 0; a < sc.dimension; ++a) {
+        const std::string at = base + "." + key + "[" + std::to_string(a) + "]";
+        ck.finite(at, v[a]);
+        if (std::abs(v[a]) > kMaxMagnitude) ck.fail(at, "must be within +-1e9 (simulator limit), got " + fmt_num(v[a]));
+      }
+    };
+    force("force", d.force);
+    force("impulse", d.impulse);
+    force("amplitude", d.amplitude);
+    ck.finite(base + ".from", d.from);
+    if (!(d.until > d.from)) ck.fail(base + ".until", "must be later than from = " + fmt_num(d.from) + " s");
+    ck.finite(base + ".t", d.t);
+    if (d.kind == DisturbanceKind::sine) ck.positive(base + ".period", d.period);
+    if (d.kind == DisturbanceKind::white) {
+      ck.finite(base + ".sigma", d.sigma);
+      if (!(d.sigma >= 0 && d.sigma <= kMaxMagnitude)) ck.fail(base + ".sigma", "must be within [0, 1e9] N, got " + fmt_num(d.sigma));
+    }
+    for (int i : d.robots) {
+      if (i < 0 || i >= sc.n()) ck.fail(base + ".robots", "robot index " + std::to_string(i) + " out of range");
+      if (sc.body_of(i) != BodyKind::dynamic) {
+        ck.fail(base + ".robots", "robot '" + sc.robots[i].name + "' is not a dynamic body: no force can move it");
+      }
+    }
+  }
 }
 
 void check_collision(const Checker& ck, const Scenario& sc) {
@@ -169,6 +233,10 @@ void check_robot(const Checker& ck, const Scenario& sc, int k) {
     }
   }
   if (r.radius && r.shape == Shape::box) ck.fail(base + ".radius", "a box has a size, not a radius");
+  if (r.heading && !(r.heading->allFinite() && r.heading->norm() > 1e-9)) {
+    ck.fail(base + ".heading", "a heading needs a non-zero direction");
+  }
+  if (!(std::isinf(r.max_speed) && r.max_speed > 0)) ck.positive(base + ".max_speed", r.max_speed, kMaxMagnitude, kMinMagnitude);
 }
 
 // Two bodies closer than the sum of their bounding radii overlap; two points that coincide
@@ -332,6 +400,8 @@ void validate(const Scenario& sc) {
   check_spacing(ck, sc, /*targets=*/true);
   check_graph(ck, sc);
   check_expect(ck, sc);
+  check_sensing(ck, sc);
+  check_disturbances(ck, sc);
 }
 
 }  // namespace bfsim

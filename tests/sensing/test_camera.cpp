@@ -74,7 +74,7 @@ Vec3 at_angle(double deg, double r = 2.0) {
 
 TEST_CASE("an edge just inside the field of view is seen, just outside it is not", "[camera]") {
   const double eps = 1e-6;  // [deg]
-  Scenario sc = team(2, {at_angle(60 - eps), at_angle(-60 + eps), at_angle(60 + eps), at_angle(180)});
+  Scenario sc = team(2, {at_angle(60 - eps, 2), at_angle(-60 + eps, 2), at_angle(60 + eps, 3), at_angle(180)});
   sc.sensing.fov_deg = 120;  // heading +x: half-angle 60 deg
   const Sensed s = sense_once(sc);
   CHECK(of(s.out, 1)->g.has_value());
