@@ -20,6 +20,7 @@ add_executable(bfsim_tests
   render/test_video.cpp
   cli/test_cli.cpp
   cli/test_hardening.cpp
+  cli/test_reliability.cpp
 )
 target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_include_directories(bfsim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

@@ -28,7 +28,8 @@ std::vector<char*> argv_of(const std::string& exe, const std::vector<std::string
 }  // namespace
 
 ProcessResult run_program(const std::string& exe, const std::vector<std::string>& args,
-                          const std::vector<std::pair<std::string, std::string>>& env) {
+                          const std::vector<std::pair<std::string, std::string>>& env,
+                          const std::string& cwd) {
   TempDir tmp;
   const std::string out_path = (tmp.path() / "out").string();
   const std::string err_path = (tmp.path() / "err").string();
@@ -44,6 +45,7 @@ ProcessResult run_program(const std::string& exe, const std::vector<std::string>
     dup2(e, 2);
     dup2(in, 0);
     for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
+    if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
     execv(exe.c_str(), argv.data());
     _exit(127);
   }

@@ -15,8 +15,10 @@ struct ProcessResult {
 
 // Runs build/bfsim with the given arguments (no shell), capturing stdout and stderr.
 ProcessResult run_bfsim(const std::vector<std::string>& args);
+// `cwd`: the working folder of the program (empty: this process's).
 ProcessResult run_program(const std::string& exe, const std::vector<std::string>& args,
-                          const std::vector<std::pair<std::string, std::string>>& env = {});
+                          const std::vector<std::pair<std::string, std::string>>& env = {},
+                          const std::string& cwd = "");
 // Starts build/bfsim in the background (stdout/stderr discarded); returns its pid.
 int spawn_bfsim(const std::vector<std::string>& args);
 // Waits for a pid; returns the exit code (128 + signal if killed).

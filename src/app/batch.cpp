@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
+#include <new>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
 #include "bfsim/app/report.hpp"
 #include "bfsim/app/run.hpp"
+#include "bfsim/io/files.hpp"
+#include "bfsim/io/recorder.hpp"
 #include "bfsim/spec/error.hpp"
 
 namespace bfsim {
@@ -60,11 +64,32 @@ std::vector<std::string> collect_scenarios(const std::vector<std::string>& paths
   return files;
 }
 
+void check_unique_names(const std::vector<std::string>& files, const BatchOptions& opt) {
+  if (opt.out.empty()) return;
+  std::map<std::string, std::string> seen;  // name -> first file
+  for (const auto& f : files) {
+    if (opt.stop && opt.stop->load()) return;
+    std::string name;
+    try {
+      name = load_scenario(f, opt.overrides).name;
+    } catch (...) {
+      continue;  // reported as that scenario's error when it runs
+    }
+    const auto [it, fresh] = seen.emplace(name, f);
+    if (!fresh) {
+      throw InputError({f, 0, 0}, "name",
+                       "'" + name + "' is also the name of " + it->second + "; both would write " +
+                           (opt.out / name).string() + " (rename one)");
+    }
+  }
+}
+
 ScenarioOutcome test_scenario(const std::string& path, const BatchOptions& opt) {
   ScenarioOutcome o;
   o.path = path;
   o.scenario = path;
   const auto t0 = std::chrono::steady_clock::now();
+  auto stopped = [&] { return opt.stop && opt.stop->load(); };
   try {
     Scenario sc = load_scenario(path, opt.overrides);
     o.scenario = sc.name;
@@ -72,10 +97,19 @@ ScenarioOutcome test_scenario(const std::string& path, const BatchOptions& opt) 
       o.skipped = true;
       return o;
     }
+    if (stopped()) {  // loading and model building are long for big teams: poll between stages
+      o.interrupted = o.not_run = true;
+      return o;
+    }
     const Model m = make_model(std::move(sc), opt.allow_nonunique);
+    if (stopped()) {
+      o.interrupted = o.not_run = true;
+      return o;
+    }
     RunOptions ro;
     ro.stop = opt.stop;
     if (!opt.out.empty()) {
+      check_run_size(m, opt.force_size);
       ro.out = opt.out / m.scenario.name;
       ro.force = opt.force;
     }
@@ -84,6 +118,18 @@ ScenarioOutcome test_scenario(const std::string& path, const BatchOptions& opt) 
     o.checks = evaluate(m, s);
   } catch (const InputError& e) {
     o.error = e.what();
+  } catch (const OutputError& e) {
+    o.error = e.what();
+    o.output_error = true;
+  } catch (const std::bad_alloc&) {
+    o.error = path + ": out of memory";
+    o.output_error = true;
+  } catch (const std::exception& e) {
+    o.error = path + ": internal error: " + e.what();
+    o.output_error = true;
+  } catch (...) {
+    o.error = path + ": internal error (unknown exception)";
+    o.output_error = true;
   }
   o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return o;
@@ -97,11 +143,25 @@ std::vector<ScenarioOutcome> run_batch(
   std::mutex report_mutex;
   auto worker = [&] {
     for (std::size_t k = next++; k < files.size(); k = next++) {
-      outcomes[k] = test_scenario(files[k], opt);
+      if (opt.stop && opt.stop->load()) {  // interrupted: the remaining scenarios do not start
+        outcomes[k].path = outcomes[k].scenario = files[k];
+        outcomes[k].interrupted = outcomes[k].not_run = true;
+        continue;
+      }
+      try {
+        outcomes[k] = test_scenario(files[k], opt);
+      } catch (...) {  // test_scenario catches everything; only a failed allocation of the outcome is left
+        outcomes[k].path = outcomes[k].scenario = files[k];
+        outcomes[k].error = files[k] + ": out of memory";
+        outcomes[k].output_error = true;
+      }
       const std::size_t d = ++done;
       if (on_done) {
         std::lock_guard<std::mutex> lock(report_mutex);
-        on_done(d, files.size(), outcomes[k]);
+        try {
+          on_done(d, files.size(), outcomes[k]);
+        } catch (...) {  // a progress report never ends the batch
+        }
       }
     }
   };
@@ -118,7 +178,7 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
     if (!o.error.empty()) {
       ++tests;
       ++errors;
-    } else if (o.skipped) {
+    } else if (o.skipped || o.not_run) {
       ++tests;
       ++skipped;
     } else {
@@ -142,6 +202,9 @@ std::string junit_xml(const std::vector<ScenarioOutcome>& outcomes) {
     } else if (o.skipped) {
       x << "    <testcase classname=\"" << suite << "\" name=\"expect\">\n"
         << "      <skipped message=\"no expect block\"/>\n    </testcase>\n";
+    } else if (o.not_run) {
+      x << "    <testcase classname=\"" << suite << "\" name=\"expect\">\n"
+        << "      <skipped message=\"interrupted before it ran\"/>\n    </testcase>\n";
     }
     for (const auto& c : o.checks) {
       x << "    <testcase classname=\"" << suite << "\" name=\"" << xml_escape(c.check) << "\">";

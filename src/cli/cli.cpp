@@ -3,7 +3,9 @@
 #include "cli/cli.hpp"
 
 #include <iostream>
+#include <new>
 
+#include "bfsim/io/files.hpp"
 #include "bfsim/spec/error.hpp"
 #include "bfsim/version.hpp"
 #include "common.hpp"
@@ -23,6 +25,24 @@ int main(int argc, char** argv) {
   add_generate(app, action);
   add_plot(app, action);
 
+  install_signal_handlers();
+  // CLI11 reports an unknown word as "a subcommand is required": name it instead.
+  for (int k = 1; k < argc; ++k) {
+    const std::string word = argv[k];
+    if (word.empty() || word[0] == '-') continue;
+    std::string list;
+    bool known = false;
+    for (const CLI::App* sub : static_cast<const CLI::App&>(app).get_subcommands([](const CLI::App*) { return true; })) {
+      list += (list.empty() ? "" : ", ") + sub->get_name();
+      known = known || sub->get_name() == word;
+    }
+    if (!known) {
+      std::cerr << "bfsim: unknown command '" << word << "' (commands: " << list << "; see bfsim --help)\n";
+      return kExitBadInput;
+    }
+    break;
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -39,14 +59,23 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  // Every command's errors end here as one line: bad input exit 2, anything else exit 1.
   try {
-    install_signal_handlers();
     return action ? action() : 0;
   } catch (const InputError& e) {
     std::cerr << e.what() << "\n";
     return kExitBadInput;
+  } catch (const OutputError& e) {
+    std::cerr << "bfsim: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "bfsim: out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "bfsim: internal error: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "bfsim: internal error (unknown exception)\n";
     return 1;
   }
 }

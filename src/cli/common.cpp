@@ -21,18 +21,37 @@ std::atomic<bool> g_stop{false};
 namespace {
 std::atomic<int> g_signal{0};
 
+std::atomic<int> g_scopes{0};
+
 extern "C" void on_signal(int sig) {
+  if (g_stop.exchange(true)) {  // the second signal: die of it
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
   g_signal.store(sig);
-  g_stop.store(true);
+}
+
+void set_stop_handlers(bool on) {
+  struct sigaction sa {};
+  sa.sa_handler = on ? on_signal : SIG_DFL;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 }
 }  // namespace
 
 void install_signal_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);  // `bfsim test | head`: stdout's EPIPE is harmless, the JUnit file still gets written
+}
+
+StopScope::StopScope() {
+  if (g_scopes++ == 0) set_stop_handlers(true);
+}
+
+StopScope::~StopScope() {
+  // Back to the default action; a signal that came meanwhile was seen (g_stop) by the caller.
+  if (--g_scopes == 0 && !g_stop.load()) set_stop_handlers(false);
 }
 
 int interrupted_exit_code() { return 128 + (g_signal.load() ? g_signal.load() : SIGINT); }
@@ -55,7 +74,19 @@ int spawn_wait(const std::vector<std::string>& args) {
   for (auto& x : a) argv.push_back(x.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  // The child starts with default signal actions (bfsim ignores SIGPIPE; the child must not).
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t def;
+  sigemptyset(&def);
+  sigaddset(&def, SIGPIPE);
+  sigaddset(&def, SIGINT);
+  sigaddset(&def, SIGTERM);
+  posix_spawnattr_setsigdefault(&attr, &def);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+  const int rc = posix_spawn(&pid, argv[0], nullptr, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) return -1;
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }

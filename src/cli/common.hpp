@@ -17,9 +17,20 @@ namespace bfsim::cli {
 
 constexpr int kExitBadInput = 2;
 
-// Set by SIGINT/SIGTERM; long loops stop at the next tick or frame with consistent outputs.
+// Signals. Outside a StopScope SIGINT/SIGTERM keep their default action: a command that has
+// written nothing yet (loading, model building, check, generating) dies at once (exit 130/143
+// as the shell reports it) and leaves nothing behind. Inside a StopScope (a run, a batch, a
+// render, writing a file) the first signal sets g_stop, which long loops poll at every tick,
+// frame or stage; they stop with consistent outputs. A second signal kills at once.
 extern std::atomic<bool> g_stop;
-void install_signal_handlers();
+void install_signal_handlers();  // SIGPIPE ignored (EPIPE is reported by the write)
+class StopScope {
+ public:
+  StopScope();
+  ~StopScope();
+  StopScope(const StopScope&) = delete;
+  StopScope& operator=(const StopScope&) = delete;
+};
 int interrupted_exit_code();  // 130 (SIGINT) or 143 (SIGTERM)
 
 std::string fmt(double v, int prec = 4);

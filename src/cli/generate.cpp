@@ -16,13 +16,16 @@ struct GenerateArgs {
 };
 
 int cmd_generate(const GenerateArgs& a) {
+  check_output_file(a.out, "--out");  // before minutes of generating
   std::string text;
   try {
     text = generate_scenario(a.gen);
   } catch (const std::invalid_argument& e) {
     throw InputError({"generate", 0, 0}, "", e.what());
   }
-  write_file_atomically(a.out, text);
+  StopScope scope;  // the write completes (no temporary file left); a signal then gives 130/143
+  write_file_atomically(a.out, text, "--out");
+  if (g_stop.load()) return interrupted_exit_code();
   std::cout << "wrote " << a.out << " (" << a.gen.robots << " robots, d = " << a.gen.dimension << ")\n";
   return 0;
 }

@@ -6,12 +6,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <optional>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <sstream>
 
 #include "bfsim/app/run.hpp"
+#include "bfsim/io/files.hpp"
+#include "bfsim/io/recorder.hpp"
 #include "bfsim/io/run_folder.hpp"
 #include "bfsim/render/renderer.hpp"
 #include "bfsim/render/video.hpp"
@@ -28,7 +32,7 @@ struct RenderArgs {
   std::string out;
   int width = 1280, height = 720, fps = 30, jobs = 1;
   double speed = 0, zoom = 1;
-  bool frames = false, allow_nonunique = false, force = false;
+  bool frames = false, allow_nonunique = false, force = false, force_size = false;
   std::string gl = "osmesa", view = "auto", preset = "veryfast";
 };
 
@@ -43,10 +47,18 @@ int render_one(const std::string& input, const RenderArgs& a, bool many, int fd)
   try {
     fs::path run_dir;
     std::error_code ec;
+    auto interrupted = [&] {
+      say("ERR interrupted");
+      return interrupted_exit_code();
+    };
     if (fs::is_directory(input, ec)) {
       run_dir = input;
     } else {
-      const Model m = make_model(load_scenario(input, to_overrides(a.sets)), a.allow_nonunique);
+      Scenario sc = load_scenario(input, to_overrides(a.sets));
+      if (g_stop.load()) return interrupted();  // long stages are polled in between
+      const Model m = make_model(std::move(sc), a.allow_nonunique);
+      if (g_stop.load()) return interrupted();
+      check_run_size(m, a.force_size);
       run_dir = a.out.empty() ? fs::path("runs") / m.scenario.name
                 : many      ? fs::path(a.out) / m.scenario.name
                             : fs::path(a.out);
@@ -60,10 +72,21 @@ int render_one(const std::string& input, const RenderArgs& a, bool many, int fd)
         return interrupted_exit_code();
       }
     }
-    const RecordedRun run = load_run(run_dir);
+    // The run folder is read under its lock (not while a run writes it), and its files must be
+    // regular files (no symbolic link to /etc/passwd).
+    check_run_folder_files(run_dir);
     fs::path out_dir = run_dir;
-    if (fs::is_directory(input, ec) && !a.out.empty()) {
+    const bool elsewhere = fs::is_directory(input, ec) && !a.out.empty();
+    std::optional<FolderLock> read_lock;
+    if (!elsewhere) check_output_folder(run_dir, "--out");
+    read_lock.emplace(run_dir, "run folder", elsewhere);  // read-only run folders can be rendered elsewhere
+    const RecordedRun run = load_run(run_dir);
+    if (g_stop.load()) return interrupted();
+    std::optional<FolderLock> write_lock;
+    if (elsewhere) {
       out_dir = many ? fs::path(a.out) / run.scenario.name : fs::path(a.out);
+      create_output_folder(out_dir, "--out");
+      if (!fs::equivalent(out_dir, run_dir, ec)) write_lock.emplace(out_dir, "--out");
     }
     VideoOptions vo;
     vo.render.width = a.width;
@@ -93,6 +116,9 @@ int render_one(const std::string& input, const RenderArgs& a, bool many, int fd)
   } catch (const std::exception& e) {
     say(std::string("ERR ") + e.what());
     return 1;
+  } catch (...) {
+    say("ERR internal error (unknown exception)");
+    return 1;
   }
 }
 
@@ -100,6 +126,7 @@ struct Job {
   std::string input;
   pid_t pid = -1;
   int fd = -1;
+  bool signalled = false;  // one SIGINT per child: a second one kills it (common.hpp)
   std::string buffer;
   int done = 0, total = 0, exit_code = -1, frames = 0;
   std::string status = "waiting", message, output, seconds;
@@ -118,7 +145,23 @@ int cmd_render(const RenderArgs& a) {
     for (const auto& p : providers) list += (list.empty() ? "" : ", ") + p;
     throw InputError({"--gl", 0, 0}, "--gl", "'" + a.gl + "' is not available; built with: " + list);
   }
+  // Two inputs of one run folder would write one video: refused before anything starts.
+  {
+    namespace fs = std::filesystem;
+    std::vector<std::pair<fs::path, std::string>> seen;
+    for (const auto& in : a.inputs) {
+      std::error_code ec;
+      if (!fs::is_directory(in, ec)) continue;
+      const fs::path c = fs::canonical(in, ec);
+      if (ec) continue;
+      for (const auto& [p, first] : seen) {
+        if (p == c) throw InputError({in, 0, 0}, "", "is given twice (also as " + first + "); each run folder is rendered once");
+      }
+      seen.emplace_back(c, in);
+    }
+  }
   const bool many = a.inputs.size() > 1;
+  StopScope scope;  // inherited by the render processes
   const int jobs = std::clamp(a.jobs, 1, 64);
   // llvmpipe starts its own rasteriser threads; share the cores between parallel jobs.
   if (!std::getenv("LP_NUM_THREADS")) {
@@ -172,7 +215,10 @@ int cmd_render(const RenderArgs& a) {
     while (running < jobs && next < all.size() && !g_stop.load()) start(all[next++]);
     if (g_stop.load()) {
       for (Job& j : all) {
-        if (j.status == "running") kill(j.pid, SIGINT);
+        if (j.status == "running" && !j.signalled) {
+          kill(j.pid, SIGINT);
+          j.signalled = true;
+        }
       }
     }
     std::vector<pollfd> pfds;
@@ -249,17 +295,36 @@ void add_render(CLI::App& app, Action& action) {
   v->add_option("--width", a->width, "Frame width [px]")->check(CLI::Range(16, 7680));
   v->add_option("--height", a->height, "Frame height [px]")->check(CLI::Range(16, 4320));
   v->add_option("--fps", a->fps, "Video frames per second")->check(CLI::Range(1, 240));
+  const auto finite_in = [](double lo, double hi) {
+    return CLI::Validator(
+        [lo, hi](std::string& s) {
+          double x = 0;
+          try {
+            std::size_t used = 0;
+            x = std::stod(s, &used);
+            if (used != s.size()) return std::string("not a number: " + s);
+          } catch (...) {
+            return std::string("not a number: " + s);
+          }
+          if (!std::isfinite(x) || x < lo || x > hi) {
+            return "must be a finite number within [" + fmt(lo) + ", " + fmt(hi) + "]";
+          }
+          return std::string();
+        },
+        "FLOAT in [" + fmt(lo) + " - " + fmt(hi) + "]");
+  };
   v->add_option("--speed", a->speed, "Simulated seconds per video second (default: ~15 s video)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_in(kMinSpeed, kMaxSpeed));
   v->add_flag("--frames", a->frames, "Write numbered PNGs instead of video.mp4");
   v->add_option("-j,--jobs", a->jobs, "Inputs rendered in parallel (processes)")->check(CLI::Range(1, 64));
   v->add_option("--gl", a->gl, "OpenGL provider")->check(CLI::IsMember({"osmesa", "egl"}));
   v->add_option("--view", a->view, "Camera")->check(CLI::IsMember({"auto", "top", "three-quarter", "orbit"}));
-  v->add_option("--zoom", a->zoom, "Camera zoom (> 1 closer)")->check(CLI::PositiveNumber);
+  v->add_option("--zoom", a->zoom, "Camera zoom (> 1 closer)")->check(finite_in(kMinZoom, kMaxZoom));
   v->add_option("--preset", a->preset, "x264 preset")->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow"}));
   v->add_option("--set", a->sets, "Override a field of scenario inputs (repeatable)");
   v->add_flag("--allow-nonunique", a->allow_nonunique, "Run non-unique formations too");
   v->add_flag("--force", a->force, "Overwrite previous runs when scenario inputs are run first");
+  v->add_flag("--force-size", a->force_size, "Allow run folders larger than 2 GiB for scenario inputs");
 
   v->callback([a, &action] { action = [a] { return cmd_render(*a); }; });
 }

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "bfsim/app/run.hpp"
+#include "bfsim/io/recorder.hpp"
 #include "bfsim/spec/error.hpp"
 #include "common.hpp"
 
@@ -18,6 +19,7 @@ struct RunArgs {
   bool quiet = false;
   bool plots = false;
   bool force = false;
+  bool force_size = false;
 };
 
 std::string human_summary(const Model& m, const Summary& s, const std::string& dir) {
@@ -47,6 +49,8 @@ int cmd_run(const RunArgs& a) {
   if (a.seed) sc.seed = *a.seed;
   const Model m = make_model(std::move(sc), a.allow_nonunique);
   const std::string dir = a.out.empty() ? "runs/" + m.scenario.name : a.out;
+  check_run_size(m, a.force_size);
+  StopScope scope;  // from here on a signal stops the run cleanly
   RunOptions ro;
   ro.out = dir;
   ro.force = a.force;
@@ -55,11 +59,11 @@ int cmd_run(const RunArgs& a) {
   const Summary s = run_scenario(m, ro);
   if (ro.on_progress) std::fprintf(stderr, "\r\033[K");
   if (!a.quiet) std::cout << human_summary(m, s, dir);
-  if (a.plots && s.status == RunStatus::completed) {
+  if (a.plots && s.status == RunStatus::completed && !g_stop.load()) {
     make_plots(dir);
     if (!a.quiet) std::cout << "  plots              " << dir << "/fig*.png\n";
   }
-  if (s.status == RunStatus::interrupted) return interrupted_exit_code();
+  if (s.status == RunStatus::interrupted || g_stop.load()) return interrupted_exit_code();
   if (s.status != RunStatus::completed) {
     std::cerr << "bfsim run: " << m.scenario.source << ": the simulation stopped: " << to_string(s.status)
               << " at t = " << s.sim_seconds << " s (see events.csv)\n";
@@ -81,6 +85,7 @@ void add_run(CLI::App& app, Action& action) {
   r->add_flag("-q,--quiet", a->quiet, "No progress and no summary on the terminal");
   r->add_flag("--force", a->force, "Overwrite a previous run in the output folder");
   r->add_flag("--plots", a->plots, "Also write the PNG plots into the output folder");
+  r->add_flag("--force-size", a->force_size, "Allow a run folder larger than 2 GiB (estimated up front)");
   r->callback([a, &action] { action = [a] { return cmd_run(*a); }; });
 }
 

@@ -1,6 +1,9 @@
 #include "bfsim/io/recorder.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <system_error>
 
@@ -13,6 +16,42 @@ namespace bfsim {
 
 namespace fs = std::filesystem;
 
+std::uint64_t estimate_run_bytes(const Model& m) {
+  // Typical text widths: a number is about 12 characters in the shortest round-trip form.
+  constexpr double kNumber = 12;
+  const Scenario& sc = m.scenario;
+  const double ticks = static_cast<double>(std::max(0L, m.ticks)) + 1;
+  const double records = std::floor(ticks / std::max(1, sc.record_every)) + 2;
+  const double robots = std::max(1, m.formation.n);
+  double name = 0;
+  for (const auto& r : sc.robots) name += static_cast<double>(r.name.size());
+  name /= robots;
+  const double traj = sc.record_binary ? records * (8 + robots * 72)
+                                       : records * robots * (10 * kNumber + name + 11);
+  const double metrics = ticks * (4 * kNumber + 4);
+  const double total = traj + metrics;
+  return total >= 1.8e19 ? UINT64_MAX : static_cast<std::uint64_t>(total);
+}
+
+std::string human_bytes(std::uint64_t bytes) {
+  const double b = static_cast<double>(bytes);
+  char buf[32];
+  if (b >= 1e12) std::snprintf(buf, sizeof buf, "%.3g TB", b / 1e12);
+  else if (b >= 1e9) std::snprintf(buf, sizeof buf, "%.3g GB", b / 1e9);
+  else if (b >= 1e6) std::snprintf(buf, sizeof buf, "%.3g MB", b / 1e6);
+  else std::snprintf(buf, sizeof buf, "%.3g kB", b / 1e3);
+  return buf;
+}
+
+void check_run_size(const Model& m, bool allow_large) {
+  const std::uint64_t est = estimate_run_bytes(m);
+  if (allow_large || est <= kMaxRunBytes) return;
+  throw InputError({m.scenario.source, 0, 0}, "record",
+                   "the run folder would take about " + human_bytes(est) +
+                       " (limit 2 GiB): raise record.every or controller.tick, shorten duration, "
+                       "or pass --force-size");
+}
+
 Recorder::Recorder(const Model& m, fs::path dir) : dir_(std::move(dir)) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
@@ -21,16 +60,21 @@ Recorder::Recorder(const Model& m, fs::path dir) : dir_(std::move(dir)) {
                      "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
   }
   binary_ = m.scenario.record_binary;
-  if (binary_) {
-    traj_ = open_csv("trajectory.bin", "");
-    const std::string head = trajectory_bin_header(m.formation.n);
-    std::fwrite(head.data(), 1, head.size(), traj_.f);
-  } else {
-    traj_ = open_csv("trajectory.csv", std::string(kTrajectoryHeader) + "\n");
+  try {
+    if (binary_) {
+      traj_ = open_csv("trajectory.bin", "");
+      const std::string head = trajectory_bin_header(m.formation.n);
+      put(traj_, head.data(), head.size());
+    } else {
+      traj_ = open_csv("trajectory.csv", std::string(kTrajectoryHeader) + "\n");
+    }
+    metrics_ = open_csv("metrics.csv", std::string(kMetricsHeader) + "\n");
+    events_ = open_csv("events.csv", std::string(kEventsHeader) + "\n");
+    write_file_atomically(dir_ / "scenario.yaml", scenario_yaml(m.scenario), "--out");
+  } catch (...) {
+    close_all(false);  // the destructor does not run for a constructor that throws
+    throw;
   }
-  metrics_ = open_csv("metrics.csv", std::string(kMetricsHeader) + "\n");
-  events_ = open_csv("events.csv", std::string(kEventsHeader) + "\n");
-  write_file_atomically(dir_ / "scenario.yaml", scenario_yaml(m.scenario));
 }
 
 Recorder::~Recorder() {
@@ -41,15 +85,26 @@ Recorder::Csv Recorder::open_csv(const std::string& name, const std::string& hea
   Csv c;
   c.final_path = dir_ / name;
   const fs::path partial = c.final_path.string() + ".partial";
-  c.f = std::fopen(partial.c_str(), "wb");
+  check_output_file(c.final_path, "--out");
+  const int fd = create_new_file(partial, "--out");
+  c.f = ::fdopen(fd, "wb");
   if (!c.f) {
-    close_all(false);
-    throw InputError({dir_.string(), 0, 0}, "--out",
-                     "cannot write in the output folder: " + std::string(std::strerror(errno)));
+    ::close(fd);
+    std::error_code ec;
+    fs::remove(partial, ec);
+    throw OutputError(partial.string() + ": cannot open: " + std::strerror(errno));
   }
   std::setvbuf(c.f, nullptr, _IOFBF, 1 << 20);
-  std::fputs(header.c_str(), c.f);
+  put(c, header.data(), header.size());
   return c;
+}
+
+void Recorder::put(Csv& c, const void* data, std::size_t n) {
+  if (n == 0) return;
+  if (std::fwrite(data, 1, n, c.f) != n) {
+    const int e = errno;
+    throw OutputError(c.final_path.string() + ": cannot write: " + std::strerror(e ? e : EIO));
+  }
 }
 
 void Recorder::close_all(bool keep) {
@@ -60,7 +115,7 @@ void Recorder::close_all(bool keep) {
     const fs::path partial = c->final_path.string() + ".partial";
     std::error_code ec;
     if (keep) {
-      fs::rename(partial, c->final_path, ec);
+      rename_into_place(partial, c->final_path, "--out");
     } else {
       fs::remove(partial, ec);
     }
@@ -76,18 +131,18 @@ void Recorder::on_tick(const Model& m, const State& s) {
     line_.clear();
     put_number(line_, t);
     line_ += ",numerical_failure,,,0\n";
-    std::fwrite(line_.data(), 1, line_.size(), events_.f);
+    put(events_, line_.data(), line_.size());
     return;
   }
   if (k % m.scenario.record_every == 0 || k == m.ticks) {
     if (binary_) {
       row_.clear();
       append_trajectory_bin(row_, t, s.p_W, s.v_W, s.u);
-      std::fwrite(row_.data(), sizeof(double), row_.size(), traj_.f);
+      put(traj_, row_.data(), row_.size() * sizeof(double));
     } else {
       line_.clear();
       append_trajectory_csv(line_, t, m.scenario, s.p_W, s.v_W, s.u);
-      std::fwrite(line_.data(), 1, line_.size(), traj_.f);
+      put(traj_, line_.data(), line_.size());
     }
   }
   line_.clear();
@@ -99,7 +154,7 @@ void Recorder::on_tick(const Model& m, const State& s) {
   line_ += ',';
   put_number(line_, s.clearance.min_clearance);
   line_ += '\n';
-  std::fwrite(line_.data(), 1, line_.size(), metrics_.f);
+  put(metrics_, line_.data(), line_.size());
   for (const Event& e : s.events) {
     line_.clear();
     put_number(line_, e.t);
@@ -110,17 +165,34 @@ void Recorder::on_tick(const Model& m, const State& s) {
     line_ += ',';
     put_number(line_, e.value);
     line_ += '\n';
-    std::fwrite(line_.data(), 1, line_.size(), events_.f);
+    put(events_, line_.data(), line_.size());
   }
 }
 
 void Recorder::finish(const Model& m, const Summary& s) {
-  bool ok = true;
-  for (Csv* c : {&traj_, &metrics_, &events_}) ok = ok && std::fflush(c->f) == 0;
-  close_all(ok);
+  // Every buffered byte must reach the disk before a file takes its final name.
+  for (Csv* c : {&traj_, &metrics_, &events_}) {
+    if (!c->f) continue;
+    const bool ok = std::fflush(c->f) == 0 && !std::ferror(c->f);
+    const int e = errno;
+    const bool closed = std::fclose(c->f) == 0;
+    c->f = nullptr;
+    if (!ok || !closed) {
+      close_all(false);
+      std::error_code ec;
+      for (Csv* d : {&traj_, &metrics_, &events_}) {
+        if (!d->final_path.empty()) fs::remove(d->final_path.string() + ".partial", ec);
+      }
+      finished_ = true;
+      throw OutputError(c->final_path.string() + ": cannot write: " + std::strerror(!ok && e ? e : EIO));
+    }
+  }
   finished_ = true;
-  if (!ok) throw InputError({dir_.string(), 0, 0}, "--out", "writing the CSV files failed (disk full?)");
-  write_file_atomically(dir_ / "summary.json", summary_json(m, s));
+  // All closed: rename each partial into place.
+  for (Csv* c : {&traj_, &metrics_, &events_}) {
+    rename_into_place(c->final_path.string() + ".partial", c->final_path, "--out");
+  }
+  write_file_atomically(dir_ / "summary.json", summary_json(m, s), "--out");
 }
 
 }  // namespace bfsim

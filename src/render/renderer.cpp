@@ -39,12 +39,18 @@ const char* font_path() {
 // ASCII 32..126 baked at one pixel height into an alpha atlas.
 class Font {
  public:
-  Font(const std::vector<unsigned char>& ttf, float pixel_height) : atlas_(kSize * kSize) {
-    if (stbtt_BakeFontBitmap(ttf.data(), 0, pixel_height, atlas_.data(), kSize, kSize, 32, 95,
-                             chars_.data()) <= 0) {
-      throw std::runtime_error("the font does not fit the glyph atlas");
+  // The atlas grows (512, 1024, ... 4096 px square) until the glyphs fit: --height 4320 draws
+  // 120 px text. Sizes that fit in 512 px bake exactly as before.
+  Font(const std::vector<unsigned char>& ttf, float pixel_height) {
+    for (kSize = 512; kSize <= 4096; kSize *= 2) {
+      atlas_.assign(static_cast<std::size_t>(kSize) * kSize, 0);
+      if (stbtt_BakeFontBitmap(ttf.data(), 0, pixel_height, atlas_.data(), kSize, kSize, 32, 95,
+                               chars_.data()) > 0) {
+        height_ = pixel_height;
+        return;
+      }
     }
-    height_ = pixel_height;
+    throw std::runtime_error("the font does not fit the glyph atlas");
   }
   float height() const { return height_; }
 
@@ -67,7 +73,8 @@ class Font {
       stbtt_GetBakedQuad(chars_.data(), kSize, kSize, c - 32, &x, &y, &q, 1);
       const int x0 = static_cast<int>(q.x0), y0 = static_cast<int>(q.y0);
       const int gw = static_cast<int>(q.x1 - q.x0), gh = static_cast<int>(q.y1 - q.y0);
-      const int u0 = static_cast<int>(q.s0 * kSize + 0.5f), v0 = static_cast<int>(q.t0 * kSize + 0.5f);
+      const int u0 = static_cast<int>(q.s0 * static_cast<float>(kSize) + 0.5f),
+                v0 = static_cast<int>(q.t0 * static_cast<float>(kSize) + 0.5f);
       for (int r = 0; r < gh; ++r) {
         const int py = y0 + r;
         if (py < 0 || py >= h) continue;
@@ -86,7 +93,7 @@ class Font {
   }
 
  private:
-  static constexpr int kSize = 512;
+  int kSize = 512;  // atlas side [px]
   std::vector<unsigned char> atlas_;
   std::array<stbtt_bakedchar, 95> chars_{};
   float height_ = 0;

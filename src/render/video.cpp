@@ -8,10 +8,15 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <csignal>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <vector>
+
+#include "bfsim/io/files.hpp"
+#include "bfsim/spec/error.hpp"
 
 extern char** environ;
 
@@ -20,7 +25,9 @@ namespace bfsim {
 namespace fs = std::filesystem;
 
 int frame_count(double sim_seconds, double speed, int fps) {
-  return static_cast<int>(std::floor(sim_seconds / speed * fps + 1e-9)) + 1;
+  const double n = std::floor(sim_seconds / speed * fps + 1e-9) + 1;
+  if (!std::isfinite(n) || n < 1 || n > kMaxFrames) return -1;
+  return static_cast<int>(n);
 }
 
 double effective_speed(const RecordedRun& run, const VideoOptions& opt) {
@@ -34,13 +41,16 @@ namespace {
 // vector (no shell).
 class Encoder {
  public:
-  Encoder(const VideoOptions& opt, int w, int h, const fs::path& out) {
+  Encoder(const VideoOptions& opt, int w, int h, const fs::path& out_path) {
+    // ffmpeg reads "-x" as an option and "pipe:", "http:"... as protocols: always a file: URL of
+    // an absolute path.
+    const std::string out = "file:" + fs::absolute(out_path).lexically_normal().string();
     const std::string size = std::to_string(w) + "x" + std::to_string(h);
     std::vector<std::string> args{opt.ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-f", "rawvideo",
                                   "-pix_fmt", "rgb24", "-s", size, "-r", std::to_string(opt.fps),
                                   "-i", "pipe:0", "-c:v", "libx264", "-preset", opt.preset, "-crf", "20",
                                   "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4",
-                                  out.string()};
+                                  out};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -50,7 +60,18 @@ class Encoder {
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_adddup2(&fa, fds[0], 0);
     posix_spawn_file_actions_addclose(&fa, fds[1]);
-    const int rc = posix_spawnp(&pid_, opt.ffmpeg.c_str(), &fa, nullptr, argv.data(), environ);
+    // ffmpeg starts with default signal actions (bfsim ignores SIGPIPE and may catch SIGINT).
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    sigset_t def;
+    sigemptyset(&def);
+    sigaddset(&def, SIGPIPE);
+    sigaddset(&def, SIGINT);
+    sigaddset(&def, SIGTERM);
+    posix_spawnattr_setsigdefault(&attr, &def);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+    const int rc = posix_spawnp(&pid_, opt.ffmpeg.c_str(), &fa, &attr, argv.data(), environ);
+    posix_spawnattr_destroy(&attr);
     posix_spawn_file_actions_destroy(&fa);
     close(fds[0]);
     if (rc != 0) {
@@ -87,6 +108,50 @@ class Encoder {
   int fd_ = -1;
 };
 
+// True when `p` is a complete MP4: top-level boxes that tile the file, with a moov box (ffmpeg
+// writes moov in its trailer; a failed trailer, on a full disk say, leaves none).
+bool is_complete_mp4(const fs::path& p) {
+  std::FILE* f = std::fopen(p.c_str(), "rb");
+  if (!f) return false;
+  bool moov = false, ok = true;
+  std::uint64_t pos = 0;
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(p, ec);
+  if (ec || size == 0) ok = false;
+  while (ok && pos < size) {
+    unsigned char h[16];
+    if (std::fseek(f, static_cast<long>(pos), SEEK_SET) != 0 || std::fread(h, 1, 8, f) != 8) {
+      ok = false;
+      break;
+    }
+    std::uint64_t len = (std::uint64_t{h[0]} << 24) | (std::uint64_t{h[1]} << 16) | (std::uint64_t{h[2]} << 8) | h[3];
+    if (len == 1) {
+      if (std::fread(h + 8, 1, 8, f) != 8) {
+        ok = false;
+        break;
+      }
+      len = 0;
+      for (int k = 8; k < 16; ++k) len = (len << 8) | h[k];
+    } else if (len == 0) {
+      len = size - pos;  // to the end of the file
+    }
+    if (len < 8 || len > size - pos) {
+      ok = false;
+      break;
+    }
+    if (std::memcmp(h + 4, "moov", 4) == 0) moov = true;
+    pos += len;
+  }
+  std::fclose(f);
+  return ok && moov;
+}
+
+void png_to_buffer(void* ctx, void* data, int size) {
+  auto* buf = static_cast<std::vector<unsigned char>*>(ctx);
+  const auto* b = static_cast<const unsigned char*>(data);
+  buf->insert(buf->end(), b, b + size);
+}
+
 }  // namespace
 
 VideoResult render_video(const RecordedRun& run, const VideoOptions& opt, const fs::path& dir,
@@ -94,36 +159,100 @@ VideoResult render_video(const RecordedRun& run, const VideoOptions& opt, const 
                          const std::atomic<bool>* stop) {
   std::signal(SIGPIPE, SIG_IGN);  // a dead ffmpeg is an error to report, not a signal to die of
   const auto t0 = std::chrono::steady_clock::now();
-  fs::create_directories(dir);
-  Renderer renderer(run, opt.render);
+  if (!(opt.render.zoom >= kMinZoom && opt.render.zoom <= kMaxZoom)) {
+    throw InputError({"--zoom", 0, 0}, "--zoom", "must be within [0.001, 1000]");
+  }
+  if (opt.speed != 0 && !(opt.speed >= kMinSpeed && opt.speed <= kMaxSpeed)) {
+    throw InputError({"--speed", 0, 0}, "--speed", "must be within [1e-06, 1e+09] simulated seconds per video second");
+  }
+  if (!std::isfinite(run.end_time())) {
+    throw InputError({run.dir.string(), 0, 0}, "", "the run's end time is not finite; nothing to render");
+  }
   const double speed = effective_speed(run, opt);
   const int total = frame_count(run.end_time(), speed, opt.fps);
+  if (total < 1) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.3g", std::floor(run.end_time() / speed * opt.fps) + 1);
+    throw InputError({run.dir.string(), 0, 0}, "--speed",
+                     std::string("the video would have ") + buf + " frames (at most " +
+                         std::to_string(kMaxFrames) + "): raise --speed or lower --fps");
+  }
+  create_output_folder(dir, "--out");
+  Renderer renderer(run, opt.render);
   VideoResult res;
   auto frame_time = [&](int k) { return std::min(k * speed / opt.fps, run.end_time()); };
   if (opt.frames) {
     res.output = dir / "frames";
-    fs::create_directories(res.output);
-    for (int k = 0; k < total; ++k) {
-      if (stop && stop->load()) {
-        res.interrupted = true;
-        break;
+    check_output_folder(res.output, "--out");
+    const fs::path staging = dir / (".frames.new." + std::to_string(::getpid()));
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    if (!fs::create_directory(staging, ec)) {
+      throw InputError({dir.string(), 0, 0}, "--out", "cannot write in the output folder: " + ec.message());
+    }
+    try {
+      std::vector<unsigned char> png;
+      for (int k = 0; k < total; ++k) {
+        if (stop && stop->load()) {
+          res.interrupted = true;
+          break;
+        }
+        const auto& img = renderer.draw(frame_time(k));
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%06d.png", k);
+        png.clear();
+        if (!stbi_write_png_to_func(png_to_buffer, &png, opt.render.width, opt.render.height, 3, img.data(),
+                                    opt.render.width * 3)) {
+          throw std::runtime_error("cannot encode " + (res.output / name).string());
+        }
+        const fs::path file = staging / name;
+        const int fd = create_new_file(file, "--out");
+        try {
+          write_all(fd, png.data(), png.size(), res.output / name);
+        } catch (...) {
+          ::close(fd);
+          throw;
+        }
+        close_checked(fd, res.output / name);
+        ++res.frames;
+        if (progress) progress(res.frames, total);
       }
-      const auto& img = renderer.draw(frame_time(k));
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%06d.png", k);
-      const fs::path tmp = res.output / (std::string(name) + ".tmp");
-      if (!stbi_write_png(tmp.c_str(), opt.render.width, opt.render.height, 3, img.data(), opt.render.width * 3)) {
-        throw std::runtime_error("cannot write " + tmp.string());
+      // The new frames replace the old folder (old frames beyond the new count do not linger).
+      check_output_folder(res.output, "--out");
+      const fs::path old = dir / (".frames.old." + std::to_string(::getpid()));
+      fs::remove_all(old, ec);
+      if (fs::exists(fs::symlink_status(res.output))) {
+        fs::rename(res.output, old, ec);
+        if (ec) throw OutputError(res.output.string() + ": cannot replace the old frames: " + ec.message());
       }
-      fs::rename(tmp, res.output / name);
-      ++res.frames;
-      if (progress) progress(res.frames, total);
+      fs::rename(staging, res.output, ec);
+      if (ec) {
+        std::error_code e2;
+        fs::rename(old, res.output, e2);
+        throw OutputError(res.output.string() + ": cannot move the frames into place: " + ec.message());
+      }
+      fs::remove_all(old, ec);
+    } catch (...) {
+      fs::remove_all(staging, ec);
+      throw;
     }
   } else {
     res.output = dir / "video.mp4";
     const fs::path partial = dir / "video.mp4.partial";
+    check_output_file(res.output, "--out");
+    check_output_file(partial, "--out");
     {
-      Encoder enc(opt, opt.render.width, opt.render.height, partial);
+      std::error_code ec;
+      fs::remove(partial, ec);  // a leftover of a killed render; the folder is locked by the caller
+      ::close(create_new_file(partial, "--out"));  // ffmpeg then writes a regular file we created
+      std::optional<Encoder> started;
+      try {
+        started.emplace(opt, opt.render.width, opt.render.height, partial);
+      } catch (...) {
+        fs::remove(partial, ec);
+        throw;
+      }
+      Encoder& enc = *started;
       try {
         for (int k = 0; k < total; ++k) {
           if (stop && stop->load()) {
@@ -136,17 +265,19 @@ VideoResult render_video(const RecordedRun& run, const VideoOptions& opt, const 
         }
       } catch (...) {
         enc.finish();
-        std::error_code ec;
         fs::remove(partial, ec);
         throw;
       }
       if (!enc.finish()) {
-        std::error_code ec;
         fs::remove(partial, ec);
-        throw std::runtime_error("ffmpeg failed to encode " + res.output.string());
+        throw OutputError("ffmpeg failed to encode " + res.output.string() + " (see its message above)");
+      }
+      if (!is_complete_mp4(partial)) {
+        fs::remove(partial, ec);
+        throw OutputError(res.output.string() + ": ffmpeg wrote an incomplete MP4 (no moov box; disk full?)");
       }
     }
-    fs::rename(partial, res.output);  // frames so far: a complete, playable file
+    rename_into_place(partial, res.output, "--out");  // frames so far: a complete, playable file
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;

@@ -154,7 +154,7 @@ TEST_CASE("SIGINT during a run stops cleanly with consistent outputs", "[cli][in
     dup2(devnull, 1);
     dup2(devnull, 2);
     execl(exe.c_str(), exe.c_str(), "run", scenario.c_str(), "--out", out.c_str(), "--set",
-          "duration=100000", static_cast<char*>(nullptr));
+          "duration=100000", "--force-size", static_cast<char*>(nullptr));
     _exit(127);
   }
   // Wait until the run is under way (the partial metrics file exists), then interrupt it.

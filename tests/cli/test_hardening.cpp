@@ -125,7 +125,7 @@ TEST_CASE("SIGTERM during a test batch stops it with exit 143 and an interrupted
   test::TempDir dir;
   const fs::path out = dir.path() / "out";
   const int pid = test::spawn_bfsim(
-      {"test", paper, "--set", "duration=1e6", "--set", "controller.T=5e5", "--out", out.string()});
+      {"test", paper, "--set", "duration=1e6", "--set", "controller.T=5e5", "--force-size", "--out", out.string()});
   // Signal only once the run is under way (its handler is installed by then).
   wait_for(out / "paper_square" / "metrics.csv.partial");
   std::this_thread::sleep_for(std::chrono::milliseconds(200));

@@ -2,9 +2,12 @@
 // record.every ticks, and the last), metrics and events in the formats of io/formats.hpp,
 // scenario.yaml, and summary.json (io/summary.hpp).
 // CSVs are written as NAME.partial and renamed when the run ends; summary.json is written to a
-// temporary name and renamed, so no reader ever sees a torn file.
+// temporary name and renamed, so no reader ever sees a torn file. Every write is checked: a write
+// the disk refuses throws OutputError (io/files.hpp) from the tick it happens in, and a recorder
+// that does not finish removes its partial files.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -14,6 +17,16 @@
 #include "bfsim/io/files.hpp"
 
 namespace bfsim {
+
+// About how many bytes the run folder of `m` takes (trajectory, metrics; events not counted).
+std::uint64_t estimate_run_bytes(const Model& m);
+// The documented limit for a run folder without --force-size: 2 GiB.
+inline constexpr std::uint64_t kMaxRunBytes = std::uint64_t{2} << 30;
+// Refuses (InputError naming the scenario, field --force-size) a run above kMaxRunBytes unless
+// `allow_large`; the message holds the estimate.
+void check_run_size(const Model& m, bool allow_large);
+// "785 MB", "2.1 GB": a byte count for messages.
+std::string human_bytes(std::uint64_t bytes);
 
 class Recorder {
  public:
@@ -35,6 +48,7 @@ class Recorder {
     std::filesystem::path final_path;
   };
   Csv open_csv(const std::string& name, const std::string& header);
+  void put(Csv& c, const void* data, std::size_t n);  // throws OutputError on a refused write
   void close_all(bool keep);
 
   std::filesystem::path dir_;

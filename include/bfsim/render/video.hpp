@@ -20,7 +20,14 @@ struct VideoOptions {
   std::string preset = "veryfast";  // x264 preset
 };
 
-// One frame every 1/fps video seconds, both end points included.
+// Limits of a render (README): --zoom within [1e-3, 1e3], --speed within [1e-6, 1e9] simulated
+// seconds per video second, and at most kMaxFrames frames (about 9 hours at 30 fps).
+inline constexpr double kMinZoom = 1e-3, kMaxZoom = 1e3;
+inline constexpr double kMinSpeed = 1e-6, kMaxSpeed = 1e9;
+inline constexpr int kMaxFrames = 1000000;
+
+// One frame every 1/fps video seconds, both end points included; -1 when that is not a finite
+// number of at most kMaxFrames.
 int frame_count(double sim_seconds, double speed, int fps);
 double effective_speed(const RecordedRun& run, const VideoOptions& opt);
 
@@ -32,7 +39,12 @@ struct VideoResult {
 };
 
 // Writes DIR/video.mp4 (or DIR/frames/frame_NNNNNN.png). `progress(done, total)` after each
-// frame. Throws std::runtime_error (missing ffmpeg, GL failure) with a one-line reason.
+// frame. Throws InputError for a render out of the limits above or an output that is not a
+// regular file (folder); OutputError when the disk refuses a write or ffmpeg's file is not a
+// complete MP4 (no moov box); std::runtime_error (missing ffmpeg, GL failure) otherwise; each
+// with a one-line reason, and no partial file left. Frames are written into DIR/.frames.new.<pid>
+// and replace DIR/frames at the end (an interrupted render keeps the frames drawn so far, as
+// video.mp4 keeps the frames encoded so far).
 VideoResult render_video(const RecordedRun& run, const VideoOptions& opt,
                          const std::filesystem::path& dir,
                          const std::function<void(int, int)>& progress = {},
