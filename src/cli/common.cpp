@@ -49,6 +49,15 @@ StopScope::StopScope() {
   if (g_scopes++ == 0) set_stop_handlers(true);
 }
 
+DefaultSignals::DefaultSignals() {
+  set_stop_handlers(false);
+  if (g_stop.load()) std::raise(g_signal.load() ? g_signal.load() : SIGINT);  // already asked to stop
+}
+
+DefaultSignals::~DefaultSignals() {
+  if (g_scopes.load() > 0) set_stop_handlers(true);
+}
+
 StopScope::~StopScope() {
   // Back to the default action; a signal that came meanwhile was seen (g_stop) by the caller.
   if (--g_scopes == 0 && !g_stop.load()) set_stop_handlers(false);

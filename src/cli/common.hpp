@@ -31,6 +31,15 @@ class StopScope {
   StopScope(const StopScope&) = delete;
   StopScope& operator=(const StopScope&) = delete;
 };
+// Inside a StopScope, a stage that writes nothing and cannot poll (loading, model building in a
+// render process): signals kill at once meanwhile; the stop handlers come back at the end.
+class DefaultSignals {
+ public:
+  DefaultSignals();
+  ~DefaultSignals();
+  DefaultSignals(const DefaultSignals&) = delete;
+  DefaultSignals& operator=(const DefaultSignals&) = delete;
+};
 int interrupted_exit_code();  // 130 (SIGINT) or 143 (SIGTERM)
 
 std::string fmt(double v, int prec = 4);

@@ -54,9 +54,11 @@ int render_one(const std::string& input, const RenderArgs& a, bool many, int fd)
     if (fs::is_directory(input, ec)) {
       run_dir = input;
     } else {
+      // Loading and model building write nothing: a signal meanwhile ends the process at once.
+      std::optional<DefaultSignals> dying(std::in_place);
       Scenario sc = load_scenario(input, to_overrides(a.sets));
-      if (g_stop.load()) return interrupted();  // long stages are polled in between
       const Model m = make_model(std::move(sc), a.allow_nonunique);
+      dying.reset();
       if (g_stop.load()) return interrupted();
       check_run_size(m, a.force_size);
       run_dir = a.out.empty() ? fs::path("runs") / m.scenario.name
@@ -262,7 +264,10 @@ int cmd_render(const RenderArgs& a) {
       while (waitpid(j.pid, &st, 0) < 0 && errno == EINTR) {
       }
       j.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-      if (j.exit_code != 0 && j.message.empty()) j.message = "crashed (exit " + std::to_string(j.exit_code) + ")";
+      if (j.exit_code != 0 && j.message.empty()) {
+        const bool by_signal = g_stop.load() && (j.exit_code == 128 + SIGINT || j.exit_code == 128 + SIGTERM);
+        j.message = by_signal ? "interrupted" : "crashed (exit " + std::to_string(j.exit_code) + ")";
+      }
       j.status = j.exit_code == 0 ? "ok" : "failed";
       --running;
     }

@@ -216,6 +216,14 @@ OutputDir::OutputDir(const fs::path& dir, bool force, const std::string& field) 
   created_ = create_output_folder(dir_, field);
   try {
     lock_.emplace(dir_, field);
+    {  // staging folders of killed forced reruns: stale, since we hold the lock
+      std::error_code ec;
+      std::vector<fs::path> stale;
+      for (const auto& e : fs::directory_iterator(dir_, ec)) {
+        if (e.path().filename().string().rfind(".bfsim.new.", 0) == 0) stale.push_back(e.path());
+      }
+      for (const auto& p : stale) fs::remove_all(p, ec);
+    }
     std::vector<std::string> present;
     bool has_summary = false;
     for (const std::string& name : run_folder_names()) {

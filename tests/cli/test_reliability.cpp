@@ -365,7 +365,7 @@ TEST_CASE("regression: SIGTERM during generate and check exits promptly with no 
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGTERM);
   CHECK(wait_exit_within(pid, 2) == 143);
-  CHECK(fs::is_empty(dir.path()));
+  CHECK(fs::is_empty(dir.path()));  // no temporary file either
   // check on a large team: interrupted during loading or model building.
   const fs::path scen = dir.path() / "team.yaml";
   REQUIRE(test::run_bfsim({"generate", "--robots", "3000", "--out", scen.string()}).exit_code == 0);
@@ -373,6 +373,21 @@ TEST_CASE("regression: SIGTERM during generate and check exits promptly with no 
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGINT);
   CHECK(wait_exit_within(pid, 2) == 130);
+  // run and render of it: interrupted while loading, before anything is written.
+  for (const std::string cmd : {"run", "render"}) {
+    INFO(cmd);
+    pid = test::spawn_bfsim({cmd, scen.string(), "--out", (dir.path() / cmd).string()});
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    kill(pid, SIGTERM);
+    CHECK(wait_exit_within(pid, 2) == 143);
+    CHECK_FALSE(fs::exists(dir.path() / cmd));
+  }
+  // A forced rerun's staging folder left by a killed process is cleaned by the next writer.
+  const fs::path rerun = dir.path() / "r";
+  REQUIRE(test::run_bfsim({"run", paper, "-q", "--set", "duration=0.5", "--out", rerun.string()}).exit_code == 0);
+  fs::create_directories(rerun / ".bfsim.new.999999999" / "x");
+  REQUIRE(test::run_bfsim({"run", paper, "-q", "--set", "duration=0.5", "--out", rerun.string(), "--force"}).exit_code == 0);
+  CHECK(leftovers(rerun).empty());
 }
 
 TEST_CASE("regression: after SIGINT, test starts none of the remaining scenarios", "[reliability][interrupt]") {
