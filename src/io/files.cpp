@@ -131,6 +131,7 @@ void rename_into_place(const fs::path& tmp, const fs::path& final_path, const st
   if (::rename(tmp.c_str(), final_path.c_str()) != 0) {
     const int e = errno;
     fs::remove(tmp, ec);
+    if (e == ENOSPC || e == EDQUOT || e == EIO) throw OutputError(final_path.string() + ": cannot write: " + why(e));
     refuse(final_path, field, "cannot replace the file: " + why(e));
   }
 }

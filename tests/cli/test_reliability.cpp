@@ -123,9 +123,9 @@ TEST_CASE("regression: outputs never replace a symlink, FIFO or folder at the ou
   REQUIRE(mkfifo(fifo.c_str(), 0644) == 0);
   const fs::path folder = dir.path() / "folder";
   fs::create_directory(folder);
-  const fs::path run = short_run(dir, "run");
+  const fs::path run = short_run(dir, "run", "0.3");
   fs::create_symlink(victim, run / "video.mp4");
-  const fs::path run2 = short_run(dir, "run2");
+  const fs::path run2 = short_run(dir, "run2", "0.3");
   fs::create_symlink(dir.path(), run2 / "frames");
   struct Case {
     std::vector<std::string> args;
