@@ -88,7 +88,15 @@ int render_one(const std::string& input, const RenderArgs& a, bool many, int fd)
     if (elsewhere) {
       out_dir = many ? fs::path(a.out) / run.scenario.name : fs::path(a.out);
       create_output_folder(out_dir, "--out");
-      if (!fs::equivalent(out_dir, run_dir, ec)) write_lock.emplace(out_dir, "--out");
+      if (!fs::equivalent(out_dir, run_dir, ec)) {
+        write_lock.emplace(out_dir, "--out");
+        // A folder that is not a run folder may hold the user's own video.mp4 or frames/.
+        const fs::path mine = out_dir / (a.frames ? "frames" : "video.mp4");
+        if (!a.force && fs::exists(fs::symlink_status(mine)) && !fs::exists(out_dir / "summary.json", ec)) {
+          throw InputError({out_dir.string(), 0, 0}, "--out",
+                           "holds a " + mine.filename().string() + " that is not a run's; pass --force to replace it");
+        }
+      }
     }
     VideoOptions vo;
     vo.render.width = a.width;
@@ -328,7 +336,9 @@ void add_render(CLI::App& app, Action& action) {
   v->add_option("--preset", a->preset, "x264 preset")->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow"}));
   v->add_option("--set", a->sets, "Override a field of scenario inputs (repeatable)");
   v->add_flag("--allow-nonunique", a->allow_nonunique, "Run non-unique formations too");
-  v->add_flag("--force", a->force, "Overwrite previous runs when scenario inputs are run first");
+  v->add_flag("--force", a->force,
+              "Overwrite previous runs when scenario inputs are run first, and a video.mp4 or frames/ in an --out "
+              "that is not a run folder");
   v->add_flag("--force-size", a->force_size, "Allow run folders larger than 2 GiB for scenario inputs");
 
   v->callback([a, &action] { action = [a] { return cmd_render(*a); }; });

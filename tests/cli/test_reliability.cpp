@@ -617,3 +617,20 @@ TEST_CASE("regression: --junit onto a scenario file or into a missing folder is 
   CHECK(contains(r.err, "--junit: its folder does not exist"));
   CHECK(r.out.empty());
 }
+
+TEST_CASE("regression: render --out into a folder holding the user's own video.mp4 needs --force", "[reliability][attack]") {
+  test::TempDir dir;
+  const fs::path run = short_run(dir, "r", "0.3");
+  const fs::path out = dir.path() / "videos";
+  const fs::path video = dir.write("videos/video.mp4", "my holiday\n");
+  std::vector<std::string> args{"render", run.string(), "--width", "64", "--height", "64", "--out", out.string()};
+  auto r = test::run_bfsim(args);
+  CHECK(r.exit_code == 2);
+  CHECK(contains(r.out, "--out: holds a video.mp4 that is not a run's; pass --force to replace it"));
+  CHECK(test::read_text(video) == "my holiday\n");
+  args.push_back("--force");
+  r = test::run_bfsim(args);
+  CHECK(r.exit_code == 0);
+  CHECK(test::read_text(video) != "my holiday\n");
+  CHECK(leftovers(out).empty());
+}
