@@ -32,6 +32,7 @@ add_executable(bfsim_tests
   render/test_video.cpp
   cli/test_cli.cpp
   cli/test_hardening.cpp
+  cli/test_sensing_cli.cpp
   cli/test_reliability.cpp
 )
 target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2 nlohmann_json::nlohmann_json)

@@ -2,6 +2,9 @@
 
 #include "report_json.hpp"
 
+#include "bfsim/physics/world.hpp"
+#include "bfsim/sensing/sensor.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -11,6 +14,42 @@ namespace bfsim {
 nlohmann::json json_number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
+
+namespace {
+
+// What the scenario's camera would see with the robots at `p` (starts or targets): the edges
+// with a reading, of how many candidates, and whether that sensed graph fixes the formation.
+struct SensedAt {
+  long seen = 0, candidates = 0;
+  double lambda_min = 0;
+  bool unique = false;
+};
+
+SensedAt sensed_at(const Scenario& sc, const Formation& f, const std::vector<Vec3>& p) {
+  SensedAt r;
+  const CameraSensor cam(sc, f);
+  SensorState st = cam.initial_state(f);
+  const World w(sc, p, std::vector<Vec3>(p.size(), Vec3::Zero()));
+  RandomStreams rng(sc.seed);
+  SenseInput in;
+  in.p_W = &p;
+  in.world = &w;
+  SenseOutput out;
+  cam.sense(f, in, st, rng, out);
+  for (const auto& row : out.measured) r.candidates += static_cast<long>(row.size());
+  r.seen = out.readings + out.missing_dropout;
+  r.lambda_min = out.lambda_min_sensed;
+  r.unique = r.lambda_min > f.uniqueness.threshold;
+  return r;
+}
+
+std::vector<Vec3> positions(const Scenario& sc, bool targets) {
+  std::vector<Vec3> p;
+  for (const RobotSpec& r : sc.robots) p.push_back(targets ? r.target_W : r.start_W);
+  return p;
+}
+
+}  // namespace
 
 nlohmann::json check_object(const Scenario& sc, const Formation& f) {
   using nlohmann::json;
@@ -37,6 +76,13 @@ nlohmann::json check_object(const Scenario& sc, const Formation& f) {
                       {"rhs", f.condition14.rhs},
                       {"applies", sc.finite_time()}};
   j["H_norm"] = f.H_norm;
+  if (sc.sensing.present) {
+    for (const bool targets : {false, true}) {
+      const SensedAt a = sensed_at(sc, f, positions(sc, targets));
+      j[targets ? "sensed_at_target" : "sensed_at_start"] = {
+          {"edges_seen", a.seen}, {"edges_tried", a.candidates}, {"lambda_min_Bff", a.lambda_min}, {"unique", a.unique}};
+    }
+  }
   // How each eigenvalue was obtained (dense, lanczos, ..., gershgorin_bound: a bound, not a value).
   j["eigen_methods"] = {{"lambda_min_Bff", to_string(f.uniqueness.lambda_min_method)},
                         {"lambda_max_Bff", to_string(f.uniqueness.lambda_max_method)},
@@ -92,6 +138,14 @@ std::string check_text(const Scenario& sc, const Formation& f) {
     << " m, min target separation = " << num(f.min_target_separation) << " m ("
     << sc.robots[f.min_target_pair.first].name << "-" << sc.robots[f.min_target_pair.second].name
     << ")\n";
+  if (sc.sensing.present) {
+    for (const bool targets : {false, true}) {
+      const SensedAt a = sensed_at(sc, f, positions(sc, targets));
+      o << "  Sensing       at the " << (targets ? "targets" : "starts ") << ": " << a.seen << " of "
+        << a.candidates << " bearings seen; sensed graph "
+        << (a.unique ? "unique" : "NOT unique") << " (lambda_min(B_ff) = " << num(a.lambda_min, 6) << ")\n";
+    }
+  }
   o << "  (13) and (14) are sufficient conditions only; bfsim simulates either way.\n";
   if (f.H_norm_method == EigenMethod::gershgorin_bound || f.uniqueness.lambda_max_method == EigenMethod::gershgorin_bound) {
     o << "  note: ||H|| or lambda_max(B_ff) is Gershgorin's upper bound (no eigensolver converged):\n"

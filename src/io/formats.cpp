@@ -76,11 +76,16 @@ double parse_double(const std::string& text, const fs::path& file, int line, con
 // Reads a bfsim CSV: checks the header and the column count, calls row(fields, line) per row,
 // returns the last line number.
 template <typename Row>
-int for_each_row(const fs::path& file, const std::string& header, std::size_t columns, Row&& row) {
+int for_each_row(const fs::path& file, const std::string& header, std::size_t columns, Row&& row,
+                 const std::string& alternative = "", std::size_t alternative_columns = 0) {
   std::ifstream in(file);
   std::string line;
   std::getline(in, line);
-  if (line != header) throw InputError({file.string(), 1, 1}, "", "unexpected header (not a bfsim file)");
+  if (!alternative.empty() && line == alternative) {
+    columns = alternative_columns;  // a longer layout whose first columns are the same
+  } else if (line != header) {
+    throw InputError({file.string(), 1, 1}, "", "unexpected header (not a bfsim file)");
+  }
   int ln = 1;
   while (std::getline(in, line)) {
     ++ln;
@@ -176,7 +181,7 @@ MetricsData read_metrics(const fs::path& metr) {
     m.error.push_back(parse_double(f[1], metr, line, "error"));
     m.min_separation.push_back(parse_double(f[2], metr, line, "min_separation"));
     m.min_clearance.push_back(parse_double(f[3], metr, line, "min_clearance"));
-  });
+  }, kMetricsSensingHeader, 7);
   if (m.t.empty()) throw InputError({metr.string(), 0, 0}, "", "no metrics rows");
   return m;
 }

@@ -68,8 +68,10 @@ Recorder::Recorder(const Model& m, fs::path dir) : dir_(std::move(dir)) {
     } else {
       traj_ = open_csv("trajectory.csv", std::string(kTrajectoryHeader) + "\n");
     }
-    metrics_ = open_csv("metrics.csv", std::string(kMetricsHeader) + "\n");
+    sensed_ = m.scenario.sensing.present;
+    metrics_ = open_csv("metrics.csv", std::string(sensed_ ? kMetricsSensingHeader : kMetricsHeader) + "\n");
     events_ = open_csv("events.csv", std::string(kEventsHeader) + "\n");
+    if (sensed_) sensing_ = open_csv("sensing.csv", std::string(kSensingHeader) + "\n");
     write_file_atomically(dir_ / "scenario.yaml", scenario_yaml(m.scenario), "--out");
   } catch (...) {
     close_all(false);  // the destructor does not run for a constructor that throws
@@ -108,7 +110,7 @@ void Recorder::put(Csv& c, const void* data, std::size_t n) {
 }
 
 void Recorder::close_all(bool keep) {
-  for (Csv* c : {&traj_, &metrics_, &events_}) {
+  for (Csv* c : {&traj_, &metrics_, &events_, &sensing_}) {
     if (!c->f) continue;
     std::fclose(c->f);
     c->f = nullptr;
@@ -153,8 +155,25 @@ void Recorder::on_tick(const Model& m, const State& s) {
   put_number(line_, s.clearance.min_separation);
   line_ += ',';
   put_number(line_, s.clearance.min_clearance);
+  if (sensed_) {
+    const SenseOutput& so = s.sensed();
+    line_ += ',';
+    put_number(line_, so.bearing_error_rms);
+    line_ += ',' + std::to_string(so.readings) + ',';
+    put_number(line_, so.lambda_min_sensed);
+  }
   line_ += '\n';
   put(metrics_, line_.data(), line_.size());
+  if (sensed_) {
+    for (const EdgeChange& c : s.sensed().changes) {
+      line_.clear();
+      put_number(line_, t);
+      line_ += ',' + robots[c.robot].name + ',' + robots[c.neighbour].name + (c.visible ? ",1," : ",0,");
+      line_ += to_string(c.reason);
+      line_ += '\n';
+      put(sensing_, line_.data(), line_.size());
+    }
+  }
   for (const Event& e : s.events) {
     line_.clear();
     put_number(line_, e.t);
@@ -171,7 +190,7 @@ void Recorder::on_tick(const Model& m, const State& s) {
 
 void Recorder::finish(const Model& m, const Summary& s) {
   // Every buffered byte must reach the disk before a file takes its final name.
-  for (Csv* c : {&traj_, &metrics_, &events_}) {
+  for (Csv* c : {&traj_, &metrics_, &events_, &sensing_}) {
     if (!c->f) continue;
     const bool ok = std::fflush(c->f) == 0 && !std::ferror(c->f);
     const int e = errno;
@@ -180,7 +199,7 @@ void Recorder::finish(const Model& m, const Summary& s) {
     if (!ok || !closed) {
       close_all(false);
       std::error_code ec;
-      for (Csv* d : {&traj_, &metrics_, &events_}) {
+      for (Csv* d : {&traj_, &metrics_, &events_, &sensing_}) {
         if (!d->final_path.empty()) fs::remove(d->final_path.string() + ".partial", ec);
       }
       finished_ = true;
@@ -189,7 +208,8 @@ void Recorder::finish(const Model& m, const Summary& s) {
   }
   finished_ = true;
   // All closed: rename each partial into place.
-  for (Csv* c : {&traj_, &metrics_, &events_}) {
+  for (Csv* c : {&traj_, &metrics_, &events_, &sensing_}) {
+    if (c->final_path.empty()) continue;  // a file this run does not write
     rename_into_place(c->final_path.string() + ".partial", c->final_path, "--out");
   }
   write_file_atomically(dir_ / "summary.json", summary_json(m, s), "--out");

@@ -4,6 +4,9 @@
 //                   and robots x (x, y, z, vx, vy, vz, ux, uy, uz) float64, little-endian
 //   metrics.csv     t,error,min_separation,min_clearance   every tick
 //   events.csv      t,kind,robot_a,robot_b,value
+//   sensing.csv     t,robot,neighbour,visible,reason   (runs with a sensing block: every edge at
+//                   t = 0, then each change; metrics.csv then also has bearing_error,
+//                   visible_edges, lambda_min_sensed)
 // Numbers are written as the shortest text that reads back to the same double.
 #pragma once
 
@@ -20,6 +23,10 @@ inline constexpr int kTrajectoryFields = 9;
 inline constexpr const char* kTrajectoryHeader = "t,robot,x,y,z,vx,vy,vz,ux,uy,uz";
 inline constexpr const char* kMetricsHeader = "t,error,min_separation,min_clearance";
 inline constexpr const char* kEventsHeader = "t,kind,robot_a,robot_b,value";
+// Runs with a sensing block: metrics.csv gains three columns, and sensing.csv logs visibility.
+inline constexpr const char* kMetricsSensingHeader =
+    "t,error,min_separation,min_clearance,bearing_error,visible_edges,lambda_min_sensed";
+inline constexpr const char* kSensingHeader = "t,robot,neighbour,visible,reason";
 
 // ---- writers: append to a buffer ----
 void put_number(std::string& out, double v);  // shortest round-trip text; -0 and non-finite as 0

@@ -52,10 +52,11 @@ class Recorder {
   void close_all(bool keep);
 
   std::filesystem::path dir_;
-  Csv traj_, metrics_, events_;
+  Csv traj_, metrics_, events_, sensing_;  // sensing_: runs with a sensing block only
   std::string line_;         // reused buffer
   std::vector<double> row_;  // reused binary record
   bool binary_ = false;
+  bool sensed_ = false;  // the run has a sensing block
   bool finished_ = false;
 };
 
