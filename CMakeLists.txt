@@ -69,7 +69,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/include/bfsim/version.hp
 include(GNUInstallDirs)
 # Data files the programs find relative to themselves (never a source-tree path): the build tree
 # keeps them in build/share/bfsim, an install in PREFIX/share/bfsim.
-set(BFSIM_DATA_FILES tools/plot.py assets/bfsim.mplstyle)
+set(BFSIM_DATA_FILES tools/plot.py tools/sweep_plots.py assets/bfsim.mplstyle)
 foreach(f ${BFSIM_DATA_FILES})
   get_filename_component(name ${f} NAME)
   configure_file(${f} ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/bfsim/${name} COPYONLY)
@@ -104,6 +104,8 @@ add_library(bfsim_core STATIC
   src/app/run.cpp
   src/app/batch.cpp
   src/app/generate.cpp
+  src/app/sweep.cpp
+  src/app/sweep_gather.cpp
 )
 add_library(bfsim::core ALIAS bfsim_core)
 set_target_properties(bfsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME core
@@ -152,6 +154,7 @@ add_executable(bfsim
   src/cli/render.cpp
   src/cli/generate.cpp
   src/cli/plot.cpp
+  src/cli/sweep.cpp
 )
 target_link_libraries(bfsim PRIVATE bfsim::core bfsim::render CLI11::CLI11 nlohmann_json::nlohmann_json
                                     Threads::Threads)

@@ -25,10 +25,12 @@ add_executable(bfsim_tests
   app/test_report.cpp
   app/test_run.cpp
   app/test_generate.cpp
+  app/test_sweep.cpp
   render/test_renderer.cpp
   render/test_video.cpp
   cli/test_cli.cpp
   cli/test_hardening.cpp
+  cli/test_sweep_cli.cpp
 )
 target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_include_directories(bfsim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
@@ -54,3 +56,9 @@ if(NOT BFSIM_SANITIZE)
   add_test(NAME install_and_consume COMMAND bash ${CMAKE_SOURCE_DIR}/tools/check-install.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)
 endif()
+
+# bfsim sweep --slurm on a real one-node Slurm cluster (Debian slurm-wlm + munge, started as root
+# by tools/slurm-local.sh): the array + gather results must equal the local run's.
+add_test(NAME sweep_slurm_end_to_end
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tools/slurm-sweep-test.sh $<TARGET_FILE:bfsim> ${CMAKE_SOURCE_DIR})
+set_tests_properties(sweep_slurm_end_to_end PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)

@@ -15,6 +15,7 @@ PACKAGES=(
   ffmpeg                   # MP4 encoding (the ffmpeg program) and ffprobe
   python3 python3-matplotlib python3-numpy   # plots (run with /usr/bin/python3)
   clang libclang-rt-14-dev   # fuzzing (libFuzzer) in CI
+  slurm-wlm munge          # bfsim sweep --slurm: its end-to-end test starts a one-node cluster
 )
 
 missing=()

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add_render(app, action);
   add_generate(app, action);
   add_plot(app, action);
+  add_sweep(app, action);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,128 @@
+// Sweeps and Monte Carlo (issue #12): a sweep file names a scenario, fixed overrides, a grid of
+// overrides (Cartesian product) and random draws per grid point; the library expands it into a
+// manifest of runs, runs any subset of them (threads), writes one row file per finished run and
+// gathers the rows into results.csv, aggregate.csv and aggregate.md. Everything a run draws and
+// its seed derive from (sweep seed, run id) only, so the results do not depend on --jobs, on the
+// order the runs finish in, on interruptions (--resume) or on where they ran (Slurm).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bfsim/spec/error.hpp"
+#include "bfsim/spec/scenario.hpp"
+
+namespace bfsim {
+
+// One override of the sweep file: "path=yaml", with where the value was written.
+struct SweepSetting {
+  std::string path;   // dotted --set path
+  std::string value;  // YAML text (flow style)
+  Location at;        // the value in the sweep file
+};
+
+struct SweepAxis {
+  std::string path;
+  std::vector<SweepSetting> values;  // in file order
+};
+
+// A random field: uniform in [lo, hi] per component (a scalar when lo/hi have one component and
+// the file wrote scalars).
+struct SweepDraw {
+  std::string path;
+  bool vector = false;
+  std::vector<double> lo, hi;
+  Location at;
+};
+
+struct SweepSpec {
+  std::string source;         // the sweep file
+  std::string name;
+  // The scenario file(s), resolved against the sweep file's folder, and their bytes (read once).
+  // A list `scenario: [a.yaml, b.yaml]` is the sweep's first grid axis, named "scenario".
+  std::vector<std::string> scenario_paths;
+  std::vector<std::string> scenario_texts;
+  std::vector<SweepSetting> set;
+  std::vector<SweepAxis> grid;
+  int replicates = 1;
+  std::uint64_t seed = 0;
+  double perturb_starts = 0;  // [m] radius of the ball each follower's start is moved within
+  Location perturb_at;
+  std::vector<SweepDraw> draws;
+  bool keep_full = false;     // keep: full -> every run's folder under runs/
+  int points() const;         // product of the grid's sizes (1 without a grid)
+};
+
+struct SweepRun {
+  int id = 0;
+  int point = 0;       // grid point index (first axis slowest)
+  int replicate = 0;
+  int scenario = 0;    // index into SweepSpec::scenario_paths
+  std::uint64_t seed = 0;
+  std::vector<std::string> grid_values;  // per axis, YAML text
+  std::vector<std::string> drawn;        // per draw column (sweep_draw_columns), YAML text
+  std::vector<Override> overrides;       // set + grid + draws, in that order
+  int redraws = 0;                       // perturbed starts redrawn because bodies overlapped
+};
+
+// Reads and checks a sweep file. Throws InputError (FILE:LINE:COL: FIELD: problem).
+SweepSpec load_sweep(const std::string& path);
+
+// run i's seed: splitmix64 of the sweep seed mixed with i (nothing else).
+std::uint64_t sweep_run_seed(std::uint64_t sweep_seed, int run_id);
+
+// The draw columns: each random field, then "robots.NAME.start" per follower when perturbing.
+std::vector<std::string> sweep_draw_columns(const SweepSpec& spec);
+
+// Every run, in id order (id = point * replicates + replicate). Builds every run's scenario and
+// model (validation, Assumption 1) before returning: a value that makes a scenario invalid is an
+// InputError located at that value in the sweep file. Perturbed starts that would make bodies
+// overlap are redrawn from the run's own random stream (deterministic; up to 1000 tries).
+std::vector<SweepRun> expand_sweep(const SweepSpec& spec);
+
+// The run's scenario (overrides applied, seed = run seed), validated.
+Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run);
+
+std::string manifest_csv(const SweepSpec& spec, const std::vector<SweepRun>& runs);
+std::vector<std::string> results_header(const SweepSpec& spec);
+
+struct SweepRunOptions {
+  std::filesystem::path out;  // the sweep folder
+  int jobs = 1;
+  const std::atomic<bool>* stop = nullptr;
+};
+
+// Runs `todo` (ids into `runs`), writing rows/<id>.csv atomically as each finishes (an
+// interrupted run writes nothing). on_done(done, total, failed) is called serialised.
+void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs,
+                    const std::vector<int>& todo, const SweepRunOptions& opt,
+                    const std::function<void(int done, int failed)>& on_done = {});
+
+// Ids of runs without a row file in `out`.
+std::vector<int> missing_runs(const std::filesystem::path& out, int total);
+
+// Prepares the sweep folder: writes manifest.csv, sweep.json and columns.csv, or, when they
+// exist, requires `resume` and the same manifest (InputError naming --out otherwise).
+void prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs,
+                       const std::filesystem::path& out, bool resume);
+
+struct GatherResult {
+  int total = 0;     // runs in the manifest
+  int finished = 0;  // rows found
+  int failed = 0;    // rows whose status is not completed
+  std::vector<std::string> dropped;  // unreadable row files (ignored)
+};
+
+// Rebuilds results.csv, aggregate.csv and aggregate.md from whatever rows exist.
+GatherResult gather_sweep(const std::filesystem::path& out);
+
+// Helpers exposed for tests.
+std::string sha256_hex(const std::string& bytes);
+double student_t975(int dof);  // two-sided 95 % quantile of Student's t
+std::vector<std::string> split_csv_line(const std::string& line);
+
+}  // namespace bfsim

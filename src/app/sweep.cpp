@@ -1,0 +1,672 @@
+// Sweep files, their expansion into runs, running them and writing one row per run.
+#include "bfsim/app/sweep.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "bfsim/app/run.hpp"
+#include "bfsim/io/files.hpp"
+#include "bfsim/model/model.hpp"
+#include "bfsim/sim/random.hpp"
+#include "bfsim/version.hpp"
+#include "sweep_internal.hpp"
+
+namespace bfsim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+Location loc(const std::string& file, const YAML::Node& n) {
+  if (!n.IsDefined() || n.Mark().is_null()) return {file, 0, 0};
+  return {file, n.Mark().line + 1, n.Mark().column + 1};
+}
+
+std::string flow_text(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  return e.c_str();
+}
+
+double as_number(const std::string& file, const YAML::Node& n, const std::string& field) {
+  if (!n.IsScalar()) throw InputError(loc(file, n), field, "expected a number");
+  try {
+    const double v = n.as<double>();
+    if (!std::isfinite(v)) throw InputError(loc(file, n), field, "must be finite");
+    return v;
+  } catch (const YAML::BadConversion&) {
+    throw InputError(loc(file, n), field, "expected a number, got '" + n.Scalar() + "'");
+  }
+}
+
+long as_integer(const std::string& file, const YAML::Node& n, const std::string& field) {
+  if (!n.IsScalar()) throw InputError(loc(file, n), field, "expected an integer");
+  try {
+    return n.as<long>();
+  } catch (const YAML::BadConversion&) {
+    throw InputError(loc(file, n), field, "expected an integer, got '" + n.Scalar() + "'");
+  }
+}
+
+void check_keys(const std::string& file, const YAML::Node& map, const std::string& path,
+                const std::vector<std::string>& allowed) {
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string k = it->first.IsScalar() ? it->first.Scalar() : "?";
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(loc(file, it->first), path.empty() ? k : path + "." + k,
+                       "unknown key '" + k + "'; expected one of: " + list);
+    }
+  }
+}
+
+bool valid_name(const std::string& s) {
+  return !s.empty() && s != "." && s != ".." && std::all_of(s.begin(), s.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-' || c == '.';
+  });
+}
+
+std::string dotted_path(const std::string& file, const YAML::Node& key, const std::string& field) {
+  if (!key.IsScalar() || key.Scalar().empty()) {
+    throw InputError(loc(file, key), field, "expected a dotted scenario path like controller.T");
+  }
+  const std::string& p = key.Scalar();
+  if (p.find('=') != std::string::npos || p.front() == '.' || p.back() == '.' ||
+      p.find("..") != std::string::npos) {
+    throw InputError(loc(file, key), field, "'" + p + "' is not a dotted scenario path like controller.T");
+  }
+  return p;
+}
+
+std::string num17(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+std::string num10(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+}  // namespace
+
+int SweepSpec::points() const {
+  int p = 1;
+  for (const auto& a : grid) p *= static_cast<int>(a.values.size());
+  return p;
+}
+
+SweepSpec load_sweep(const std::string& path) {
+  SweepSpec s;
+  s.source = path;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0, 0}, "", "cannot read the sweep file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(buf.str());
+  } catch (const YAML::Exception& e) {
+    const Location at = e.mark.is_null() ? Location{path, 0, 0}
+                                         : Location{path, e.mark.line + 1, e.mark.column + 1};
+    throw InputError(at, "", "not valid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw InputError(loc(path, root), "", "a sweep file is a map of fields (sweep, scenario, grid, ...)");
+  try {
+    check_keys(path, root, "", {"sweep", "description", "scenario", "set", "grid", "random", "keep"});
+    const YAML::Node name = root["sweep"];
+    if (!name) throw InputError({path, 1, 1}, "sweep", "missing: the sweep's name (its output folder)");
+    if (!name.IsScalar() || !valid_name(name.Scalar())) {
+      throw InputError(loc(path, name), "sweep", "expected a name of letters, digits, '_', '-', '.'");
+    }
+    s.name = name.Scalar();
+
+    const YAML::Node sc = root["scenario"];
+    if (!sc) throw InputError({path, 1, 1}, "scenario", "missing: the scenario file (relative to the sweep file)");
+    std::vector<YAML::Node> files;
+    if (sc.IsSequence()) {
+      if (sc.size() == 0) throw InputError(loc(path, sc), "scenario", "empty list: give at least one scenario file");
+      for (std::size_t k = 0; k < sc.size(); ++k) files.push_back(sc[k]);
+    } else {
+      files.push_back(sc);
+    }
+    SweepAxis files_axis;
+    files_axis.path = "scenario";
+    for (const YAML::Node& fnode : files) {
+      if (!fnode.IsScalar() || fnode.Scalar().empty()) throw InputError(loc(path, fnode), "scenario", "expected a file path");
+      fs::path sp = fnode.Scalar();
+      if (sp.is_relative()) sp = fs::path(path).parent_path() / sp;
+      s.scenario_paths.push_back(sp.lexically_normal().string());
+      std::ifstream sin(s.scenario_paths.back(), std::ios::binary);
+      if (!sin) throw InputError(loc(path, fnode), "scenario", "cannot read '" + s.scenario_paths.back() + "'");
+      std::stringstream sbuf;
+      sbuf << sin.rdbuf();
+      s.scenario_texts.push_back(sbuf.str());
+      files_axis.values.push_back({"scenario", fnode.Scalar(), loc(path, fnode)});
+    }
+    if (sc.IsSequence()) s.grid.push_back(std::move(files_axis));
+
+    if (const YAML::Node set = root["set"]) {
+      if (!set.IsMap()) throw InputError(loc(path, set), "set", "expected a map of scenario paths to values, e.g. {duration: 60}");
+      for (auto it = set.begin(); it != set.end(); ++it) {
+        const std::string p = dotted_path(path, it->first, "set");
+        s.set.push_back({p, flow_text(it->second), loc(path, it->second)});
+      }
+    }
+
+    std::set<std::string> axis_paths = {"scenario"};
+    if (const YAML::Node grid = root["grid"]) {
+      if (!grid.IsMap()) throw InputError(loc(path, grid), "grid", "expected a map of scenario paths to lists of values");
+      for (auto it = grid.begin(); it != grid.end(); ++it) {
+        const std::string p = dotted_path(path, it->first, "grid");
+        const std::string field = "grid." + p;
+        if (!axis_paths.insert(p).second) throw InputError(loc(path, it->first), field, "this path is already an axis");
+        const YAML::Node vals = it->second;
+        if (!vals.IsSequence()) throw InputError(loc(path, vals), field, "expected a list of values, e.g. [20, 30]");
+        if (vals.size() == 0) throw InputError(loc(path, vals), field, "empty list: an axis needs at least one value");
+        SweepAxis ax;
+        ax.path = p;
+        for (std::size_t k = 0; k < vals.size(); ++k) ax.values.push_back({p, flow_text(vals[k]), loc(path, vals[k])});
+        s.grid.push_back(std::move(ax));
+      }
+      if (s.points() > 1000000) throw InputError(loc(path, grid), "grid", "more than a million grid points");
+    }
+
+    if (const YAML::Node r = root["random"]) {
+      if (!r.IsMap()) throw InputError(loc(path, r), "random", "expected a map (replicates, seed, perturb_starts, fields)");
+      check_keys(path, r, "random", {"replicates", "seed", "perturb_starts", "fields"});
+      if (const YAML::Node n = r["replicates"]) {
+        const long v = as_integer(path, n, "random.replicates");
+        if (v < 1 || v > 1000000) throw InputError(loc(path, n), "random.replicates", "must be between 1 and 1000000");
+        s.replicates = static_cast<int>(v);
+      }
+      if (const YAML::Node n = r["seed"]) {
+        const long v = as_integer(path, n, "random.seed");
+        if (v < 0) throw InputError(loc(path, n), "random.seed", "must be >= 0");
+        s.seed = static_cast<std::uint64_t>(v);
+      }
+      if (const YAML::Node n = r["perturb_starts"]) {
+        s.perturb_starts = as_number(path, n, "random.perturb_starts");
+        s.perturb_at = loc(path, n);
+        if (s.perturb_starts < 0) throw InputError(s.perturb_at, "random.perturb_starts", "must be >= 0 [m]");
+        if (s.perturb_starts > 0 && s.scenario_paths.size() > 1) {
+          throw InputError(s.perturb_at, "random.perturb_starts", "needs a single scenario file (the columns name its followers)");
+        }
+      }
+      if (const YAML::Node f = r["fields"]) {
+        if (!f.IsMap()) throw InputError(loc(path, f), "random.fields", "expected a map of paths to {uniform: [lo, hi]}");
+        for (auto it = f.begin(); it != f.end(); ++it) {
+          SweepDraw d;
+          d.path = dotted_path(path, it->first, "random.fields");
+          const std::string field = "random.fields." + d.path;
+          d.at = loc(path, it->first);
+          if (axis_paths.count(d.path)) throw InputError(d.at, field, "this path is also a grid axis");
+          const YAML::Node spec = it->second;
+          if (!spec.IsMap()) throw InputError(loc(path, spec), field, "expected {uniform: [lo, hi]}");
+          check_keys(path, spec, field, {"uniform"});
+          const YAML::Node u = spec["uniform"];
+          if (!u) throw InputError(loc(path, spec), field, "expected {uniform: [lo, hi]}");
+          if (!u.IsSequence() || u.size() != 2) throw InputError(loc(path, u), field + ".uniform", "expected [lo, hi]");
+          if (u[0].IsSequence() != u[1].IsSequence()) {
+            throw InputError(loc(path, u), field + ".uniform", "lo and hi must both be numbers or both be vectors");
+          }
+          d.vector = u[0].IsSequence();
+          if (d.vector) {
+            if (u[0].size() != u[1].size() || u[0].size() == 0 || u[0].size() > 3) {
+              throw InputError(loc(path, u), field + ".uniform", "lo and hi must be vectors of the same length (1 to 3)");
+            }
+            for (std::size_t k = 0; k < u[0].size(); ++k) {
+              d.lo.push_back(as_number(path, u[0][k], field + ".uniform"));
+              d.hi.push_back(as_number(path, u[1][k], field + ".uniform"));
+            }
+          } else {
+            d.lo.push_back(as_number(path, u[0], field + ".uniform"));
+            d.hi.push_back(as_number(path, u[1], field + ".uniform"));
+          }
+          for (std::size_t k = 0; k < d.lo.size(); ++k) {
+            if (d.lo[k] > d.hi[k]) throw InputError(loc(path, u), field + ".uniform", "lo must be <= hi");
+          }
+          s.draws.push_back(std::move(d));
+        }
+      }
+    }
+
+    if (const YAML::Node k = root["keep"]) {
+      if (!k.IsScalar() || (k.Scalar() != "summary" && k.Scalar() != "full")) {
+        throw InputError(loc(path, k), "keep", "expected summary (only the row) or full (every run folder)");
+      }
+      s.keep_full = k.Scalar() == "full";
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError({path, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
+                     "", "unexpected structure: " + e.msg);
+  }
+  return s;
+}
+
+std::uint64_t sweep_run_seed(std::uint64_t sweep_seed, int run_id) {
+  return splitmix64(splitmix64(sweep_seed) ^ static_cast<std::uint64_t>(run_id));
+}
+
+namespace {
+
+// Follower names of a scenario (the perturbed robots).
+std::vector<int> followers(const Scenario& sc) {
+  std::vector<int> f;
+  for (int i = 0; i < sc.n(); ++i) {
+    if (sc.robots[i].role == Role::follower) f.push_back(i);
+  }
+  return f;
+}
+
+struct Site {
+  std::string prefix;  // "--set 'path=" or "--set 'path=value'"
+  Location at;
+  std::string field;
+};
+
+// An error raised by an override is moved to where the sweep file wrote that override.
+[[noreturn]] void relocate(const InputError& e, const std::vector<Site>& sites, const Location* fallback,
+                           const std::string& fallback_field, const std::string& context) {
+  for (const auto& s : sites) {
+    if (e.where().file.rfind(s.prefix, 0) == 0) {
+      throw InputError(s.at, s.field, context + "makes the scenario invalid: " + e.field() + ": " + e.problem());
+    }
+  }
+  if (fallback) throw InputError(*fallback, fallback_field, context + "makes the scenario invalid: " + e.what());
+  throw e;
+}
+
+std::vector<Override> with(std::vector<Override> base, const std::vector<Override>& more) {
+  base.insert(base.end(), more.begin(), more.end());
+  return base;
+}
+
+double unit_uniform(std::mt19937_64& eng) { return static_cast<double>(eng() >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+std::vector<std::string> sweep_draw_columns(const SweepSpec& spec) {
+  std::vector<std::string> cols;
+  for (const auto& d : spec.draws) cols.push_back(d.path);
+  if (spec.perturb_starts > 0) {
+    const Scenario base = parse_scenario(spec.scenario_texts[0], spec.scenario_paths[0]);
+    for (int i : followers(base)) cols.push_back("robots." + base.robots[i].name + ".start");
+  }
+  return cols;
+}
+
+std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
+  std::vector<Site> sites;
+  std::vector<Override> set_ov;
+  for (const auto& ax : spec.grid) {
+    if (ax.path == "scenario") continue;
+    for (const auto& v : ax.values) sites.push_back({"--set '" + v.path + "=" + v.value + "'", v.at, "grid." + ax.path});
+  }
+  for (const auto& d : spec.draws) sites.push_back({"--set '" + d.path + "=", d.at, "random.fields." + d.path});
+  for (const auto& s : spec.set) {
+    sites.push_back({"--set '" + s.path + "=", s.at, "set." + s.path});
+    set_ov.push_back({s.path + "=" + s.value});
+  }
+  if (spec.perturb_starts > 0) sites.push_back({"--set 'robots.", spec.perturb_at, "random.perturb_starts"});
+
+  // The scenario with the fixed overrides, then each axis value on its own: the first bad
+  // value is reported where it was written.
+  for (std::size_t k = 0; k < spec.scenario_paths.size(); ++k) {
+    try {
+      make_model(parse_scenario(spec.scenario_texts[k], spec.scenario_paths[k], set_ov));
+    } catch (const InputError& e) {
+      relocate(e, sites, nullptr, "", "");
+    }
+  }
+  for (const auto& ax : spec.grid) {
+    if (ax.path == "scenario") continue;
+    for (const auto& v : ax.values) {
+      try {
+        parse_scenario(spec.scenario_texts[0], spec.scenario_paths[0], with(set_ov, {{v.path + "=" + v.value}}));
+      } catch (const InputError& e) {
+        relocate(e, sites, &v.at, "grid." + ax.path, "");
+      }
+    }
+  }
+
+  const std::vector<std::string> draw_cols = sweep_draw_columns(spec);
+  std::vector<SweepRun> runs;
+  const int points = spec.points();
+  runs.reserve(static_cast<std::size_t>(points) * spec.replicates);
+  for (int p = 0; p < points; ++p) {
+    // Mixed-radix digits of p, first axis slowest.
+    std::vector<const SweepSetting*> vals(spec.grid.size());
+    int rest = p, file = 0;
+    for (int a = static_cast<int>(spec.grid.size()) - 1; a >= 0; --a) {
+      const int k = static_cast<int>(spec.grid[a].values.size());
+      vals[a] = &spec.grid[a].values[rest % k];
+      if (spec.grid[a].path == "scenario") file = rest % k;
+      rest /= k;
+    }
+    std::vector<Override> point_ov = set_ov;
+    std::string point_desc;
+    for (const auto* v : vals) {
+      if (v->path != "scenario") point_ov.push_back({v->path + "=" + v->value});
+      point_desc += (point_desc.empty() ? "" : ", ") + v->path + "=" + v->value;
+    }
+    const std::string context = spec.grid.empty() ? "" : "grid point " + std::to_string(p) + " (" + point_desc + ") ";
+    const Location* first = vals.empty() ? nullptr : &vals.front()->at;
+    Scenario point_sc;
+    try {
+      point_sc = parse_scenario(spec.scenario_texts[file], spec.scenario_paths[file], point_ov);
+      make_model(point_sc);
+    } catch (const InputError& e) {
+      // A combination of values: reported at the point's first value, naming the whole point.
+      if (first) throw InputError(*first, "grid", context + "makes the scenario invalid: " + e.what());
+      relocate(e, sites, nullptr, "", context);
+    }
+    const std::vector<int> fol = followers(point_sc);
+
+    for (int r = 0; r < spec.replicates; ++r) {
+      SweepRun run;
+      run.id = p * spec.replicates + r;
+      run.point = p;
+      run.replicate = r;
+      run.scenario = file;
+      run.seed = sweep_run_seed(spec.seed, run.id);
+      for (const auto* v : vals) run.grid_values.push_back(v->value);
+      run.overrides = point_ov;
+      std::mt19937_64 eng(splitmix64(run.seed ^ 0x5eed000000000000ULL));
+      for (const auto& d : spec.draws) {
+        std::string text;
+        if (d.vector) text = "[";
+        for (std::size_t k = 0; k < d.lo.size(); ++k) {
+          const double x = d.lo[k] + (d.hi[k] - d.lo[k]) * unit_uniform(eng);
+          if (k > 0) text += ", ";
+          text += num17(std::clamp(x, d.lo[k], d.hi[k]));
+        }
+        if (d.vector) text += "]";
+        run.drawn.push_back(text);
+        run.overrides.push_back({d.path + "=" + text});
+      }
+      if (spec.perturb_starts > 0) {
+        // Uniform in the ball (rejection from the cube); redrawn while two bodies would overlap.
+        const int dim = point_sc.dimension;
+        std::vector<Vec3> starts;
+        bool ok = false;
+        for (int attempt = 0; attempt < 1000 && !ok; ++attempt) {
+          Scenario trial = point_sc;
+          for (int i : fol) {
+            Vec3 off = Vec3::Zero();
+            for (;;) {
+              for (int k = 0; k < dim; ++k) off[k] = 2.0 * unit_uniform(eng) - 1.0;
+              if (off.squaredNorm() <= 1.0) break;
+            }
+            trial.robots[i].start_W = point_sc.robots[i].start_W + spec.perturb_starts * off;
+          }
+          ok = true;
+          for (int i = 0; i < trial.n() && ok; ++i) {
+            for (int j = i + 1; j < trial.n() && ok; ++j) {
+              if ((trial.robots[i].start_W - trial.robots[j].start_W).norm() <
+                  trial.bounding_radius(i) + trial.bounding_radius(j)) {
+                ok = false;
+              }
+            }
+          }
+          if (!ok) {
+            ++run.redraws;
+            continue;
+          }
+          starts.clear();
+          for (int i : fol) starts.push_back(trial.robots[i].start_W);
+        }
+        if (!ok) {
+          throw InputError(spec.perturb_at, "random.perturb_starts",
+                           context + "run " + std::to_string(run.id) +
+                               ": 1000 draws of the starts all made bodies overlap; use a smaller radius");
+        }
+        for (std::size_t f = 0; f < fol.size(); ++f) {
+          std::string text = "[";
+          for (int k = 0; k < dim; ++k) text += (k ? ", " : "") + num17(starts[f][k]);
+          text += "]";
+          run.drawn.push_back(text);
+          run.overrides.push_back({"robots." + point_sc.robots[fol[f]].name + ".start=" + text});
+        }
+      }
+      if (!spec.draws.empty() || spec.perturb_starts > 0) {
+        try {
+          make_model(sweep_scenario(spec, run));
+        } catch (const InputError& e) {
+          relocate(e, sites, first, "grid", context + "run " + std::to_string(run.id) + " ");
+        }
+      }
+      runs.push_back(std::move(run));
+    }
+  }
+  if (!runs.empty() && runs.front().drawn.size() != draw_cols.size()) {
+    throw std::logic_error("sweep: draw columns do not match the draws");
+  }
+  return runs;
+}
+
+Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run) {
+  Scenario sc = parse_scenario(spec.scenario_texts.at(run.scenario), spec.scenario_paths.at(run.scenario), run.overrides);
+  sc.seed = run.seed;
+  return sc;
+}
+
+std::string csv_field(const std::string& s) {
+  std::string clean = s;
+  std::replace(clean.begin(), clean.end(), '\n', ' ');
+  std::replace(clean.begin(), clean.end(), '\r', ' ');
+  if (clean.find_first_of(",\"") == std::string::npos) return clean;
+  std::string o = "\"";
+  for (char c : clean) {
+    if (c == '"') o += '"';
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::string csv_line(const std::vector<std::string>& fields) {
+  std::string o;
+  for (std::size_t k = 0; k < fields.size(); ++k) o += (k ? "," : "") + csv_field(fields[k]);
+  return o + "\n";
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const char c = line[k];
+    if (quoted) {
+      if (c == '"') {
+        if (k + 1 < line.size() && line[k + 1] == '"') {
+          cur += '"';
+          ++k;
+        } else {
+          quoted = false;
+        }
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else if (c != '\n' && c != '\r') {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+std::string manifest_csv(const SweepSpec& spec, const std::vector<SweepRun>& runs) {
+  std::vector<std::string> h = {"run_id", "point", "replicate"};
+  for (const auto& a : spec.grid) h.push_back(a.path);
+  h.push_back("seed");
+  h.push_back("overrides");
+  std::string o = csv_line(h);
+  for (const auto& r : runs) {
+    std::vector<std::string> f = {std::to_string(r.id), std::to_string(r.point), std::to_string(r.replicate)};
+    f.insert(f.end(), r.grid_values.begin(), r.grid_values.end());
+    f.push_back(std::to_string(r.seed));
+    std::string ov;
+    for (const auto& x : r.overrides) ov += (ov.empty() ? "" : "; ") + x.text;
+    f.push_back(ov);
+    o += csv_line(f);
+  }
+  return o;
+}
+
+std::vector<std::string> results_header(const SweepSpec& spec) {
+  std::vector<std::string> h = {"run_id", "point", "replicate"};
+  for (const auto& a : spec.grid) h.push_back(a.path);
+  for (const auto& c : sweep_draw_columns(spec)) h.push_back("draw:" + c);
+  for (const char* c : {"seed", "status", "error_at_T", "convergence_time", "converged", "min_separation",
+                        "gamma", "min_separation_over_gamma", "min_clearance", "contacts", "gamma_violations",
+                        "condition13_holds", "condition14_holds", "max_control_norm", "wall_seconds",
+                        "scenario_sha256", "bfsim_version", "message"}) {
+    h.push_back(c);
+  }
+  return h;
+}
+
+namespace {
+
+// One run: its row (no row when it was interrupted).
+std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const SweepRun& run,
+                                                const SweepRunOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> f = {std::to_string(run.id), std::to_string(run.point), std::to_string(run.replicate)};
+  f.insert(f.end(), run.grid_values.begin(), run.grid_values.end());
+  f.insert(f.end(), run.drawn.begin(), run.drawn.end());
+  f.push_back(std::to_string(run.seed));
+  std::string status, sha, message;
+  std::vector<std::string> metrics(12);  // error_at_T .. max_control_norm
+  try {
+    const Scenario sc = sweep_scenario(spec, run);
+    sha = sha256_hex(scenario_yaml(sc));
+    const Model m = make_model(sc);
+    RunOptions ro;
+    ro.stop = opt.stop;
+    if (spec.keep_full) {
+      char id[16];
+      std::snprintf(id, sizeof id, "%05d", run.id);
+      ro.out = opt.out / "runs" / id;
+      ro.force = true;
+    }
+    const Summary s = run_scenario(m, ro);
+    if (s.status == RunStatus::interrupted) return std::nullopt;
+    status = std::string(to_string(s.status));
+    const double gamma = m.scenario.collision.gamma;
+    metrics = {s.error_at_T ? num10(*s.error_at_T) : "",
+               s.convergence_time ? num10(*s.convergence_time) : "",
+               s.convergence_time ? "1" : "0",
+               num10(s.min_separation),
+               num10(gamma),
+               gamma > 0 ? num10(s.min_separation / gamma) : "",
+               num10(s.min_clearance),
+               std::to_string(s.contacts),
+               std::to_string(s.gamma_violations),
+               m.formation.condition13.holds ? "1" : "0",
+               m.formation.condition14.holds ? "1" : "0",
+               num10(s.max_control_norm)};
+  } catch (const std::exception& e) {
+    if (opt.stop && opt.stop->load()) return std::nullopt;
+    status = "error";
+    message = e.what();
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  f.push_back(status);
+  f.insert(f.end(), metrics.begin(), metrics.end());
+  f.push_back(num10(wall));
+  f.push_back(sha);
+  f.push_back(kVersion);
+  f.push_back(message);
+  return f;
+}
+
+fs::path row_path(const fs::path& out, int id) { return out / "rows" / (std::to_string(id) + ".csv"); }
+
+}  // namespace
+
+void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::vector<int>& todo,
+                    const SweepRunOptions& opt, const std::function<void(int, int)>& on_done) {
+  fs::create_directories(opt.out / "rows");
+  std::atomic<std::size_t> next{0};
+  int done = 0, failed = 0;
+  std::mutex mu;
+  auto worker = [&] {
+    for (std::size_t k = next++; k < todo.size(); k = next++) {
+      if (opt.stop && opt.stop->load()) return;
+      const SweepRun& run = runs.at(static_cast<std::size_t>(todo[k]));
+      const auto row = run_row(spec, run, opt);
+      if (!row) return;  // interrupted
+      write_file_atomically(row_path(opt.out, run.id), csv_line(*row));
+      std::lock_guard<std::mutex> lock(mu);
+      ++done;
+      if ((*row)[4 + run.grid_values.size() + run.drawn.size()] != "completed") ++failed;
+      if (on_done) on_done(done, failed);
+    }
+  };
+  const int jobs = std::clamp(opt.jobs, 1, 256);
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(todo.size())); ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+}
+
+std::vector<int> missing_runs(const fs::path& out, int total) {
+  std::vector<int> m;
+  for (int i = 0; i < total; ++i) {
+    std::error_code ec;
+    if (!fs::exists(row_path(out, i), ec)) m.push_back(i);
+  }
+  return m;
+}
+
+void prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs, const fs::path& out,
+                       bool resume) {
+  const std::string manifest = manifest_csv(spec, runs);
+  const fs::path mpath = out / "manifest.csv";
+  std::error_code ec;
+  if (fs::exists(mpath, ec)) {
+    if (!resume) {
+      throw InputError({"--out", 0, 0}, "--out",
+                       "'" + out.string() + "' holds a sweep already: continue it with --resume, or choose another --out");
+    }
+    std::ifstream in(mpath, std::ios::binary);
+    std::stringstream b;
+    b << in.rdbuf();
+    if (b.str() != manifest) {
+      throw InputError({"--out", 0, 0}, "--out",
+                       "'" + out.string() + "' holds a different sweep (the sweep file or its scenario changed since it started); "
+                       "use another --out");
+    }
+  } else if (fs::exists(out / "rows", ec) && !fs::is_empty(out / "rows", ec)) {
+    throw InputError({"--out", 0, 0}, "--out", "'" + out.string() + "' has rows/ but no manifest.csv; use another --out");
+  }
+  fs::create_directories(out / "rows");
+  write_file_atomically(out / "columns.csv", csv_line(results_header(spec)));
+  std::string info = "{\n  \"name\": \"" + spec.name + "\",\n  \"runs\": " + std::to_string(runs.size()) +
+                     ",\n  \"axes\": " + std::to_string(spec.grid.size()) + ",\n  \"replicates\": " +
+                     std::to_string(spec.replicates) + ",\n  \"bfsim_version\": \"" + kVersion + "\"\n}\n";
+  write_file_atomically(out / "sweep.json", info);
+  if (!fs::exists(mpath, ec)) write_file_atomically(mpath, manifest);
+}
+
+}  // namespace bfsim

@@ -1,0 +1,226 @@
+// Sweeps in the library: sweep files, their expansion (seeds, draws, validation), the gathered
+// aggregates checked by hand.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include "bfsim/app/sweep.hpp"
+#include "support.hpp"
+
+namespace {
+
+std::string sweep_file(const test::TempDir& dir, const std::string& body) {
+  const std::string scen = test::source_path("scenarios/paper_square.yaml");
+  return dir.write("s.yaml", "sweep: t\nscenario: " + scen + "\n" + body).string();
+}
+
+// The one-line message of the InputError the sweep file raises.
+std::string error_of(const std::string& path) {
+  try {
+    bfsim::expand_sweep(bfsim::load_sweep(path));
+  } catch (const bfsim::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("sha256 and Student's t match published values", "[sweep]") {
+  CHECK(bfsim::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(bfsim::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(bfsim::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
+        "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  CHECK(bfsim::student_t975(1) == Approx(12.706));
+  CHECK(bfsim::student_t975(9) == Approx(2.262));
+  CHECK(bfsim::student_t975(60) == Approx(2.000).epsilon(1e-3));
+  CHECK(bfsim::student_t975(1000) == Approx(1.962).epsilon(1e-3));
+}
+
+TEST_CASE("a sweep expands into grid x replicates runs with seeds from (seed, run id) only", "[sweep]") {
+  test::TempDir dir;
+  const std::string f = sweep_file(dir,
+                                   "set: {duration: 2}\n"
+                                   "grid:\n  controller.T: [20, 30, 40]\n  controller.h: [2, 6]\n"
+                                   "random:\n  replicates: 4\n  seed: 7\n  perturb_starts: 0.5\n"
+                                   "  fields: {controller.a: {uniform: [1, 3]}, robots.F2.S: {uniform: [[1, 1], [3, 3]]}}\n");
+  const auto spec = bfsim::load_sweep(f);
+  const auto runs = bfsim::expand_sweep(spec);
+  REQUIRE(runs.size() == 3u * 2u * 4u);
+  std::set<std::uint64_t> seeds;
+  for (const auto& r : runs) {
+    CHECK(r.id == r.point * 4 + r.replicate);
+    CHECK(r.seed == bfsim::sweep_run_seed(7, r.id));
+    seeds.insert(r.seed);
+  }
+  CHECK(seeds.size() == runs.size());
+  // First axis slowest.
+  CHECK(runs[0].grid_values == std::vector<std::string>{"20", "2"});
+  CHECK(runs[4].grid_values == std::vector<std::string>{"20", "6"});
+  CHECK(runs[8].grid_values == std::vector<std::string>{"30", "2"});
+  CHECK(runs[23].grid_values == std::vector<std::string>{"40", "6"});
+
+  // Draw columns and ranges; the run's scenario carries them (and its seed).
+  REQUIRE(bfsim::sweep_draw_columns(spec) ==
+          std::vector<std::string>{"controller.a", "robots.F2.S", "robots.F1.start", "robots.F2.start"});
+  const bfsim::Scenario base = bfsim::load_scenario(test::source_path("scenarios/paper_square.yaml"));
+  std::set<double> as;
+  for (const auto& r : runs) {
+    REQUIRE(r.drawn.size() == 4u);
+    const bfsim::Scenario sc = bfsim::sweep_scenario(spec, r);
+    CHECK(sc.seed == r.seed);
+    CHECK(sc.duration == 2);
+    CHECK(sc.controller.a >= 1.0);
+    CHECK(sc.controller.a <= 3.0);
+    as.insert(sc.controller.a);
+    CHECK(sc.robots[3].S.x() >= 1.0);
+    CHECK(sc.robots[3].S.x() <= 3.0);
+    CHECK(sc.robots[3].S.y() >= 1.0);
+    CHECK(sc.robots[3].S.y() <= 3.0);
+    CHECK(sc.robots[3].S.x() != sc.robots[3].S.y());
+    for (int i : {2, 3}) CHECK((sc.robots[i].start_W - base.robots[i].start_W).norm() <= 0.5);
+    CHECK(sc.robots[0].start_W == base.robots[0].start_W);  // leaders stay
+  }
+  CHECK(as.size() == runs.size());
+  // Same file, same draws: reproducible to the bit.
+  const auto again = bfsim::expand_sweep(bfsim::load_sweep(f));
+  for (std::size_t k = 0; k < runs.size(); ++k) CHECK(again[k].drawn == runs[k].drawn);
+  // The mean of many uniform [1, 3] draws is near 2 (24 draws: sd of the mean 0.12).
+  double sum = 0;
+  for (double a : as) sum += a;
+  CHECK(sum / static_cast<double>(as.size()) == Approx(2.0).margin(0.45));
+}
+
+TEST_CASE("perturbed starts that would overlap are redrawn deterministically", "[sweep]") {
+  test::TempDir dir;
+  // F1 starts 0.45 m from L1 (bodies of radius 0.2): a 0.5 m ball often makes them overlap.
+  const std::string f = sweep_file(dir,
+                                   "set: {duration: 2, robots.F1.start: [1.45, 0]}\n"
+                                   "random: {replicates: 30, seed: 3, perturb_starts: 0.5}\n");
+  const auto spec = bfsim::load_sweep(f);
+  const auto runs = bfsim::expand_sweep(spec);
+  int redraws = 0;
+  for (const auto& r : runs) {
+    redraws += r.redraws;
+    const bfsim::Scenario sc = bfsim::sweep_scenario(spec, r);  // valid: no overlap
+    CHECK((sc.robots[2].start_W - sc.robots[0].start_W).norm() >= 0.4);
+  }
+  CHECK(redraws > 0);
+  const auto again = bfsim::expand_sweep(bfsim::load_sweep(f));
+  for (std::size_t k = 0; k < runs.size(); ++k) CHECK(again[k].drawn == runs[k].drawn);
+}
+
+TEST_CASE("bad sweep files are located errors", "[sweep]") {
+  test::TempDir dir;
+  std::string e = error_of(sweep_file(dir, "grid: {controller.T: [20]}\nfrobnicate: 1\n"));
+  CHECK(e.find("s.yaml:4:1: frobnicate: unknown key 'frobnicate'") != std::string::npos);
+  e = error_of(sweep_file(dir, "grid:\n  controller.T: []\n"));
+  CHECK(e.find("s.yaml:4:17: grid.controller.T: empty list") != std::string::npos);
+  e = error_of(sweep_file(dir, "grid:\n  controller.Tx: [20, 30]\n"));
+  CHECK(e.find("s.yaml:4:19: grid.controller.Tx: makes the scenario invalid") != std::string::npos);
+  e = error_of(sweep_file(dir, "grid:\n  controller.T: [20, -5, 30]\n"));
+  CHECK(e.find("s.yaml:4:22: grid.controller.T: makes the scenario invalid: controller.T") != std::string::npos);
+  e = error_of(sweep_file(dir, "grid:\n  robots.F9.S: [[1, 1]]\n"));
+  CHECK(e.find("s.yaml:4:17: grid.robots.F9.S:") != std::string::npos);
+  CHECK(e.find("names no element") != std::string::npos);
+  e = error_of(sweep_file(dir, "random:\n  fields: {controller.a: {uniform: [3, 1]}}\n"));
+  CHECK(e.find("s.yaml:4:36: random.fields.controller.a.uniform: lo must be <= hi") != std::string::npos);
+  e = error_of(sweep_file(dir, "random:\n  fields: {controller.tick: {uniform: [-1, -0.5]}}\n"));
+  CHECK(e.find("s.yaml:4:12: random.fields.controller.tick: makes the scenario invalid") != std::string::npos);
+  e = error_of(sweep_file(dir, "random: {replicates: 0}\n"));
+  CHECK(e.find("s.yaml:3:22: random.replicates:") != std::string::npos);
+  e = error_of(sweep_file(dir, "keep: everything\n"));
+  CHECK(e.find("s.yaml:3:7: keep:") != std::string::npos);
+  e = error_of(dir.write("n.yaml", "scenario: x.yaml\n").string());
+  CHECK(e.find("sweep: missing") != std::string::npos);
+}
+
+TEST_CASE("gather: results in run order, aggregates checked by hand, torn rows dropped", "[sweep]") {
+  test::TempDir dir;
+  const std::string f = sweep_file(dir, "set: {duration: 2}\ngrid: {controller.T: [20, 30]}\nrandom: {replicates: 3}\n");
+  const auto spec = bfsim::load_sweep(f);
+  const auto runs = bfsim::expand_sweep(spec);
+  const auto out = dir.path() / "out";
+  bfsim::prepare_sweep_dir(spec, runs, out, false);
+  const auto header = bfsim::results_header(spec);
+  auto col = [&](const std::string& c) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), c) - header.begin());
+  };
+  // Hand-made rows: point 0 has convergence times 10, 12, 17 (all converged), point 1 two runs
+  // (one numerical failure, one that never converged), the third row torn.
+  auto row = [&](int id, int point, const std::string& status, const std::string& conv) {
+    std::vector<std::string> r(header.size(), "0");
+    r[0] = std::to_string(id);
+    r[1] = std::to_string(point);
+    r[2] = std::to_string(id % 3);
+    r[3] = point == 0 ? "20" : "30";
+    r[col("status")] = status;
+    r[col("convergence_time")] = conv;
+    r[col("converged")] = conv.empty() ? "0" : "1";
+    r[col("min_separation")] = std::to_string(1.0 + id);
+    r[col("gamma_violations")] = id == 1 ? "2" : "0";
+    r[col("message")] = "a, \"quoted\" message";
+    std::string line;
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      std::string x = r[k];
+      if (x.find(',') != std::string::npos) {
+        std::string q = "\"";
+        for (char c : x) q += (c == '"' ? std::string("\"\"") : std::string(1, c));
+        x = q + "\"";
+      }
+      line += (k ? "," : "") + x;
+    }
+    std::ofstream(out / "rows" / (std::to_string(id) + ".csv")) << line << "\n";
+  };
+  row(2, 0, "completed", "17");
+  row(0, 0, "completed", "10");
+  row(1, 0, "completed", "12");
+  row(3, 1, "numerical_failure", "");
+  row(4, 1, "completed", "");
+  std::ofstream(out / "rows" / "5.csv") << "5,1,2,30,0,com";  // torn: no newline, too few fields
+  CHECK(bfsim::missing_runs(out, 6) == std::vector<int>{});
+
+  const auto g = bfsim::gather_sweep(out);
+  CHECK(g.total == 6);
+  CHECK(g.finished == 5);
+  CHECK(g.failed == 1);
+  CHECK(g.dropped.size() == 1u);
+  const std::string results = test::read_text(out / "results.csv");
+  CHECK(results.find("\n0,0,0,20,") < results.find("\n1,0,1,20,"));
+  CHECK(results.find("\n1,0,1,20,") < results.find("\n2,0,2,20,"));
+
+  std::ifstream agg(out / "aggregate.csv");
+  std::string h, p0, p1;
+  std::getline(agg, h);
+  std::getline(agg, p0);
+  std::getline(agg, p1);
+  const auto ah = bfsim::split_csv_line(h);
+  const auto a0 = bfsim::split_csv_line(p0), a1 = bfsim::split_csv_line(p1);
+  auto get = [&](const std::vector<std::string>& r, const std::string& c) {
+    return r.at(static_cast<std::size_t>(std::find(ah.begin(), ah.end(), c) - ah.begin()));
+  };
+  CHECK(get(a0, "controller.T") == "20");
+  CHECK(get(a0, "runs") == "3");
+  CHECK(std::stod(get(a0, "converged_fraction")) == Approx(1.0));
+  CHECK(std::stod(get(a0, "gamma_violated_fraction")) == Approx(1.0 / 3));
+  // mean 13, sd sqrt(((-3)^2 + (-1)^2 + 4^2) / 2) = sqrt(13), half width t(2) sqrt(13) / sqrt(3).
+  CHECK(std::stod(get(a0, "convergence_time_mean")) == Approx(13.0));
+  const double half = 4.303 * std::sqrt(13.0) / std::sqrt(3.0);
+  CHECK(std::stod(get(a0, "convergence_time_ci95_lo")) == Approx(13.0 - half).epsilon(1e-5));
+  CHECK(std::stod(get(a0, "convergence_time_ci95_hi")) == Approx(13.0 + half).epsilon(1e-5));
+  CHECK(std::stod(get(a0, "convergence_time_median")) == Approx(12.0));
+  CHECK(std::stod(get(a0, "min_separation_min")) == Approx(1.0));
+  CHECK(std::stod(get(a0, "min_separation_max")) == Approx(3.0));
+  CHECK(get(a1, "runs") == "2");
+  CHECK(get(a1, "failed") == "1");
+  CHECK(std::stod(get(a1, "converged_fraction")) == Approx(0.0));
+  CHECK(get(a1, "convergence_time_n") == "0");
+  CHECK(get(a1, "convergence_time_mean").empty());
+  CHECK(get(a1, "min_separation_n") == "1");  // the failed run is not in the metrics
+  CHECK(std::stod(get(a1, "min_separation_mean")) == Approx(5.0));
+  const std::string md = test::read_text(out / "aggregate.md");
+  CHECK(md.find("5 of 6 runs finished, 1 failed") != std::string::npos);
+  CHECK(md.find("| 0 | 20 | 3 | 13 | [") != std::string::npos);
+}

@@ -1,0 +1,172 @@
+// bfsim sweep end to end: results independent of --jobs, --resume after a kill, bad files,
+// the Slurm scripts (the real cluster test is tools/slurm-sweep-test.sh).
+#include <signal.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "bfsim/app/sweep.hpp"
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string sweep_text(const std::string& name, int replicates, double duration) {
+  return "sweep: " + name + "\nscenario: " + test::source_path("scenarios/paper_square.yaml") +
+         "\nset: {duration: " + std::to_string(duration) +
+         "}\n"
+         "grid:\n  controller.T: [1, 1.5]\n"
+         "random:\n  replicates: " +
+         std::to_string(replicates) +
+         "\n  seed: 11\n  perturb_starts: 0.3\n  fields: {controller.a: {uniform: [1, 3]}}\n";
+}
+
+// results.csv without its wall_seconds column.
+std::vector<std::vector<std::string>> results_without_wall(const fs::path& dir) {
+  std::ifstream in(dir / "results.csv");
+  std::vector<std::vector<std::string>> rows;
+  std::size_t wall = 0;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f = bfsim::split_csv_line(line);
+    if (rows.empty()) wall = static_cast<std::size_t>(std::find(f.begin(), f.end(), "wall_seconds") - f.begin());
+    REQUIRE(wall < f.size());
+    f.erase(f.begin() + static_cast<long>(wall));
+    rows.push_back(f);
+  }
+  return rows;
+}
+
+int count_lines(const fs::path& p) {
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("bfsim sweep: manifest, results, aggregates; --jobs does not change the results", "[cli][sweep]") {
+  test::TempDir dir;
+  const auto file = dir.write("s.yaml", sweep_text("jobs", 3, 1.5)).string();
+  auto r1 = test::run_bfsim({"sweep", file, "--jobs", "1", "--out", (dir.path() / "j1").string(), "--no-plots"});
+  REQUIRE(r1.exit_code == 0);
+  CHECK(r1.out.find("6 of 6 runs finished (0 failed, 0 missing)") != std::string::npos);
+  auto r2 = test::run_bfsim({"sweep", file, "--jobs", "2", "--out", (dir.path() / "j2").string(), "--no-plots"});
+  REQUIRE(r2.exit_code == 0);
+  CHECK(count_lines(dir.path() / "j1" / "manifest.csv") == 1 + 2 * 3);
+  CHECK(test::read_text(dir.path() / "j1" / "manifest.csv") == test::read_text(dir.path() / "j2" / "manifest.csv"));
+  const auto a = results_without_wall(dir.path() / "j1");
+  const auto b = results_without_wall(dir.path() / "j2");
+  REQUIRE(a.size() == 7u);
+  CHECK(a == b);
+  CHECK(a[0][0] == "run_id");
+  CHECK(a[1][0] == "0");
+  CHECK(a[6][0] == "5");
+  CHECK(test::read_text(dir.path() / "j1" / "results.csv").find(",completed,") != std::string::npos);
+  CHECK(count_lines(dir.path() / "j1" / "aggregate.csv") == 1 + 2);
+  CHECK(test::read_text(dir.path() / "j1" / "aggregate.md").find("## convergence_time") != std::string::npos);
+
+  // A second run into the same folder needs --resume; with it, nothing is rerun.
+  auto again = test::run_bfsim({"sweep", file, "--out", (dir.path() / "j1").string(), "--no-plots"});
+  CHECK(again.exit_code == 2);
+  CHECK(again.err.find("--resume") != std::string::npos);
+  again = test::run_bfsim({"sweep", file, "--out", (dir.path() / "j1").string(), "--no-plots", "--resume"});
+  CHECK(again.exit_code == 0);
+  CHECK(again.err.find("6 of 6 runs already done") != std::string::npos);
+  CHECK(results_without_wall(dir.path() / "j1") == a);
+
+  // gather any time, and --slurm --dry-run only writes the scripts.
+  CHECK(test::run_bfsim({"sweep", "gather", (dir.path() / "j2").string(), "--no-plots"}).exit_code == 0);
+  CHECK(results_without_wall(dir.path() / "j2") == b);
+  auto s = test::run_bfsim({"sweep", file, "--out", (dir.path() / "j2").string(), "--slurm", "--dry-run",
+                            "--array-max", "4", "--partition", "debug", "--time", "00:05:00"});
+  REQUIRE(s.exit_code == 0);
+  const std::string array = test::read_text(dir.path() / "j2" / "slurm" / "array.sbatch");
+  CHECK(array.find("#SBATCH --array=0-3") != std::string::npos);
+  CHECK(array.find("#SBATCH --partition=debug") != std::string::npos);
+  CHECK(array.find("#SBATCH --time=00:05:00") != std::string::npos);
+  CHECK(array.find("--task \"$SLURM_ARRAY_TASK_ID\" --of 4") != std::string::npos);
+  CHECK(test::read_text(dir.path() / "j2" / "slurm" / "gather.sbatch").find(" sweep gather ") != std::string::npos);
+}
+
+TEST_CASE("bfsim sweep: array tasks cover the manifest; killed and resumed, no run twice, none missing",
+          "[cli][sweep]") {
+  test::TempDir dir;
+  const auto file = dir.write("s.yaml", sweep_text("kill", 5, 3)).string();
+  const auto ref = dir.path() / "ref";
+  // The reference through three array tasks (as Slurm runs them), then gather.
+  for (const char* k : {"0", "1", "2"}) {
+    REQUIRE(test::run_bfsim({"sweep", file, "--out", ref.string(), "--task", k, "--of", "3", "--jobs", "2"})
+                .exit_code == 0);
+  }
+  REQUIRE(test::run_bfsim({"sweep", "gather", ref.string(), "--no-plots"}).exit_code == 0);
+  const auto expected = results_without_wall(ref);
+  REQUIRE(expected.size() == 11u);
+
+  for (int sig : {SIGKILL, SIGINT}) {
+    const auto out = dir.path() / ("k" + std::to_string(sig));
+    const int pid = test::spawn_bfsim({"sweep", file, "--out", out.string(), "--jobs", "2", "--no-plots"});
+    // Wait for a few rows, then kill it mid-sweep.
+    const auto t0 = std::chrono::steady_clock::now();
+    auto rows = [&] {
+      std::error_code ec;
+      int n = 0;
+      for (const auto& e : fs::directory_iterator(out / "rows", ec)) n += e.path().extension() == ".csv";
+      return n;
+    };
+    while (rows() < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    kill(pid, sig);
+    const int code = test::wait_exit(pid);
+    if (sig == SIGINT) {
+      CHECK((code == 130 || code == 0));  // 0: it finished before the signal arrived
+    } else {
+      CHECK(code == 128 + SIGKILL);
+    }
+    const int before = rows();
+    INFO("rows before resume: " << before);
+    CHECK(before >= 2);
+    auto r = test::run_bfsim({"sweep", file, "--out", out.string(), "--jobs", "2", "--no-plots", "--resume"});
+    REQUIRE(r.exit_code == 0);
+    const auto got = results_without_wall(out);
+    CHECK(got == expected);
+    std::set<std::string> ids;
+    for (std::size_t k = 1; k < got.size(); ++k) ids.insert(got[k][0]);
+    CHECK(ids.size() == 10u);
+  }
+}
+
+TEST_CASE("bfsim sweep: bad sweep files exit 2 with one located line", "[cli][sweep]") {
+  test::TempDir dir;
+  const std::string scen = test::source_path("scenarios/paper_square.yaml");
+  const std::string head = "sweep: bad\nscenario: " + scen + "\n";
+  struct Case {
+    std::string body, located;
+  };
+  const std::vector<Case> cases = {
+      {"grid: {controller.T: [20]}\nreplicate: 3\n", "b.yaml:4:1: replicate: unknown key"},
+      {"grid:\n  controller.T: []\n", "b.yaml:4:17: grid.controller.T: empty list"},
+      {"grid:\n  controler.T: [20]\n", "b.yaml:4:17: grid.controler.T: makes the scenario invalid"},
+      {"grid:\n  controller.T: [20, 0]\n", "b.yaml:4:22: grid.controller.T: makes the scenario invalid"},
+      {"grid:\n  controller.tick: [0.01, -1]\n", "b.yaml:4:27: grid.controller.tick: makes the scenario invalid"},
+      {"set: {duration: -1}\n", "b.yaml:3:17: set.duration: makes the scenario invalid"},
+  };
+  for (const auto& c : cases) {
+    const auto f = dir.write("b.yaml", head + c.body).string();
+    const auto r = test::run_bfsim({"sweep", f, "--out", (dir.path() / "o").string()});
+    INFO(c.body << " -> " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find(c.located) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(dir.path() / "o" / "manifest.csv"));
+  }
+}
