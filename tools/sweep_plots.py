@@ -13,6 +13,7 @@ import csv
 import json
 import os
 import sys
+import warnings
 
 try:
     import matplotlib
@@ -23,7 +24,7 @@ except ImportError as exc:  # pragma: no cover - depends on the machine
     print(f"sweep_plots.py: {exc}: install the Debian package python3-matplotlib", file=sys.stderr)
     sys.exit(3)
 
-METRICS = ["error_at_T", "convergence_time", "min_separation", "min_separation_over_gamma",
+METRICS = ["error_at_T", "error_final", "convergence_time", "min_separation", "min_separation_over_gamma",
            "min_clearance", "contacts", "gamma_violations", "max_control_norm"]
 
 
@@ -45,6 +46,7 @@ def axis_value(s):
 
 
 def main():
+    warnings.simplefilter("ignore", category=RuntimeWarning)  # nanmean of empty cells
     if len(sys.argv) != 2:
         fail("usage: sweep_plots.py SWEEP_DIR")
     d = sys.argv[1]

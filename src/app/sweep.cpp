@@ -372,9 +372,9 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
       point_sc = parse_scenario(spec.scenario_texts[file], spec.scenario_paths[file], point_ov);
       make_model(point_sc);
     } catch (const InputError& e) {
-      // A combination of values: reported at the point's first value, naming the whole point.
-      if (first) throw InputError(*first, "grid", context + "makes the scenario invalid: " + e.what());
-      relocate(e, sites, nullptr, "", context);
+      // A combination of values: at the value the scenario reader blamed, else at the point's
+      // first value; the message names the whole point.
+      relocate(e, sites, first, "grid", context);
     }
     const std::vector<int> fol = followers(point_sc);
 
@@ -537,7 +537,7 @@ std::vector<std::string> results_header(const SweepSpec& spec) {
   std::vector<std::string> h = {"run_id", "point", "replicate"};
   for (const auto& a : spec.grid) h.push_back(a.path);
   for (const auto& c : sweep_draw_columns(spec)) h.push_back("draw:" + c);
-  for (const char* c : {"seed", "status", "error_at_T", "convergence_time", "converged", "min_separation",
+  for (const char* c : {"seed", "status", "error_at_T", "error_final", "convergence_time", "converged", "min_separation",
                         "gamma", "min_separation_over_gamma", "min_clearance", "contacts", "gamma_violations",
                         "condition13_holds", "condition14_holds", "max_control_norm", "wall_seconds",
                         "scenario_sha256", "bfsim_version", "message"}) {
@@ -557,7 +557,7 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
   f.insert(f.end(), run.drawn.begin(), run.drawn.end());
   f.push_back(std::to_string(run.seed));
   std::string status, sha, message;
-  std::vector<std::string> metrics(12);  // error_at_T .. max_control_norm
+  std::vector<std::string> metrics(13);  // error_at_T .. max_control_norm
   try {
     const Scenario sc = sweep_scenario(spec, run);
     sha = sha256_hex(scenario_yaml(sc));
@@ -575,6 +575,7 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
     status = std::string(to_string(s.status));
     const double gamma = m.scenario.collision.gamma;
     metrics = {s.error_at_T ? num10(*s.error_at_T) : "",
+               num10(s.error_final),
                s.convergence_time ? num10(*s.convergence_time) : "",
                s.convergence_time ? "1" : "0",
                num10(s.min_separation),
@@ -646,27 +647,29 @@ void prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs,
   std::error_code ec;
   if (fs::exists(mpath, ec)) {
     if (!resume) {
-      throw InputError({"--out", 0, 0}, "--out",
-                       "'" + out.string() + "' holds a sweep already: continue it with --resume, or choose another --out");
+      throw InputError({out.string(), 0, 0}, "--out",
+                       "holds a sweep already: continue it with --resume, or choose another --out");
     }
     std::ifstream in(mpath, std::ios::binary);
     std::stringstream b;
     b << in.rdbuf();
     if (b.str() != manifest) {
-      throw InputError({"--out", 0, 0}, "--out",
-                       "'" + out.string() + "' holds a different sweep (the sweep file or its scenario changed since it started); "
+      throw InputError({out.string(), 0, 0}, "--out",
+                       "holds a different sweep (the sweep file or its scenario changed since it started); "
                        "use another --out");
     }
   } else if (fs::exists(out / "rows", ec) && !fs::is_empty(out / "rows", ec)) {
-    throw InputError({"--out", 0, 0}, "--out", "'" + out.string() + "' has rows/ but no manifest.csv; use another --out");
+    throw InputError({out.string(), 0, 0}, "--out", "has rows/ but no manifest.csv; use another --out");
   }
   fs::create_directories(out / "rows");
+  if (fs::exists(mpath, ec)) return;  // resumed (or an array task): its files are in place
+  // The manifest last: once it exists, the other files do (array tasks only read them).
   write_file_atomically(out / "columns.csv", csv_line(results_header(spec)));
   std::string info = "{\n  \"name\": \"" + spec.name + "\",\n  \"runs\": " + std::to_string(runs.size()) +
                      ",\n  \"axes\": " + std::to_string(spec.grid.size()) + ",\n  \"replicates\": " +
                      std::to_string(spec.replicates) + ",\n  \"bfsim_version\": \"" + kVersion + "\"\n}\n";
   write_file_atomically(out / "sweep.json", info);
-  if (!fs::exists(mpath, ec)) write_file_atomically(mpath, manifest);
+  write_file_atomically(mpath, manifest);
 }
 
 }  // namespace bfsim

@@ -125,7 +125,7 @@ Stats stats(std::vector<double> x) {
 
 std::string cell(double v) { return std::isnan(v) ? "" : num(v); }
 
-const char* const kMetrics[] = {"error_at_T",    "convergence_time", "min_separation",   "min_separation_over_gamma",
+const char* const kMetrics[] = {"error_at_T",    "error_final", "convergence_time", "min_separation",   "min_separation_over_gamma",
                                 "min_clearance", "contacts",         "gamma_violations", "max_control_norm",
                                 "wall_seconds"};
 

@@ -100,7 +100,7 @@ TEST_CASE("bfsim sweep: manifest, results, aggregates; --jobs does not change th
 TEST_CASE("bfsim sweep: array tasks cover the manifest; killed and resumed, no run twice, none missing",
           "[cli][sweep]") {
   test::TempDir dir;
-  const auto file = dir.write("s.yaml", sweep_text("kill", 5, 3)).string();
+  const auto file = dir.write("s.yaml", sweep_text("kill", 5, 200)).string();
   const auto ref = dir.path() / "ref";
   // The reference through three array tasks (as Slurm runs them), then gather.
   for (const char* k : {"0", "1", "2"}) {
