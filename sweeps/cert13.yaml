@@ -13,7 +13,7 @@ set:
 grid:
   collision.gamma: [1, 2, 3]
 random:
-  replicates: 20
+  replicates: 50
   seed: 13
   perturb_starts: 1.5
 keep: summary

@@ -74,9 +74,10 @@ void check_keys(const std::string& file, const YAML::Node& map, const std::strin
 }
 
 bool valid_name(const std::string& s) {
-  return !s.empty() && s != "." && s != ".." && std::all_of(s.begin(), s.end(), [](unsigned char c) {
-    return std::isalnum(c) || c == '_' || c == '-' || c == '.';
-  });
+  return !s.empty() && s != "." && s != ".." &&
+         std::all_of(s.begin(), s.end(), [](unsigned char c) {
+           return std::isalnum(c) || c == '_' || c == '-' || c == '.';
+         });
 }
 
 std::string dotted_path(const std::string& file, const YAML::Node& key, const std::string& field) {
@@ -86,7 +87,8 @@ std::string dotted_path(const std::string& file, const YAML::Node& key, const st
   const std::string& p = key.Scalar();
   if (p.find('=') != std::string::npos || p.front() == '.' || p.back() == '.' ||
       p.find("..") != std::string::npos) {
-    throw InputError(loc(file, key), field, "'" + p + "' is not a dotted scenario path like controller.T");
+    throw InputError(loc(file, key), field,
+                     "'" + p + "' is not a dotted scenario path like controller.T");
   }
   return p;
 }
@@ -126,21 +128,29 @@ SweepSpec load_sweep(const std::string& path) {
                                          : Location{path, e.mark.line + 1, e.mark.column + 1};
     throw InputError(at, "", "not valid YAML: " + e.msg);
   }
-  if (!root.IsMap()) throw InputError(loc(path, root), "", "a sweep file is a map of fields (sweep, scenario, grid, ...)");
+  if (!root.IsMap())
+    throw InputError(loc(path, root), "",
+                     "a sweep file is a map of fields (sweep, scenario, grid, ...)");
   try {
-    check_keys(path, root, "", {"sweep", "description", "scenario", "set", "grid", "random", "keep"});
+    check_keys(path, root, "",
+               {"sweep", "description", "scenario", "set", "grid", "random", "keep"});
     const YAML::Node name = root["sweep"];
-    if (!name) throw InputError({path, 1, 1}, "sweep", "missing: the sweep's name (its output folder)");
+    if (!name)
+      throw InputError({path, 1, 1}, "sweep", "missing: the sweep's name (its output folder)");
     if (!name.IsScalar() || !valid_name(name.Scalar())) {
-      throw InputError(loc(path, name), "sweep", "expected a name of letters, digits, '_', '-', '.'");
+      throw InputError(loc(path, name), "sweep",
+                       "expected a name of letters, digits, '_', '-', '.'");
     }
     s.name = name.Scalar();
 
     const YAML::Node sc = root["scenario"];
-    if (!sc) throw InputError({path, 1, 1}, "scenario", "missing: the scenario file (relative to the sweep file)");
+    if (!sc)
+      throw InputError({path, 1, 1}, "scenario",
+                       "missing: the scenario file (relative to the sweep file)");
     std::vector<YAML::Node> files;
     if (sc.IsSequence()) {
-      if (sc.size() == 0) throw InputError(loc(path, sc), "scenario", "empty list: give at least one scenario file");
+      if (sc.size() == 0)
+        throw InputError(loc(path, sc), "scenario", "empty list: give at least one scenario file");
       for (std::size_t k = 0; k < sc.size(); ++k) files.push_back(sc[k]);
     } else {
       files.push_back(sc);
@@ -148,12 +158,15 @@ SweepSpec load_sweep(const std::string& path) {
     SweepAxis files_axis;
     files_axis.path = "scenario";
     for (const YAML::Node& fnode : files) {
-      if (!fnode.IsScalar() || fnode.Scalar().empty()) throw InputError(loc(path, fnode), "scenario", "expected a file path");
+      if (!fnode.IsScalar() || fnode.Scalar().empty())
+        throw InputError(loc(path, fnode), "scenario", "expected a file path");
       fs::path sp = fnode.Scalar();
       if (sp.is_relative()) sp = fs::path(path).parent_path() / sp;
       s.scenario_paths.push_back(sp.lexically_normal().string());
       std::ifstream sin(s.scenario_paths.back(), std::ios::binary);
-      if (!sin) throw InputError(loc(path, fnode), "scenario", "cannot read '" + s.scenario_paths.back() + "'");
+      if (!sin)
+        throw InputError(loc(path, fnode), "scenario",
+                         "cannot read '" + s.scenario_paths.back() + "'");
       std::stringstream sbuf;
       sbuf << sin.rdbuf();
       s.scenario_texts.push_back(sbuf.str());
@@ -162,7 +175,9 @@ SweepSpec load_sweep(const std::string& path) {
     if (sc.IsSequence()) s.grid.push_back(std::move(files_axis));
 
     if (const YAML::Node set = root["set"]) {
-      if (!set.IsMap()) throw InputError(loc(path, set), "set", "expected a map of scenario paths to values, e.g. {duration: 60}");
+      if (!set.IsMap())
+        throw InputError(loc(path, set), "set",
+                         "expected a map of scenario paths to values, e.g. {duration: 60}");
       for (auto it = set.begin(); it != set.end(); ++it) {
         const std::string p = dotted_path(path, it->first, "set");
         s.set.push_back({p, flow_text(it->second), loc(path, it->second)});
@@ -171,28 +186,38 @@ SweepSpec load_sweep(const std::string& path) {
 
     std::set<std::string> axis_paths = {"scenario"};
     if (const YAML::Node grid = root["grid"]) {
-      if (!grid.IsMap()) throw InputError(loc(path, grid), "grid", "expected a map of scenario paths to lists of values");
+      if (!grid.IsMap())
+        throw InputError(loc(path, grid), "grid",
+                         "expected a map of scenario paths to lists of values");
       for (auto it = grid.begin(); it != grid.end(); ++it) {
         const std::string p = dotted_path(path, it->first, "grid");
         const std::string field = "grid." + p;
-        if (!axis_paths.insert(p).second) throw InputError(loc(path, it->first), field, "this path is already an axis");
+        if (!axis_paths.insert(p).second)
+          throw InputError(loc(path, it->first), field, "this path is already an axis");
         const YAML::Node vals = it->second;
-        if (!vals.IsSequence()) throw InputError(loc(path, vals), field, "expected a list of values, e.g. [20, 30]");
-        if (vals.size() == 0) throw InputError(loc(path, vals), field, "empty list: an axis needs at least one value");
+        if (!vals.IsSequence())
+          throw InputError(loc(path, vals), field, "expected a list of values, e.g. [20, 30]");
+        if (vals.size() == 0)
+          throw InputError(loc(path, vals), field, "empty list: an axis needs at least one value");
         SweepAxis ax;
         ax.path = p;
-        for (std::size_t k = 0; k < vals.size(); ++k) ax.values.push_back({p, flow_text(vals[k]), loc(path, vals[k])});
+        for (std::size_t k = 0; k < vals.size(); ++k)
+          ax.values.push_back({p, flow_text(vals[k]), loc(path, vals[k])});
         s.grid.push_back(std::move(ax));
       }
-      if (s.points() > 1000000) throw InputError(loc(path, grid), "grid", "more than a million grid points");
+      if (s.points() > 1000000)
+        throw InputError(loc(path, grid), "grid", "more than a million grid points");
     }
 
     if (const YAML::Node r = root["random"]) {
-      if (!r.IsMap()) throw InputError(loc(path, r), "random", "expected a map (replicates, seed, perturb_starts, fields)");
+      if (!r.IsMap())
+        throw InputError(loc(path, r), "random",
+                         "expected a map (replicates, seed, perturb_starts, fields)");
       check_keys(path, r, "random", {"replicates", "seed", "perturb_starts", "fields"});
       if (const YAML::Node n = r["replicates"]) {
         const long v = as_integer(path, n, "random.replicates");
-        if (v < 1 || v > 1000000) throw InputError(loc(path, n), "random.replicates", "must be between 1 and 1000000");
+        if (v < 1 || v > 1000000)
+          throw InputError(loc(path, n), "random.replicates", "must be between 1 and 1000000");
         s.replicates = static_cast<int>(v);
       }
       if (const YAML::Node n = r["seed"]) {
@@ -203,32 +228,41 @@ SweepSpec load_sweep(const std::string& path) {
       if (const YAML::Node n = r["perturb_starts"]) {
         s.perturb_starts = as_number(path, n, "random.perturb_starts");
         s.perturb_at = loc(path, n);
-        if (s.perturb_starts < 0) throw InputError(s.perturb_at, "random.perturb_starts", "must be >= 0 [m]");
+        if (s.perturb_starts < 0)
+          throw InputError(s.perturb_at, "random.perturb_starts", "must be >= 0 [m]");
         if (s.perturb_starts > 0 && s.scenario_paths.size() > 1) {
-          throw InputError(s.perturb_at, "random.perturb_starts", "needs a single scenario file (the columns name its followers)");
+          throw InputError(s.perturb_at, "random.perturb_starts",
+                           "needs a single scenario file (the columns name its followers)");
         }
       }
       if (const YAML::Node f = r["fields"]) {
-        if (!f.IsMap()) throw InputError(loc(path, f), "random.fields", "expected a map of paths to {uniform: [lo, hi]}");
+        if (!f.IsMap())
+          throw InputError(loc(path, f), "random.fields",
+                           "expected a map of paths to {uniform: [lo, hi]}");
         for (auto it = f.begin(); it != f.end(); ++it) {
           SweepDraw d;
           d.path = dotted_path(path, it->first, "random.fields");
           const std::string field = "random.fields." + d.path;
           d.at = loc(path, it->first);
-          if (axis_paths.count(d.path)) throw InputError(d.at, field, "this path is also a grid axis");
+          if (axis_paths.count(d.path))
+            throw InputError(d.at, field, "this path is also a grid axis");
           const YAML::Node spec = it->second;
-          if (!spec.IsMap()) throw InputError(loc(path, spec), field, "expected {uniform: [lo, hi]}");
+          if (!spec.IsMap())
+            throw InputError(loc(path, spec), field, "expected {uniform: [lo, hi]}");
           check_keys(path, spec, field, {"uniform"});
           const YAML::Node u = spec["uniform"];
           if (!u) throw InputError(loc(path, spec), field, "expected {uniform: [lo, hi]}");
-          if (!u.IsSequence() || u.size() != 2) throw InputError(loc(path, u), field + ".uniform", "expected [lo, hi]");
+          if (!u.IsSequence() || u.size() != 2)
+            throw InputError(loc(path, u), field + ".uniform", "expected [lo, hi]");
           if (u[0].IsSequence() != u[1].IsSequence()) {
-            throw InputError(loc(path, u), field + ".uniform", "lo and hi must both be numbers or both be vectors");
+            throw InputError(loc(path, u), field + ".uniform",
+                             "lo and hi must both be numbers or both be vectors");
           }
           d.vector = u[0].IsSequence();
           if (d.vector) {
             if (u[0].size() != u[1].size() || u[0].size() == 0 || u[0].size() > 3) {
-              throw InputError(loc(path, u), field + ".uniform", "lo and hi must be vectors of the same length (1 to 3)");
+              throw InputError(loc(path, u), field + ".uniform",
+                               "lo and hi must be vectors of the same length (1 to 3)");
             }
             for (std::size_t k = 0; k < u[0].size(); ++k) {
               d.lo.push_back(as_number(path, u[0][k], field + ".uniform"));
@@ -239,7 +273,8 @@ SweepSpec load_sweep(const std::string& path) {
             d.hi.push_back(as_number(path, u[1], field + ".uniform"));
           }
           for (std::size_t k = 0; k < d.lo.size(); ++k) {
-            if (d.lo[k] > d.hi[k]) throw InputError(loc(path, u), field + ".uniform", "lo must be <= hi");
+            if (d.lo[k] > d.hi[k])
+              throw InputError(loc(path, u), field + ".uniform", "lo must be <= hi");
           }
           s.draws.push_back(std::move(d));
         }
@@ -248,13 +283,15 @@ SweepSpec load_sweep(const std::string& path) {
 
     if (const YAML::Node k = root["keep"]) {
       if (!k.IsScalar() || (k.Scalar() != "summary" && k.Scalar() != "full")) {
-        throw InputError(loc(path, k), "keep", "expected summary (only the row) or full (every run folder)");
+        throw InputError(loc(path, k), "keep",
+                         "expected summary (only the row) or full (every run folder)");
       }
       s.keep_full = k.Scalar() == "full";
     }
   } catch (const YAML::Exception& e) {
-    throw InputError({path, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
-                     "", "unexpected structure: " + e.msg);
+    throw InputError(
+        {path, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1},
+        "", "unexpected structure: " + e.msg);
   }
   return s;
 }
@@ -281,14 +318,18 @@ struct Site {
 };
 
 // An error raised by an override is moved to where the sweep file wrote that override.
-[[noreturn]] void relocate(const InputError& e, const std::vector<Site>& sites, const Location* fallback,
-                           const std::string& fallback_field, const std::string& context) {
+[[noreturn]] void relocate(const InputError& e, const std::vector<Site>& sites,
+                           const Location* fallback, const std::string& fallback_field,
+                           const std::string& context) {
   for (const auto& s : sites) {
     if (e.where().file.rfind(s.prefix, 0) == 0) {
-      throw InputError(s.at, s.field, context + "makes the scenario invalid: " + e.field() + ": " + e.problem());
+      throw InputError(s.at, s.field,
+                       context + "makes the scenario invalid: " + e.field() + ": " + e.problem());
     }
   }
-  if (fallback) throw InputError(*fallback, fallback_field, context + "makes the scenario invalid: " + e.what());
+  if (fallback)
+    throw InputError(*fallback, fallback_field,
+                     context + "makes the scenario invalid: " + e.what());
   throw e;
 }
 
@@ -297,7 +338,9 @@ std::vector<Override> with(std::vector<Override> base, const std::vector<Overrid
   return base;
 }
 
-double unit_uniform(std::mt19937_64& eng) { return static_cast<double>(eng() >> 11) * 0x1.0p-53; }
+double unit_uniform(std::mt19937_64& eng) {
+  return static_cast<double>(eng() >> 11) * 0x1.0p-53;
+}
 
 }  // namespace
 
@@ -316,14 +359,17 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
   std::vector<Override> set_ov;
   for (const auto& ax : spec.grid) {
     if (ax.path == "scenario") continue;
-    for (const auto& v : ax.values) sites.push_back({"--set '" + v.path + "=" + v.value + "'", v.at, "grid." + ax.path});
+    for (const auto& v : ax.values)
+      sites.push_back({"--set '" + v.path + "=" + v.value + "'", v.at, "grid." + ax.path});
   }
-  for (const auto& d : spec.draws) sites.push_back({"--set '" + d.path + "=", d.at, "random.fields." + d.path});
+  for (const auto& d : spec.draws)
+    sites.push_back({"--set '" + d.path + "=", d.at, "random.fields." + d.path});
   for (const auto& s : spec.set) {
     sites.push_back({"--set '" + s.path + "=", s.at, "set." + s.path});
     set_ov.push_back({s.path + "=" + s.value});
   }
-  if (spec.perturb_starts > 0) sites.push_back({"--set 'robots.", spec.perturb_at, "random.perturb_starts"});
+  if (spec.perturb_starts > 0)
+    sites.push_back({"--set 'robots.", spec.perturb_at, "random.perturb_starts"});
 
   // The scenario with the fixed overrides, then each axis value on its own: the first bad
   // value is reported where it was written.
@@ -338,7 +384,8 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
     if (ax.path == "scenario") continue;
     for (const auto& v : ax.values) {
       try {
-        parse_scenario(spec.scenario_texts[0], spec.scenario_paths[0], with(set_ov, {{v.path + "=" + v.value}}));
+        parse_scenario(spec.scenario_texts[0], spec.scenario_paths[0],
+                       with(set_ov, {{v.path + "=" + v.value}}));
       } catch (const InputError& e) {
         relocate(e, sites, &v.at, "grid." + ax.path, "");
       }
@@ -365,7 +412,8 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
       if (v->path != "scenario") point_ov.push_back({v->path + "=" + v->value});
       point_desc += (point_desc.empty() ? "" : ", ") + v->path + "=" + v->value;
     }
-    const std::string context = spec.grid.empty() ? "" : "grid point " + std::to_string(p) + " (" + point_desc + ") ";
+    const std::string context =
+        spec.grid.empty() ? "" : "grid point " + std::to_string(p) + " (" + point_desc + ") ";
     const Location* first = vals.empty() ? nullptr : &vals.front()->at;
     Scenario point_sc;
     try {
@@ -432,9 +480,10 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
           for (int i : fol) starts.push_back(trial.robots[i].start_W);
         }
         if (!ok) {
-          throw InputError(spec.perturb_at, "random.perturb_starts",
-                           context + "run " + std::to_string(run.id) +
-                               ": 1000 draws of the starts all made bodies overlap; use a smaller radius");
+          throw InputError(
+              spec.perturb_at, "random.perturb_starts",
+              context + "run " + std::to_string(run.id) +
+                  ": 1000 draws of the starts all made bodies overlap; use a smaller radius");
         }
         for (std::size_t f = 0; f < fol.size(); ++f) {
           std::string text = "[";
@@ -461,7 +510,8 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
 }
 
 Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run) {
-  Scenario sc = parse_scenario(spec.scenario_texts.at(run.scenario), spec.scenario_paths.at(run.scenario), run.overrides);
+  Scenario sc = parse_scenario(spec.scenario_texts.at(run.scenario),
+                               spec.scenario_paths.at(run.scenario), run.overrides);
   sc.seed = run.seed;
   return sc;
 }
@@ -522,7 +572,8 @@ std::string manifest_csv(const SweepSpec& spec, const std::vector<SweepRun>& run
   h.push_back("overrides");
   std::string o = csv_line(h);
   for (const auto& r : runs) {
-    std::vector<std::string> f = {std::to_string(r.id), std::to_string(r.point), std::to_string(r.replicate)};
+    std::vector<std::string> f = {std::to_string(r.id), std::to_string(r.point),
+                                  std::to_string(r.replicate)};
     f.insert(f.end(), r.grid_values.begin(), r.grid_values.end());
     f.push_back(std::to_string(r.seed));
     std::string ov;
@@ -537,10 +588,11 @@ std::vector<std::string> results_header(const SweepSpec& spec) {
   std::vector<std::string> h = {"run_id", "point", "replicate"};
   for (const auto& a : spec.grid) h.push_back(a.path);
   for (const auto& c : sweep_draw_columns(spec)) h.push_back("draw:" + c);
-  for (const char* c : {"seed", "status", "error_at_T", "error_final", "convergence_time", "converged", "min_separation",
-                        "gamma", "min_separation_over_gamma", "min_clearance", "contacts", "gamma_violations",
-                        "condition13_holds", "condition14_holds", "max_control_norm", "wall_seconds",
-                        "scenario_sha256", "bfsim_version", "message"}) {
+  for (const char* c :
+       {"seed", "status", "error_at_T", "error_final", "convergence_time", "converged",
+        "min_separation", "gamma", "min_separation_over_gamma", "min_clearance", "contacts",
+        "gamma_violations", "condition13_holds", "condition14_holds", "max_control_norm",
+        "wall_seconds", "scenario_sha256", "bfsim_version", "message"}) {
     h.push_back(c);
   }
   return h;
@@ -552,7 +604,8 @@ namespace {
 std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const SweepRun& run,
                                                 const SweepRunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<std::string> f = {std::to_string(run.id), std::to_string(run.point), std::to_string(run.replicate)};
+  std::vector<std::string> f = {std::to_string(run.id), std::to_string(run.point),
+                                std::to_string(run.replicate)};
   f.insert(f.end(), run.grid_values.begin(), run.grid_values.end());
   f.insert(f.end(), run.drawn.begin(), run.drawn.end());
   f.push_back(std::to_string(run.seed));
@@ -602,12 +655,15 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
   return f;
 }
 
-fs::path row_path(const fs::path& out, int id) { return out / "rows" / (std::to_string(id) + ".csv"); }
+fs::path row_path(const fs::path& out, int id) {
+  return out / "rows" / (std::to_string(id) + ".csv");
+}
 
 }  // namespace
 
-void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs, const std::vector<int>& todo,
-                    const SweepRunOptions& opt, const std::function<void(int, int)>& on_done) {
+void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs,
+                    const std::vector<int>& todo, const SweepRunOptions& opt,
+                    const std::function<void(int, int)>& on_done) {
   fs::create_directories(opt.out / "rows");
   std::atomic<std::size_t> next{0};
   int done = 0, failed = 0;
@@ -627,7 +683,8 @@ void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs, co
   };
   const int jobs = std::clamp(opt.jobs, 1, 256);
   std::vector<std::thread> pool;
-  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(todo.size())); ++j) pool.emplace_back(worker);
+  for (int j = 0; j < std::min<int>(jobs, static_cast<int>(todo.size())); ++j)
+    pool.emplace_back(worker);
   for (auto& t : pool) t.join();
 }
 
@@ -640,8 +697,8 @@ std::vector<int> missing_runs(const fs::path& out, int total) {
   return m;
 }
 
-void prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs, const fs::path& out,
-                       bool resume) {
+void prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs,
+                       const fs::path& out, bool resume) {
   const std::string manifest = manifest_csv(spec, runs);
   const fs::path mpath = out / "manifest.csv";
   std::error_code ec;
@@ -654,20 +711,24 @@ void prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs,
     std::stringstream b;
     b << in.rdbuf();
     if (b.str() != manifest) {
-      throw InputError({out.string(), 0, 0}, "--out",
-                       "holds a different sweep (the sweep file or its scenario changed since it started); "
-                       "use another --out");
+      throw InputError(
+          {out.string(), 0, 0}, "--out",
+          "holds a different sweep (the sweep file or its scenario changed since it started); "
+          "use another --out");
     }
   } else if (fs::exists(out / "rows", ec) && !fs::is_empty(out / "rows", ec)) {
-    throw InputError({out.string(), 0, 0}, "--out", "has rows/ but no manifest.csv; use another --out");
+    throw InputError({out.string(), 0, 0}, "--out",
+                     "has rows/ but no manifest.csv; use another --out");
   }
   fs::create_directories(out / "rows");
   if (fs::exists(mpath, ec)) return;  // resumed (or an array task): its files are in place
   // The manifest last: once it exists, the other files do (array tasks only read them).
   write_file_atomically(out / "columns.csv", csv_line(results_header(spec)));
-  std::string info = "{\n  \"name\": \"" + spec.name + "\",\n  \"runs\": " + std::to_string(runs.size()) +
-                     ",\n  \"axes\": " + std::to_string(spec.grid.size()) + ",\n  \"replicates\": " +
-                     std::to_string(spec.replicates) + ",\n  \"bfsim_version\": \"" + kVersion + "\"\n}\n";
+  std::string info = "{\n  \"name\": \"" + spec.name +
+                     "\",\n  \"runs\": " + std::to_string(runs.size()) +
+                     ",\n  \"axes\": " + std::to_string(spec.grid.size()) +
+                     ",\n  \"replicates\": " + std::to_string(spec.replicates) +
+                     ",\n  \"bfsim_version\": \"" + kVersion + "\"\n}\n";
   write_file_atomically(out / "sweep.json", info);
   write_file_atomically(mpath, manifest);
 }

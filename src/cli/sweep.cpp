@@ -1,5 +1,7 @@
 // bfsim sweep FILE: a parameter study / Monte Carlo on local cores or as a Slurm job array;
 // bfsim sweep gather DIR: results and aggregates from whatever has finished.
+#include "bfsim/app/sweep.hpp"
+
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -12,7 +14,6 @@
 #include <iostream>
 #include <memory>
 
-#include "bfsim/app/sweep.hpp"
 #include "bfsim/io/files.hpp"
 #include "common.hpp"
 
@@ -85,20 +86,27 @@ void sweep_plots(const fs::path& dir) {
   const std::string py = env ? env : "/usr/bin/python3";
   const std::string script = (data_dir() / "sweep_plots.py").string();
   if (access(py.c_str(), X_OK) != 0) {
-    std::cerr << "bfsim sweep: no plots: " << py << " not found (install python3 and python3-matplotlib)\n";
+    std::cerr << "bfsim sweep: no plots: " << py
+              << " not found (install python3 and python3-matplotlib)\n";
     return;
   }
   const int rc = spawn_wait({py, script, dir.string()});
-  if (rc == 3) std::cerr << "bfsim sweep: no plots: matplotlib is missing (Debian package python3-matplotlib)\n";
-  else if (rc != 0) std::cerr << "bfsim sweep: plotting failed (" << script << " exited " << rc << ")\n";
+  if (rc == 3)
+    std::cerr
+        << "bfsim sweep: no plots: matplotlib is missing (Debian package python3-matplotlib)\n";
+  else if (rc != 0)
+    std::cerr << "bfsim sweep: plotting failed (" << script << " exited " << rc << ")\n";
 }
 
 int gather(const fs::path& dir, bool plots) {
   const GatherResult g = gather_sweep(dir);
-  for (const auto& d : g.dropped) std::cerr << "bfsim sweep: ignored an unreadable row file: " << d << "\n";
+  for (const auto& d : g.dropped)
+    std::cerr << "bfsim sweep: ignored an unreadable row file: " << d << "\n";
   if (plots && g.finished > 0) sweep_plots(dir);
-  std::printf("%d of %d runs finished (%d failed, %d missing) -> %s/{results.csv, aggregate.csv, aggregate.md}\n",
-              g.finished, g.total, g.failed, g.total - g.finished, dir.string().c_str());
+  std::printf(
+      "%d of %d runs finished (%d failed, %d missing) -> %s/{results.csv, aggregate.csv, "
+      "aggregate.md}\n",
+      g.finished, g.total, g.failed, g.total - g.finished, dir.string().c_str());
   return 0;
 }
 
@@ -120,14 +128,18 @@ int submit(const SweepArgs& a, const SweepSpec& spec, int total, const fs::path&
   if (!a.partition.empty()) head += "#SBATCH --partition=" + a.partition + "\n";
   if (!a.time.empty()) head += "#SBATCH --time=" + a.time + "\n";
   std::string array = head + "#SBATCH --job-name=bfsim-" + spec.name + "\n#SBATCH --array=0-" +
-                      std::to_string(tasks - 1) + "\n#SBATCH --cpus-per-task=" + std::to_string(a.cpus_per_task) +
+                      std::to_string(tasks - 1) +
+                      "\n#SBATCH --cpus-per-task=" + std::to_string(a.cpus_per_task) +
                       "\n#SBATCH --output=" + (sdir / "task-%a.out").string() +
-                      "\n# Each array task runs its chunk of manifest.csv (runs that already have a row are skipped).\n"
-                      "exec " + quote_sh(exe.string()) + " sweep " + quote_sh(file.string()) + " --out " +
-                      quote_sh(dir.string()) + " --task \"$SLURM_ARRAY_TASK_ID\" --of " + std::to_string(tasks) +
-                      " --jobs \"${SLURM_CPUS_PER_TASK:-1}\"\n";
-  std::string gather_sh = head + "#SBATCH --job-name=bfsim-" + spec.name + "-gather\n#SBATCH --output=" +
-                          (sdir / "gather.out").string() + "\nexec " + quote_sh(exe.string()) + " sweep gather " +
+                      "\n# Each array task runs its chunk of manifest.csv (runs that already have "
+                      "a row are skipped).\n"
+                      "exec " +
+                      quote_sh(exe.string()) + " sweep " + quote_sh(file.string()) + " --out " +
+                      quote_sh(dir.string()) + " --task \"$SLURM_ARRAY_TASK_ID\" --of " +
+                      std::to_string(tasks) + " --jobs \"${SLURM_CPUS_PER_TASK:-1}\"\n";
+  std::string gather_sh = head + "#SBATCH --job-name=bfsim-" + spec.name +
+                          "-gather\n#SBATCH --output=" + (sdir / "gather.out").string() +
+                          "\nexec " + quote_sh(exe.string()) + " sweep gather " +
                           quote_sh(dir.string()) + (a.no_plots ? " --no-plots" : "") + "\n";
   write_file_atomically(sdir / "array.sbatch", array);
   write_file_atomically(sdir / "gather.sbatch", gather_sh);
@@ -137,20 +149,25 @@ int submit(const SweepArgs& a, const SweepSpec& spec, int total, const fs::path&
   std::string id;
   int rc = spawn_capture({"sbatch", "--parsable", (sdir / "array.sbatch").string()}, id);
   if (rc != 0) {
-    std::cerr << "bfsim sweep: sbatch " << (rc < 0 ? "not found on PATH" : "failed (exit " + std::to_string(rc) + ")") << "\n";
+    std::cerr << "bfsim sweep: sbatch "
+              << (rc < 0 ? "not found on PATH" : "failed (exit " + std::to_string(rc) + ")")
+              << "\n";
     return 1;
   }
   id = id.substr(0, id.find_first_of(";\n"));
   std::string gid;
-  rc = spawn_capture({"sbatch", "--parsable", "--dependency=afterok:" + id, (sdir / "gather.sbatch").string()}, gid);
+  rc = spawn_capture(
+      {"sbatch", "--parsable", "--dependency=afterok:" + id, (sdir / "gather.sbatch").string()},
+      gid);
   if (rc != 0) {
-    std::cerr << "bfsim sweep: submitting the gather job failed (exit " << rc << "); the array is job " << id << "\n";
+    std::cerr << "bfsim sweep: submitting the gather job failed (exit " << rc
+              << "); the array is job " << id << "\n";
     return 1;
   }
   gid = gid.substr(0, gid.find_first_of(";\n"));
   write_file_atomically(sdir / "jobs.txt", "array " + id + "\ngather " + gid + "\n");
-  std::printf("submitted array job %s and gather job %s (after it): results in %s\n", id.c_str(), gid.c_str(),
-              dir.c_str());
+  std::printf("submitted array job %s and gather job %s (after it): results in %s\n", id.c_str(),
+              gid.c_str(), dir.c_str());
   return 0;
 }
 
@@ -173,11 +190,13 @@ int cmd_sweep(const SweepArgs& a) {
 
   std::vector<int> todo = missing_runs(out, total);
   if (task) {
-    const long lo = static_cast<long>(a.task) * total / a.of, hi = static_cast<long>(a.task + 1) * total / a.of;
+    const long lo = static_cast<long>(a.task) * total / a.of,
+               hi = static_cast<long>(a.task + 1) * total / a.of;
     std::erase_if(todo, [&](int id) { return id < lo || id >= hi; });
   }
   const int skipped = (task ? -1 : total - static_cast<int>(todo.size()));
-  if (!task && skipped > 0) std::fprintf(stderr, "resuming: %d of %d runs already done\n", skipped, total);
+  if (!task && skipped > 0)
+    std::fprintf(stderr, "resuming: %d of %d runs already done\n", skipped, total);
 
   SweepRunOptions ro;
   ro.out = out;
@@ -192,13 +211,14 @@ int cmd_sweep(const SweepArgs& a) {
     if (!tty) return;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double eta = el / done * (n - done);
-    std::fprintf(stderr, "\r\033[K  sweep %s: %d/%d runs, %d failed, ETA %.0f s", spec.name.c_str(), done, n,
-                 failed, eta);
+    std::fprintf(stderr, "\r\033[K  sweep %s: %d/%d runs, %d failed, ETA %.0f s", spec.name.c_str(),
+                 done, n, failed, eta);
     std::fflush(stderr);
   });
   if (tty) std::fprintf(stderr, "\r\033[K");
   if (g_stop.load()) {
-    std::fprintf(stderr, "bfsim sweep: interrupted after %d of %d runs; continue with --resume\n", done_now, n);
+    std::fprintf(stderr, "bfsim sweep: interrupted after %d of %d runs; continue with --resume\n",
+                 done_now, n);
     if (!task) gather_sweep(out);
     return interrupted_exit_code();
   }
@@ -212,22 +232,27 @@ int cmd_sweep(const SweepArgs& a) {
 
 void add_sweep(CLI::App& app, Action& action) {
   auto a = std::make_shared<SweepArgs>();
-  CLI::App* s = app.add_subcommand("sweep", "Run a parameter sweep / Monte Carlo study (locally or on Slurm)");
+  CLI::App* s = app.add_subcommand(
+      "sweep", "Run a parameter sweep / Monte Carlo study (locally or on Slurm)");
   s->add_option("file", a->file, "Sweep file (YAML)");
   s->add_option("-j,--jobs", a->jobs, "Runs in parallel (threads)")->check(CLI::Range(1, 256));
   s->add_option("--out", a->out, "Output folder (default: sweeps/<name>)");
-  s->add_flag("--resume", a->resume, "Continue an interrupted sweep in --out (runs with a row are skipped)");
+  s->add_flag("--resume", a->resume,
+              "Continue an interrupted sweep in --out (runs with a row are skipped)");
   s->add_flag("--no-plots", a->no_plots, "Skip the matplotlib plots");
-  s->add_flag("--slurm", a->slurm, "Submit as a Slurm job array plus a gather job (sbatch on PATH)");
+  s->add_flag("--slurm", a->slurm,
+              "Submit as a Slurm job array plus a gather job (sbatch on PATH)");
   s->add_option("--partition", a->partition, "Slurm partition");
   s->add_option("--time", a->time, "Slurm time limit per array task (HH:MM:SS)");
   s->add_option("--array-max", a->array_max, "At most this many array tasks (each runs a chunk)")
       ->check(CLI::Range(1, 100000));
-  s->add_option("--cpus-per-task", a->cpus_per_task, "CPUs per array task (its --jobs)")->check(CLI::Range(1, 256));
+  s->add_option("--cpus-per-task", a->cpus_per_task, "CPUs per array task (its --jobs)")
+      ->check(CLI::Range(1, 256));
   s->add_flag("--dry-run", a->dry_run, "With --slurm: only write the sbatch scripts");
   s->add_option("--task", a->task, "Run array task K's chunk of the manifest")->group("");
   s->add_option("--of", a->of, "Number of array tasks")->group("");
-  CLI::App* g = s->add_subcommand("gather", "Rebuild results.csv / aggregate.* / plots from the finished runs");
+  CLI::App* g = s->add_subcommand(
+      "gather", "Rebuild results.csv / aggregate.* / plots from the finished runs");
   g->add_option("dir", a->gather_dir, "Sweep folder")->required();
   g->add_flag("--no-plots", a->no_plots, "Skip the matplotlib plots");
   s->callback([a, &action] { action = [a] { return cmd_sweep(*a); }; });

@@ -1,7 +1,6 @@
 // Sweeps in the library: sweep files, their expansion (seeds, draws, validation), the gathered
 // aggregates checked by hand.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -29,8 +28,10 @@ std::string error_of(const std::string& path) {
 }  // namespace
 
 TEST_CASE("sha256 and Student's t match published values", "[sweep]") {
-  CHECK(bfsim::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  CHECK(bfsim::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  CHECK(bfsim::sha256_hex("") ==
+        "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(bfsim::sha256_hex("abc") ==
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   CHECK(bfsim::sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq") ==
         "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
   CHECK(bfsim::student_t975(1) == Approx(12.706));
@@ -39,13 +40,15 @@ TEST_CASE("sha256 and Student's t match published values", "[sweep]") {
   CHECK(bfsim::student_t975(1000) == Approx(1.962).epsilon(1e-3));
 }
 
-TEST_CASE("a sweep expands into grid x replicates runs with seeds from (seed, run id) only", "[sweep]") {
+TEST_CASE("a sweep expands into grid x replicates runs with seeds from (seed, run id) only",
+          "[sweep]") {
   test::TempDir dir;
-  const std::string f = sweep_file(dir,
-                                   "set: {duration: 2}\n"
-                                   "grid:\n  controller.T: [20, 30, 40]\n  controller.h: [2, 6]\n"
-                                   "random:\n  replicates: 4\n  seed: 7\n  perturb_starts: 0.5\n"
-                                   "  fields: {controller.a: {uniform: [1, 3]}, robots.F2.S: {uniform: [[1, 1], [3, 3]]}}\n");
+  const std::string f = sweep_file(
+      dir,
+      "set: {duration: 2}\n"
+      "grid:\n  controller.T: [20, 30, 40]\n  controller.h: [2, 6]\n"
+      "random:\n  replicates: 4\n  seed: 7\n  perturb_starts: 0.5\n"
+      "  fields: {controller.a: {uniform: [1, 3]}, robots.F2.S: {uniform: [[1, 1], [3, 3]]}}\n");
   const auto spec = bfsim::load_sweep(f);
   const auto runs = bfsim::expand_sweep(spec);
   REQUIRE(runs.size() == 3u * 2u * 4u);
@@ -63,9 +66,11 @@ TEST_CASE("a sweep expands into grid x replicates runs with seeds from (seed, ru
   CHECK(runs[23].grid_values == std::vector<std::string>{"40", "6"});
 
   // Draw columns and ranges; the run's scenario carries them (and its seed).
-  REQUIRE(bfsim::sweep_draw_columns(spec) ==
-          std::vector<std::string>{"controller.a", "robots.F2.S", "robots.F1.start", "robots.F2.start"});
-  const bfsim::Scenario base = bfsim::load_scenario(test::source_path("scenarios/paper_square.yaml"));
+  REQUIRE(bfsim::sweep_draw_columns(spec) == std::vector<std::string>{"controller.a", "robots.F2.S",
+                                                                      "robots.F1.start",
+                                                                      "robots.F2.start"});
+  const bfsim::Scenario base =
+      bfsim::load_scenario(test::source_path("scenarios/paper_square.yaml"));
   std::set<double> as;
   for (const auto& r : runs) {
     REQUIRE(r.drawn.size() == 4u);
@@ -121,14 +126,17 @@ TEST_CASE("bad sweep files are located errors", "[sweep]") {
   e = error_of(sweep_file(dir, "grid:\n  controller.Tx: [20, 30]\n"));
   CHECK(e.find("s.yaml:4:19: grid.controller.Tx: makes the scenario invalid") != std::string::npos);
   e = error_of(sweep_file(dir, "grid:\n  controller.T: [20, -5, 30]\n"));
-  CHECK(e.find("s.yaml:4:22: grid.controller.T: makes the scenario invalid: controller.T") != std::string::npos);
+  CHECK(e.find("s.yaml:4:22: grid.controller.T: makes the scenario invalid: controller.T") !=
+        std::string::npos);
   e = error_of(sweep_file(dir, "grid:\n  robots.F9.S: [[1, 1]]\n"));
   CHECK(e.find("s.yaml:4:17: grid.robots.F9.S:") != std::string::npos);
   CHECK(e.find("names no element") != std::string::npos);
   e = error_of(sweep_file(dir, "random:\n  fields: {controller.a: {uniform: [3, 1]}}\n"));
-  CHECK(e.find("s.yaml:4:36: random.fields.controller.a.uniform: lo must be <= hi") != std::string::npos);
+  CHECK(e.find("s.yaml:4:36: random.fields.controller.a.uniform: lo must be <= hi") !=
+        std::string::npos);
   e = error_of(sweep_file(dir, "random:\n  fields: {controller.tick: {uniform: [-1, -0.5]}}\n"));
-  CHECK(e.find("s.yaml:4:12: random.fields.controller.tick: makes the scenario invalid") != std::string::npos);
+  CHECK(e.find("s.yaml:4:12: random.fields.controller.tick: run 0 makes the scenario invalid") !=
+        std::string::npos);
   e = error_of(sweep_file(dir, "random: {replicates: 0}\n"));
   CHECK(e.find("s.yaml:3:22: random.replicates:") != std::string::npos);
   e = error_of(sweep_file(dir, "keep: everything\n"));
@@ -137,9 +145,11 @@ TEST_CASE("bad sweep files are located errors", "[sweep]") {
   CHECK(e.find("sweep: missing") != std::string::npos);
 }
 
-TEST_CASE("gather: results in run order, aggregates checked by hand, torn rows dropped", "[sweep]") {
+TEST_CASE("gather: results in run order, aggregates checked by hand, torn rows dropped",
+          "[sweep]") {
   test::TempDir dir;
-  const std::string f = sweep_file(dir, "set: {duration: 2}\ngrid: {controller.T: [20, 30]}\nrandom: {replicates: 3}\n");
+  const std::string f = sweep_file(
+      dir, "set: {duration: 2}\ngrid: {controller.T: [20, 30]}\nrandom: {replicates: 3}\n");
   const auto spec = bfsim::load_sweep(f);
   const auto runs = bfsim::expand_sweep(spec);
   const auto out = dir.path() / "out";

@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
-
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -36,7 +35,8 @@ std::vector<std::vector<std::string>> results_without_wall(const fs::path& dir) 
   std::size_t wall = 0;
   for (std::string line; std::getline(in, line);) {
     std::vector<std::string> f = bfsim::split_csv_line(line);
-    if (rows.empty()) wall = static_cast<std::size_t>(std::find(f.begin(), f.end(), "wall_seconds") - f.begin());
+    if (rows.empty())
+      wall = static_cast<std::size_t>(std::find(f.begin(), f.end(), "wall_seconds") - f.begin());
     REQUIRE(wall < f.size());
     f.erase(f.begin() + static_cast<long>(wall));
     rows.push_back(f);
@@ -53,16 +53,20 @@ int count_lines(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("bfsim sweep: manifest, results, aggregates; --jobs does not change the results", "[cli][sweep]") {
+TEST_CASE("bfsim sweep: manifest, results, aggregates; --jobs does not change the results",
+          "[cli][sweep]") {
   test::TempDir dir;
   const auto file = dir.write("s.yaml", sweep_text("jobs", 3, 1.5)).string();
-  auto r1 = test::run_bfsim({"sweep", file, "--jobs", "1", "--out", (dir.path() / "j1").string(), "--no-plots"});
+  auto r1 = test::run_bfsim(
+      {"sweep", file, "--jobs", "1", "--out", (dir.path() / "j1").string(), "--no-plots"});
   REQUIRE(r1.exit_code == 0);
   CHECK(r1.out.find("6 of 6 runs finished (0 failed, 0 missing)") != std::string::npos);
-  auto r2 = test::run_bfsim({"sweep", file, "--jobs", "2", "--out", (dir.path() / "j2").string(), "--no-plots"});
+  auto r2 = test::run_bfsim(
+      {"sweep", file, "--jobs", "2", "--out", (dir.path() / "j2").string(), "--no-plots"});
   REQUIRE(r2.exit_code == 0);
   CHECK(count_lines(dir.path() / "j1" / "manifest.csv") == 1 + 2 * 3);
-  CHECK(test::read_text(dir.path() / "j1" / "manifest.csv") == test::read_text(dir.path() / "j2" / "manifest.csv"));
+  CHECK(test::read_text(dir.path() / "j1" / "manifest.csv") ==
+        test::read_text(dir.path() / "j2" / "manifest.csv"));
   const auto a = results_without_wall(dir.path() / "j1");
   const auto b = results_without_wall(dir.path() / "j2");
   REQUIRE(a.size() == 7u);
@@ -70,41 +74,51 @@ TEST_CASE("bfsim sweep: manifest, results, aggregates; --jobs does not change th
   CHECK(a[0][0] == "run_id");
   CHECK(a[1][0] == "0");
   CHECK(a[6][0] == "5");
-  CHECK(test::read_text(dir.path() / "j1" / "results.csv").find(",completed,") != std::string::npos);
+  CHECK(test::read_text(dir.path() / "j1" / "results.csv").find(",completed,") !=
+        std::string::npos);
   CHECK(count_lines(dir.path() / "j1" / "aggregate.csv") == 1 + 2);
-  CHECK(test::read_text(dir.path() / "j1" / "aggregate.md").find("## convergence_time") != std::string::npos);
+  CHECK(test::read_text(dir.path() / "j1" / "aggregate.md").find("## convergence_time") !=
+        std::string::npos);
 
   // A second run into the same folder needs --resume; with it, nothing is rerun.
-  auto again = test::run_bfsim({"sweep", file, "--out", (dir.path() / "j1").string(), "--no-plots"});
+  auto again =
+      test::run_bfsim({"sweep", file, "--out", (dir.path() / "j1").string(), "--no-plots"});
   CHECK(again.exit_code == 2);
   CHECK(again.err.find("--resume") != std::string::npos);
-  again = test::run_bfsim({"sweep", file, "--out", (dir.path() / "j1").string(), "--no-plots", "--resume"});
+  again = test::run_bfsim(
+      {"sweep", file, "--out", (dir.path() / "j1").string(), "--no-plots", "--resume"});
   CHECK(again.exit_code == 0);
   CHECK(again.err.find("6 of 6 runs already done") != std::string::npos);
   CHECK(results_without_wall(dir.path() / "j1") == a);
 
   // gather any time, and --slurm --dry-run only writes the scripts.
-  CHECK(test::run_bfsim({"sweep", "gather", (dir.path() / "j2").string(), "--no-plots"}).exit_code == 0);
+  CHECK(
+      test::run_bfsim({"sweep", "gather", (dir.path() / "j2").string(), "--no-plots"}).exit_code ==
+      0);
   CHECK(results_without_wall(dir.path() / "j2") == b);
-  auto s = test::run_bfsim({"sweep", file, "--out", (dir.path() / "j2").string(), "--slurm", "--dry-run",
-                            "--array-max", "4", "--partition", "debug", "--time", "00:05:00"});
+  auto s =
+      test::run_bfsim({"sweep", file, "--out", (dir.path() / "j2").string(), "--slurm", "--dry-run",
+                       "--array-max", "4", "--partition", "debug", "--time", "00:05:00"});
   REQUIRE(s.exit_code == 0);
   const std::string array = test::read_text(dir.path() / "j2" / "slurm" / "array.sbatch");
   CHECK(array.find("#SBATCH --array=0-3") != std::string::npos);
   CHECK(array.find("#SBATCH --partition=debug") != std::string::npos);
   CHECK(array.find("#SBATCH --time=00:05:00") != std::string::npos);
   CHECK(array.find("--task \"$SLURM_ARRAY_TASK_ID\" --of 4") != std::string::npos);
-  CHECK(test::read_text(dir.path() / "j2" / "slurm" / "gather.sbatch").find(" sweep gather ") != std::string::npos);
+  CHECK(test::read_text(dir.path() / "j2" / "slurm" / "gather.sbatch").find(" sweep gather ") !=
+        std::string::npos);
 }
 
-TEST_CASE("bfsim sweep: array tasks cover the manifest; killed and resumed, no run twice, none missing",
-          "[cli][sweep]") {
+TEST_CASE(
+    "bfsim sweep: array tasks cover the manifest; killed and resumed, no run twice, none missing",
+    "[cli][sweep]") {
   test::TempDir dir;
   const auto file = dir.write("s.yaml", sweep_text("kill", 5, 200)).string();
   const auto ref = dir.path() / "ref";
   // The reference through three array tasks (as Slurm runs them), then gather.
   for (const char* k : {"0", "1", "2"}) {
-    REQUIRE(test::run_bfsim({"sweep", file, "--out", ref.string(), "--task", k, "--of", "3", "--jobs", "2"})
+    REQUIRE(test::run_bfsim(
+                {"sweep", file, "--out", ref.string(), "--task", k, "--of", "3", "--jobs", "2"})
                 .exit_code == 0);
   }
   REQUIRE(test::run_bfsim({"sweep", "gather", ref.string(), "--no-plots"}).exit_code == 0);
@@ -113,13 +127,15 @@ TEST_CASE("bfsim sweep: array tasks cover the manifest; killed and resumed, no r
 
   for (int sig : {SIGKILL, SIGINT}) {
     const auto out = dir.path() / ("k" + std::to_string(sig));
-    const int pid = test::spawn_bfsim({"sweep", file, "--out", out.string(), "--jobs", "2", "--no-plots"});
+    const int pid =
+        test::spawn_bfsim({"sweep", file, "--out", out.string(), "--jobs", "2", "--no-plots"});
     // Wait for a few rows, then kill it mid-sweep.
     const auto t0 = std::chrono::steady_clock::now();
     auto rows = [&] {
       std::error_code ec;
       int n = 0;
-      for (const auto& e : fs::directory_iterator(out / "rows", ec)) n += e.path().extension() == ".csv";
+      for (const auto& e : fs::directory_iterator(out / "rows", ec))
+        n += e.path().extension() == ".csv";
       return n;
     };
     while (rows() < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
@@ -135,7 +151,8 @@ TEST_CASE("bfsim sweep: array tasks cover the manifest; killed and resumed, no r
     const int before = rows();
     INFO("rows before resume: " << before);
     CHECK(before >= 2);
-    auto r = test::run_bfsim({"sweep", file, "--out", out.string(), "--jobs", "2", "--no-plots", "--resume"});
+    auto r = test::run_bfsim(
+        {"sweep", file, "--out", out.string(), "--jobs", "2", "--no-plots", "--resume"});
     REQUIRE(r.exit_code == 0);
     const auto got = results_without_wall(out);
     CHECK(got == expected);
@@ -156,8 +173,10 @@ TEST_CASE("bfsim sweep: bad sweep files exit 2 with one located line", "[cli][sw
       {"grid: {controller.T: [20]}\nreplicate: 3\n", "b.yaml:4:1: replicate: unknown key"},
       {"grid:\n  controller.T: []\n", "b.yaml:4:17: grid.controller.T: empty list"},
       {"grid:\n  controler.T: [20]\n", "b.yaml:4:17: grid.controler.T: makes the scenario invalid"},
-      {"grid:\n  controller.T: [20, 0]\n", "b.yaml:4:22: grid.controller.T: makes the scenario invalid"},
-      {"grid:\n  controller.tick: [0.01, -1]\n", "b.yaml:4:27: grid.controller.tick: makes the scenario invalid"},
+      {"grid:\n  controller.T: [20, 0]\n",
+       "b.yaml:4:22: grid.controller.T: makes the scenario invalid"},
+      {"grid:\n  controller.tick: [0.01, -1]\n",
+       "b.yaml:4:27: grid.controller.tick: makes the scenario invalid"},
       {"set: {duration: -1}\n", "b.yaml:3:17: set.duration: makes the scenario invalid"},
   };
   for (const auto& c : cases) {

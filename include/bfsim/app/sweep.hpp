@@ -40,7 +40,7 @@ struct SweepDraw {
 };
 
 struct SweepSpec {
-  std::string source;         // the sweep file
+  std::string source;  // the sweep file
   std::string name;
   // The scenario file(s), resolved against the sweep file's folder, and their bytes (read once).
   // A list `scenario: [a.yaml, b.yaml]` is the sweep's first grid axis, named "scenario".
@@ -53,15 +53,15 @@ struct SweepSpec {
   double perturb_starts = 0;  // [m] radius of the ball each follower's start is moved within
   Location perturb_at;
   std::vector<SweepDraw> draws;
-  bool keep_full = false;     // keep: full -> every run's folder under runs/
-  int points() const;         // product of the grid's sizes (1 without a grid)
+  bool keep_full = false;  // keep: full -> every run's folder under runs/
+  int points() const;      // product of the grid's sizes (1 without a grid)
 };
 
 struct SweepRun {
   int id = 0;
-  int point = 0;       // grid point index (first axis slowest)
+  int point = 0;  // grid point index (first axis slowest)
   int replicate = 0;
-  int scenario = 0;    // index into SweepSpec::scenario_paths
+  int scenario = 0;  // index into SweepSpec::scenario_paths
   std::uint64_t seed = 0;
   std::vector<std::string> grid_values;  // per axis, YAML text
   std::vector<std::string> drawn;        // per draw column (sweep_draw_columns), YAML text
@@ -111,9 +111,9 @@ void prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs,
                        const std::filesystem::path& out, bool resume);
 
 struct GatherResult {
-  int total = 0;     // runs in the manifest
-  int finished = 0;  // rows found
-  int failed = 0;    // rows whose status is not completed
+  int total = 0;                     // runs in the manifest
+  int finished = 0;                  // rows found
+  int failed = 0;                    // rows whose status is not completed
   std::vector<std::string> dropped;  // unreadable row files (ignored)
 };
 
