@@ -179,7 +179,8 @@ int cmd_sweep(const SweepArgs& a) {
   }
   const bool task = a.task >= 0;
   if (task && (a.of < 1 || a.task >= a.of)) {
-    throw InputError({"--task", 0, 0}, "--task", "expected 0 <= K < N with --of N");
+    std::cerr << "bfsim sweep: --task K needs --of N with 0 <= K < N\n";
+    return kExitBadInput;
   }
   const SweepSpec spec = load_sweep(a.file);
   const std::vector<SweepRun> runs = expand_sweep(spec);

@@ -27,7 +27,7 @@ std::string error_of(const std::string& path) {
 
 }  // namespace
 
-TEST_CASE("sha256 and Student's t match published values", "[sweep]") {
+TEST_CASE("sweep: sha256 and Student t quantiles match published values", "[sweep]") {
   CHECK(bfsim::sha256_hex("") ==
         "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   CHECK(bfsim::sha256_hex("abc") ==
@@ -98,7 +98,7 @@ TEST_CASE("a sweep expands into grid x replicates runs with seeds from (seed, ru
   CHECK(sum / static_cast<double>(as.size()) == Approx(2.0).margin(0.45));
 }
 
-TEST_CASE("perturbed starts that would overlap are redrawn deterministically", "[sweep]") {
+TEST_CASE("sweep: perturbed starts that would overlap are redrawn deterministically", "[sweep]") {
   test::TempDir dir;
   // F1 starts 0.45 m from L1 (bodies of radius 0.2): a 0.5 m ball often makes them overlap.
   const std::string f = sweep_file(dir,
@@ -117,7 +117,7 @@ TEST_CASE("perturbed starts that would overlap are redrawn deterministically", "
   for (std::size_t k = 0; k < runs.size(); ++k) CHECK(again[k].drawn == runs[k].drawn);
 }
 
-TEST_CASE("bad sweep files are located errors", "[sweep]") {
+TEST_CASE("sweep: bad sweep files are located errors", "[sweep]") {
   test::TempDir dir;
   std::string e = error_of(sweep_file(dir, "grid: {controller.T: [20]}\nfrobnicate: 1\n"));
   CHECK(e.find("s.yaml:4:1: frobnicate: unknown key 'frobnicate'") != std::string::npos);
@@ -145,7 +145,7 @@ TEST_CASE("bad sweep files are located errors", "[sweep]") {
   CHECK(e.find("sweep: missing") != std::string::npos);
 }
 
-TEST_CASE("gather: results in run order, aggregates checked by hand, torn rows dropped",
+TEST_CASE("sweep gather: results in run order, aggregates checked by hand, torn rows dropped",
           "[sweep]") {
   test::TempDir dir;
   const std::string f = sweep_file(

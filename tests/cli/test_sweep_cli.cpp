@@ -53,7 +53,7 @@ int count_lines(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("bfsim sweep: manifest, results, aggregates; --jobs does not change the results",
+TEST_CASE("sweep CLI: manifest, results, aggregates, and --jobs does not change the results",
           "[cli][sweep]") {
   test::TempDir dir;
   const auto file = dir.write("s.yaml", sweep_text("jobs", 3, 1.5)).string();
@@ -110,7 +110,7 @@ TEST_CASE("bfsim sweep: manifest, results, aggregates; --jobs does not change th
 }
 
 TEST_CASE(
-    "bfsim sweep: array tasks cover the manifest; killed and resumed, no run twice, none missing",
+    "sweep CLI: array tasks cover the manifest, and killed then resumed no run is twice or missing",
     "[cli][sweep]") {
   test::TempDir dir;
   const auto file = dir.write("s.yaml", sweep_text("kill", 5, 200)).string();
@@ -162,7 +162,7 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("bfsim sweep: bad sweep files exit 2 with one located line", "[cli][sweep]") {
+TEST_CASE("sweep CLI: bad sweep files exit 2 with one located line", "[cli][sweep]") {
   test::TempDir dir;
   const std::string scen = test::source_path("scenarios/paper_square.yaml");
   const std::string head = "sweep: bad\nscenario: " + scen + "\n";
