@@ -297,7 +297,9 @@ SweepSpec load_sweep(const std::string& path) {
 }
 
 std::uint64_t sweep_run_seed(std::uint64_t sweep_seed, int run_id) {
-  return splitmix64(splitmix64(sweep_seed) ^ static_cast<std::uint64_t>(run_id));
+  // 63 bits: a scenario file's seed is read as a signed integer, and a kept run folder's
+  // scenario.yaml must load again.
+  return splitmix64(splitmix64(sweep_seed) ^ static_cast<std::uint64_t>(run_id)) >> 1;
 }
 
 namespace {

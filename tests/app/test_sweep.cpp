@@ -234,3 +234,27 @@ TEST_CASE("sweep gather: results in run order, aggregates checked by hand, torn 
   CHECK(md.find("5 of 6 runs finished, 1 failed") != std::string::npos);
   CHECK(md.find("| 0 | 20 | 3 | 13 | [") != std::string::npos);
 }
+
+TEST_CASE("sweep: a list of scenario files is the first grid axis", "[sweep]") {
+  test::TempDir dir;
+  const std::string paper = test::source_path("scenarios/paper_square.yaml");
+  const std::string theorem = test::source_path("scenarios/theorem_square.yaml");
+  const auto f =
+      dir.write("s.yaml", "sweep: files\nscenario: [" + paper + ", " + theorem +
+                              "]\ngrid: {controller.T: [5, 6]}\nrandom: {replicates: 2}\n");
+  const auto spec = bfsim::load_sweep(f.string());
+  REQUIRE(spec.grid.size() == 2u);
+  CHECK(spec.grid[0].path == "scenario");
+  const auto runs = bfsim::expand_sweep(spec);
+  REQUIRE(runs.size() == 8u);
+  CHECK(bfsim::sweep_scenario(spec, runs[0]).name == "paper_square");
+  CHECK(bfsim::sweep_scenario(spec, runs[3]).controller.T == 6);
+  CHECK(bfsim::sweep_scenario(spec, runs[4]).name == "theorem_square");
+  CHECK(bfsim::sweep_scenario(spec, runs[7]).name == "theorem_square");
+  CHECK(bfsim::sweep_scenario(spec, runs[7]).controller.T == 6);
+  // Perturbed starts name one scenario's followers: refused with several files.
+  const auto g = dir.write("g.yaml", "sweep: files\nscenario: [" + paper + ", " + theorem +
+                                         "]\nrandom: {perturb_starts: 0.1}\n");
+  CHECK(error_of(g.string()).find("g.yaml:3:26: random.perturb_starts: needs a single scenario") !=
+        std::string::npos);
+}

@@ -189,3 +189,36 @@ TEST_CASE("sweep CLI: bad sweep files exit 2 with one located line", "[cli][swee
     CHECK_FALSE(fs::exists(dir.path() / "o" / "manifest.csv"));
   }
 }
+
+TEST_CASE("sweep CLI: keep full keeps every run folder with the run's own scenario",
+          "[cli][sweep]") {
+  test::TempDir dir;
+  const auto file = dir.write("s.yaml", sweep_text("full", 1, 1) + "keep: full\n").string();
+  const auto out = dir.path() / "o";
+  REQUIRE(test::run_bfsim({"sweep", file, "--out", out.string(), "--no-plots"}).exit_code == 0);
+  for (const char* id : {"00000", "00001"}) {
+    REQUIRE(fs::exists(out / "runs" / id / "summary.json"));
+    const bfsim::Scenario sc = bfsim::load_scenario((out / "runs" / id / "scenario.yaml").string());
+    const auto rows = results_without_wall(out);
+    const std::size_t k = std::string(id) == "00000" ? 1 : 2;
+    const std::size_t seed_col = static_cast<std::size_t>(
+        std::find(rows[0].begin(), rows[0].end(), "seed") - rows[0].begin());
+    CHECK(std::to_string(sc.seed) == rows[k][seed_col]);
+    CHECK(sc.duration == 1);
+  }
+}
+
+TEST_CASE("sweep CLI: the shipped studies are valid sweeps of the documented sizes",
+          "[cli][sweep]") {
+  test::TempDir dir;
+  const std::vector<std::pair<std::string, int>> studies = {{"sweeps/cert13.yaml", 150},
+                                                            {"sweeps/leaders.yaml", 8}};
+  for (const auto& [rel, runs] : studies) {
+    const auto out = dir.path() / fs::path(rel).stem();
+    const auto r = test::run_bfsim(
+        {"sweep", test::source_path(rel), "--out", out.string(), "--slurm", "--dry-run"});
+    INFO(rel << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    CHECK(count_lines(out / "manifest.csv") == 1 + runs);
+  }
+}

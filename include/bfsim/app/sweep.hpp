@@ -72,7 +72,7 @@ struct SweepRun {
 // Reads and checks a sweep file. Throws InputError (FILE:LINE:COL: FIELD: problem).
 SweepSpec load_sweep(const std::string& path);
 
-// run i's seed: splitmix64 of the sweep seed mixed with i (nothing else).
+// run i's seed: splitmix64 of the sweep seed mixed with i (nothing else), 63 bits.
 std::uint64_t sweep_run_seed(std::uint64_t sweep_seed, int run_id);
 
 // The draw columns: each random field, then "robots.NAME.start" per follower when perturbing.
