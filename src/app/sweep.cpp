@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -356,7 +357,7 @@ std::vector<std::string> sweep_draw_columns(const SweepSpec& spec) {
   return cols;
 }
 
-std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
+std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs) {
   std::vector<Site> sites;
   std::vector<Override> set_ov;
   for (const auto& ax : spec.grid) {
@@ -395,6 +396,12 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
   }
 
   const std::vector<std::string> draw_cols = sweep_draw_columns(spec);
+  struct Check {
+    std::size_t run;
+    const Location* first;
+    std::string context;
+  };
+  std::vector<Check> checks;
   std::vector<SweepRun> runs;
   const int points = spec.points();
   runs.reserve(static_cast<std::size_t>(points) * spec.replicates);
@@ -496,13 +503,34 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec) {
         }
       }
       if (!spec.draws.empty() || spec.perturb_starts > 0) {
-        try {
-          make_model(sweep_scenario(spec, run));
-        } catch (const InputError& e) {
-          relocate(e, sites, first, "grid", context + "run " + std::to_string(run.id) + " ");
-        }
+        checks.push_back({runs.size(), first, context + "run " + std::to_string(run.id) + " "});
       }
       runs.push_back(std::move(run));
+    }
+  }
+  // Every drawn run's scenario and model, `jobs` threads at a time; the first bad run (by id)
+  // is the one reported.
+  std::vector<std::exception_ptr> errors(checks.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t k = next++; k < checks.size(); k = next++) {
+      try {
+        make_model(sweep_scenario(spec, runs[checks[k].run]));
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < std::clamp(jobs, 1, 256) && j < static_cast<int>(checks.size()); ++j)
+    pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  for (std::size_t k = 0; k < checks.size(); ++k) {
+    if (!errors[k]) continue;
+    try {
+      std::rethrow_exception(errors[k]);
+    } catch (const InputError& e) {
+      relocate(e, sites, checks[k].first, "grid", checks[k].context);
     }
   }
   if (!runs.empty() && runs.front().drawn.size() != draw_cols.size()) {

@@ -183,7 +183,7 @@ int cmd_sweep(const SweepArgs& a) {
     return kExitBadInput;
   }
   const SweepSpec spec = load_sweep(a.file);
-  const std::vector<SweepRun> runs = expand_sweep(spec);
+  const std::vector<SweepRun> runs = expand_sweep(spec, a.jobs);
   const fs::path out = a.out.empty() ? fs::path("sweeps") / spec.name : fs::path(a.out);
   const int total = static_cast<int>(runs.size());
   prepare_sweep_dir(spec, runs, out, a.resume || task || a.slurm);

@@ -82,7 +82,8 @@ std::vector<std::string> sweep_draw_columns(const SweepSpec& spec);
 // model (validation, Assumption 1) before returning: a value that makes a scenario invalid is an
 // InputError located at that value in the sweep file. Perturbed starts that would make bodies
 // overlap are redrawn from the run's own random stream (deterministic; up to 1000 tries).
-std::vector<SweepRun> expand_sweep(const SweepSpec& spec);
+// The runs' checks use `jobs` threads (the result does not depend on it).
+std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs = 1);
 
 // The run's scenario (overrides applied, seed = run seed), validated.
 Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run);
