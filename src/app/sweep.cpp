@@ -698,13 +698,22 @@ void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs,
   std::atomic<std::size_t> next{0};
   int done = 0, failed = 0;
   std::mutex mu;
+  std::exception_ptr error;  // a row that could not be written (disk full, ...): stops the sweep
+  std::atomic<bool> abort{false};
   auto worker = [&] {
-    for (std::size_t k = next++; k < todo.size(); k = next++) {
+    for (std::size_t k = next++; k < todo.size() && !abort; k = next++) {
       if (opt.stop && opt.stop->load()) return;
       const SweepRun& run = runs.at(static_cast<std::size_t>(todo[k]));
       const auto row = run_row(spec, run, opt);
       if (!row) return;  // interrupted
-      write_file_atomically(row_path(opt.out, run.id), csv_line(*row));
+      try {
+        write_file_atomically(row_path(opt.out, run.id), csv_line(*row));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mu);
+        if (!error) error = std::current_exception();
+        abort = true;
+        return;
+      }
       std::lock_guard<std::mutex> lock(mu);
       ++done;
       if ((*row)[4 + run.grid_values.size() + run.drawn.size()] != "completed") ++failed;
@@ -716,6 +725,7 @@ void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs,
   for (int j = 0; j < std::min<int>(jobs, static_cast<int>(todo.size())); ++j)
     pool.emplace_back(worker);
   for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 std::vector<int> missing_runs(const fs::path& out, int total) {
