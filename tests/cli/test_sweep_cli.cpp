@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -79,6 +80,37 @@ TEST_CASE("sweep CLI: manifest, results, aggregates, and --jobs does not change 
   CHECK(count_lines(dir.path() / "j1" / "aggregate.csv") == 1 + 2);
   CHECK(test::read_text(dir.path() / "j1" / "aggregate.md").find("## convergence_time") !=
         std::string::npos);
+  // The aggregate of the real sweep, by hand from its results: mean, interval, converged share.
+  {
+    const auto& h = a[0];
+    auto col = [&](const std::vector<std::string>& hdr, const std::string& c) {
+      return static_cast<std::size_t>(std::find(hdr.begin(), hdr.end(), c) - hdr.begin());
+    };
+    std::ifstream agg(dir.path() / "j1" / "aggregate.csv");
+    std::string line;
+    std::getline(agg, line);
+    const auto ah = bfsim::split_csv_line(line);
+    for (int point = 0; point < 2; ++point) {
+      std::getline(agg, line);
+      const auto ar = bfsim::split_csv_line(line);
+      std::vector<double> sep;
+      int converged = 0;
+      for (std::size_t k = 1; k < a.size(); ++k) {
+        if (a[k][col(h, "point")] != std::to_string(point)) continue;
+        sep.push_back(std::stod(a[k][col(h, "min_separation")]));
+        converged += a[k][col(h, "converged")] == "1";
+      }
+      REQUIRE(sep.size() == 3u);
+      const double mean = (sep[0] + sep[1] + sep[2]) / 3;
+      double ss = 0;
+      for (double x : sep) ss += (x - mean) * (x - mean);
+      const double half = 4.303 * std::sqrt(ss / 2) / std::sqrt(3.0);
+      CHECK(std::stod(ar[col(ah, "min_separation_mean")]) == Approx(mean).epsilon(1e-5));
+      CHECK(std::stod(ar[col(ah, "min_separation_ci95_lo")]) == Approx(mean - half).epsilon(1e-4));
+      CHECK(std::stod(ar[col(ah, "min_separation_ci95_hi")]) == Approx(mean + half).epsilon(1e-4));
+      CHECK(std::stod(ar[col(ah, "converged_fraction")]) == Approx(converged / 3.0).margin(1e-5));
+    }
+  }
 
   // A second run into the same folder needs --resume; with it, nothing is rerun.
   auto again =
