@@ -35,4 +35,32 @@ for _ in $(seq 1 "$repeat"); do
   t2=$(min "$t2" "$(t 2)")
 done
 printf 'jobs 1: %.2f s\njobs 2: %.2f s\nspeedup: %.2fx\n' "$t1" "$t2" "$(awk -v a="$t1" -v b="$t2" 'BEGIN { print a / b }')"
+# The program's start (dynamic linking) is serial in both: shown apart.
+s0=""
+for _ in $(seq 1 "$repeat"); do
+  start=$(date +%s.%N)
+  "$bfsim" --version > /dev/null
+  s0=$(min "$s0" "$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')")
+done
+printf 'program start: %.2f s; speedup of the rest: %.2fx\n' "$s0" \
+  "$(awk -v a="$t1" -v b="$t2" -v c="$s0" 'BEGIN { print (a - c) / (b - c) }')"
+# What the machine gives two independent processes (the ceiling on a shared machine): two
+# 20-run halves with --jobs 1, one after the other and then at the same time.
+sed 's/replicates: 40/replicates: 20/' "$tmp/bench.yaml" > "$tmp/half.yaml"
+seq_t=""
+par_t=""
+for _ in $(seq 1 "$repeat"); do
+  rm -rf "$tmp"/h1 "$tmp"/h2
+  start=$(date +%s.%N)
+  "$bfsim" sweep "$tmp/half.yaml" --out "$tmp/h1" --no-plots > /dev/null
+  "$bfsim" sweep "$tmp/half.yaml" --out "$tmp/h2" --no-plots > /dev/null
+  seq_t=$(min "$seq_t" "$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')")
+  rm -rf "$tmp"/h1 "$tmp"/h2
+  start=$(date +%s.%N)
+  "$bfsim" sweep "$tmp/half.yaml" --out "$tmp/h1" --no-plots > /dev/null &
+  "$bfsim" sweep "$tmp/half.yaml" --out "$tmp/h2" --no-plots > /dev/null
+  wait
+  par_t=$(min "$par_t" "$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')")
+done
+printf 'machine ceiling (two processes at once vs in turn): %.2fx\n' "$(awk -v a="$seq_t" -v b="$par_t" 'BEGIN { print a / b }')"
 echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
