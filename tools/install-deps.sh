@@ -16,6 +16,7 @@ PACKAGES=(
   python3 python3-matplotlib python3-numpy   # plots (run with /usr/bin/python3)
   pybind11-dev python3-dev python3-pytest   # the Python package bfsim and its tests
   clang libclang-rt-14-dev   # fuzzing (libFuzzer) in CI
+  slurm-wlm munge          # bfsim sweep --slurm: its end-to-end test starts a one-node cluster
 )
 
 missing=()

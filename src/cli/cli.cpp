@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   add_render(app, action);
   add_generate(app, action);
   add_plot(app, action);
+  add_sweep(app, action);
 
   install_signal_handlers();
   // CLI11 reports an unknown word as "a subcommand is required": name it instead.
