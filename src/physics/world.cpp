@@ -2,7 +2,9 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
 #include <map>
+#include <new>
 #include <tuple>
 
 namespace bfsim {
@@ -38,11 +40,18 @@ struct World::Impl {
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;  // robots with the same body share one
-  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  // The bodies live in one contiguous block (Bullet walks them every step: scattered heap
+  // blocks cost cache misses), constructed in place and destroyed by ~Impl.
+  void* block = nullptr;
+  std::vector<btRigidBody*> bodies;
   bool aabbs_fresh = false;  // broadphase boxes match the current positions
 
   ~Impl() {
-    for (auto& b : bodies) world.removeRigidBody(b.get());
+    for (btRigidBody* b : bodies) {
+      world.removeRigidBody(b);
+      b->~btRigidBody();
+    }
+    btAlignedFree(block);
   }
 };
 
@@ -52,6 +61,8 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     : impl_(std::make_unique<Impl>()) {
   Impl& w = *impl_;
   w.world.setGravity(btVector3(0, 0, 0));
+  w.block = btAlignedAlloc(sizeof(btRigidBody) * std::max<std::size_t>(1, sc.robots.size()), 16);
+  w.bodies.reserve(sc.robots.size());
   const bool planar = sc.dimension == 2;
   std::map<std::tuple<int, double, double, double>, btCollisionShape*> shared;
   for (int i = 0; i < sc.n(); ++i) {
@@ -86,7 +97,7 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     info.m_friction = 0.0;      // robot-robot contacts push, they do not drag
     info.m_restitution = 0.0;
     info.m_linearDamping = 0.0;
-    auto body = std::make_unique<btRigidBody>(info);
+    btRigidBody* body = new (static_cast<btRigidBody*>(w.block) + i) btRigidBody(info);
     body->setUserIndex(i);
     if (dynamic) {
       body->setActivationState(DISABLE_DEACTIVATION);  // a resting follower must still obey
@@ -101,8 +112,8 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
       body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
       body->setActivationState(DISABLE_DEACTIVATION);
     }
-    w.world.addRigidBody(body.get());
-    w.bodies.push_back(std::move(body));
+    w.world.addRigidBody(body);
+    w.bodies.push_back(body);
   }
 }
 

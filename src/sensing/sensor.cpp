@@ -25,7 +25,10 @@ void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorS
     const int i = f.followers[s];
     const auto& nbs = f.neighbors[i];
     auto& row = out.measured[s];
-    row.clear();
+    if (row.size() != nbs.size()) {  // first tick: the neighbours and their g*, once
+      row.clear();
+      for (const Neighbor& nb : nbs) row.push_back({nb.j, std::nullopt, f.g_star_from(i, nb)});
+    }
     for (std::size_t k = 0; k < nbs.size(); ++k) {
       std::optional<Bearing> g = Bearing::between(p_W[i], p_W[nbs[k].j]);
       if (g) {
@@ -34,10 +37,9 @@ void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorS
         out.undefined.push_back({i, nbs[k].j});  // report the previous reading
         g = Bearing::from_unit(state.held[s][k]);
       }
-      row.push_back({nbs[k].j, g, f.g_star_from(i, nbs[k])});
+      row[k].g = g;
     }
   }
 }
-
 
 }  // namespace bfsim

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <limits>
 #include <numbers>
 
 #include "engine.hpp"
@@ -47,7 +48,9 @@ void control_tick(const Model& m, State& s) {
     s.u[i] = u;
     Vec3 v = m.scenario.robots[i].S.cwiseProduct(u);
     const double cap = m.scenario.robots[i].max_speed;
-    if (v.norm() > cap) v *= cap / v.norm();  // the motor cannot be commanded faster
+    if (cap < std::numeric_limits<double>::infinity() && v.norm() > cap) {
+      v *= cap / v.norm();  // the motor cannot be commanded faster
+    }
     s.v_cmd_W[i] = v;
   }
   // Motor saturation over the control period that just ended.

@@ -1,15 +1,3 @@
+// coincident() is inline in bfsim/spec/geometry.hpp (it runs for every edge at every tick); this
+// file keeps one translation unit that includes the header on its own, so it stays self-contained.
 #include "bfsim/spec/geometry.hpp"
-
-#include <algorithm>
-
-#include "bfsim/spec/limits.hpp"
-
-namespace bfsim {
-
-bool coincident(const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
-  const double len2 = (q - p).squaredNorm();
-  const double scale2 = std::max({1.0, p.squaredNorm(), q.squaredNorm()});
-  return !(len2 > limits::kCoincidentRel2 * scale2);
-}
-
-}  // namespace bfsim
