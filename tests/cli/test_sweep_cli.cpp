@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <map>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -243,8 +245,8 @@ TEST_CASE("sweep CLI: keep full keeps every run folder with the run's own scenar
 TEST_CASE("sweep CLI: the shipped studies are valid sweeps of the documented sizes",
           "[cli][sweep]") {
   test::TempDir dir;
-  const std::vector<std::pair<std::string, int>> studies = {{"sweeps/cert13.yaml", 150},
-                                                            {"sweeps/leaders.yaml", 8}};
+  const std::vector<std::pair<std::string, int>> studies = {
+      {"sweeps/cert13.yaml", 150}, {"sweeps/leaders.yaml", 8}, {"sweeps/noise.yaml", 50}};
   for (const auto& [rel, runs] : studies) {
     const auto out = dir.path() / fs::path(rel).stem();
     const auto r = test::run_bfsim(
@@ -252,5 +254,44 @@ TEST_CASE("sweep CLI: the shipped studies are valid sweeps of the documented siz
     INFO(rel << ": " << r.err);
     REQUIRE(r.exit_code == 0);
     CHECK(count_lines(out / "manifest.csv") == 1 + runs);
+  }
+}
+
+TEST_CASE("sweep CLI: the noise study shows the gain cap lowering the error at T", "[cli][sweep]") {
+  test::TempDir dir;
+  const auto out = dir.path() / "noise";
+  const auto r = test::run_bfsim({"sweep", test::source_path("sweeps/noise.yaml"), "--out", out.string(),
+                                  "--jobs", "2", "--no-plots"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  // Per grid point, the mean error at T from results.csv: at every noise level the capped gain
+  // ends closer than the uncapped one.
+  std::ifstream in(out / "results.csv");
+  std::string header;
+  std::getline(in, header);
+  std::vector<std::string> cols;
+  {
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  }
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  };
+  const std::size_t c_sigma = col("sensing.noise.sigma_deg"), c_gain = col("controller.max_gain"), c_err = col("error_at_T");
+  REQUIRE(c_err < cols.size());
+  std::map<std::pair<std::string, std::string>, std::pair<double, int>> mean;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+    auto& m = mean[{f[c_sigma], f[c_gain]}];
+    m.first += std::stod(f[c_err]);
+    m.second += 1;
+  }
+  for (const char* sigma : {"0.25", "0.5", "1", "2"}) {
+    const auto capped = mean[{sigma, "20"}], uncapped = mean[{sigma, ".inf"}];
+    INFO("sigma " << sigma);
+    REQUIRE(capped.second == 5);
+    CHECK(capped.first / capped.second < uncapped.first / uncapped.second);
   }
 }
