@@ -1,3 +1,4 @@
+#include <catch2/catch.hpp>
 #include "support.hpp"
 
 #include <fcntl.h>
@@ -113,5 +114,32 @@ std::string read_text(const fs::path& p) {
 }
 
 std::string source_path(const std::string& rel) { return std::string(BFSIM_SOURCE_DIR) + "/" + rel; }
+
+const std::string kBase =
+    "name: t\n"                                                              // 1
+    "dimension: 2\n"                                                         // 2
+    "duration: 5\n"                                                          // 3
+    "controller:\n"                                                          // 4
+    "  law: finite_time\n"                                                   // 5
+    "  a: 2\n"                                                               // 6
+    "  b: 5\n"                                                               // 7
+    "  h: 6\n"                                                               // 8
+    "  T: 4\n"                                                               // 9
+    "  tick: 0.01\n"                                                         // 10
+    "collision:\n"                                                           // 11
+    "  gamma: 0.5\n"                                                         // 12
+    "  radius: 0.2\n"                                                        // 13
+    "graph: complete\n"                                                      // 14
+    "robots:\n"                                                              // 15
+    "  - {name: L1, role: leader, start: [0, 0]}\n"                          // 16
+    "  - {name: L2, role: leader, start: [4, 0]}\n"                          // 17
+    "  - {name: F1, role: follower, start: [0.5, -3.5], target: [0, -4]}\n"; // 18
+
+std::string edit(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  s.replace(at, from.size(), to);
+  return s;
+}
 
 }  // namespace test

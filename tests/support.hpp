@@ -39,6 +39,11 @@ class TempDir {
 };
 
 std::string read_text(const std::filesystem::path& p);
+
+// A valid 3-robot scenario whose line numbers (in the comments) the bad-input tests assert.
+extern const std::string kBase;
+// `s` with the first `from` replaced by `to` (the test fails if `from` is absent).
+std::string edit(std::string s, const std::string& from, const std::string& to);
 std::string source_path(const std::string& rel);  // path inside the source tree
 
 }  // namespace test

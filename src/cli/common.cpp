@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "bfsim/app/report.hpp"
+#include "spawn_defaults.hpp"
 
 extern char** environ;
 
@@ -85,14 +86,7 @@ int spawn_wait(const std::vector<std::string>& args) {
   pid_t pid = -1;
   // The child starts with default signal actions (bfsim ignores SIGPIPE; the child must not).
   posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t def;
-  sigemptyset(&def);
-  sigaddset(&def, SIGPIPE);
-  sigaddset(&def, SIGINT);
-  sigaddset(&def, SIGTERM);
-  posix_spawnattr_setsigdefault(&attr, &def);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+  init_default_signals(attr);
   const int rc = posix_spawn(&pid, argv[0], nullptr, &attr, argv.data(), environ);
   posix_spawnattr_destroy(&attr);
   if (rc != 0) return -1;

@@ -1,5 +1,7 @@
 #include "bfsim/render/video.hpp"
 
+#include "spawn_defaults.hpp"
+
 #include <spawn.h>
 #include <stb/stb_image_write.h>
 #include <sys/wait.h>
@@ -62,14 +64,7 @@ class Encoder {
     posix_spawn_file_actions_addclose(&fa, fds[1]);
     // ffmpeg starts with default signal actions (bfsim ignores SIGPIPE and may catch SIGINT).
     posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    sigset_t def;
-    sigemptyset(&def);
-    sigaddset(&def, SIGPIPE);
-    sigaddset(&def, SIGINT);
-    sigaddset(&def, SIGTERM);
-    posix_spawnattr_setsigdefault(&attr, &def);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+    init_default_signals(attr);
     const int rc = posix_spawnp(&pid_, opt.ffmpeg.c_str(), &fa, &attr, argv.data(), environ);
     posix_spawnattr_destroy(&attr);
     posix_spawn_file_actions_destroy(&fa);

@@ -10,33 +10,9 @@ using namespace bfsim;
 
 namespace {
 
-// Line numbers matter: the catalogue below asserts them.
-const std::string kBase =
-    "name: t\n"                                  // 1
-    "dimension: 2\n"                             // 2
-    "duration: 5\n"                              // 3
-    "controller:\n"                              // 4
-    "  law: finite_time\n"                       // 5
-    "  a: 2\n"                                   // 6
-    "  b: 5\n"                                   // 7
-    "  h: 6\n"                                   // 8
-    "  T: 4\n"                                   // 9
-    "  tick: 0.01\n"                             // 10
-    "collision:\n"                               // 11
-    "  gamma: 0.5\n"                             // 12
-    "  radius: 0.2\n"                            // 13
-    "graph: complete\n"                          // 14
-    "robots:\n"                                  // 15
-    "  - {name: L1, role: leader, start: [0, 0]}\n"                           // 16
-    "  - {name: L2, role: leader, start: [4, 0]}\n"                           // 17
-    "  - {name: F1, role: follower, start: [0.5, -3.5], target: [0, -4]}\n";  // 18
-
-std::string edit(std::string s, const std::string& from, const std::string& to) {
-  const auto at = s.find(from);
-  REQUIRE(at != std::string::npos);
-  s.replace(at, from.size(), to);
-  return s;
-}
+// Line numbers of test::kBase matter: the catalogue below asserts them.
+using test::edit;
+using test::kBase;
 
 struct BadCase {
   const char* what;
