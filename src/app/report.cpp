@@ -97,7 +97,7 @@ nlohmann::json check_object(const Scenario& sc, const Formation& f) {
 }
 
 std::string check_json(const Scenario& sc, const Formation& f, int indent) {
-  return check_object(sc, f).dump(indent);
+  return check_object(sc, f).dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string format_g(double v, int significant) {

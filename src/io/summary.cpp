@@ -99,7 +99,8 @@ std::string summary_json(const Model& m, const Summary& s) {
     j["lambda_min_sensed_min"] = s.lambda_min_sensed_min;
   }
   if (!sc.disturbances.empty()) j["disturbance_impulse_total"] = s.disturbance_impulse_total;
-  return j.dump(2) + "\n";
+  // Text from outside (a path, a description) may not be UTF-8: replaced, never a type error.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace bfsim

@@ -63,3 +63,17 @@ TEST_CASE("summary.json carries the run seed; scenario.yaml keeps a non-default 
   // The written scenario reads back with the seed.
   CHECK(load_scenario((dir.path() / "s" / "scenario.yaml").string()).seed == 12345);
 }
+
+TEST_CASE("regression: a scenario path that is not UTF-8 still gets its summary.json", "[recorder]") {
+  test::TempDir dir;
+  const std::string bad = std::string("sc\xff\xfe") + ".yaml";
+  const auto path = dir.write(bad, test::read_text(test::source_path("scenarios/paper_square.yaml")));
+  const auto r = test::run_bfsim({"run", path.string(), "--set", "duration=1", "-q", "--out", (dir.path() / "o").string()});
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(test::read_text(dir.path() / "o" / "summary.json"));
+  CHECK(j["source"].get<std::string>().find("sc\xef\xbf\xbd") != std::string::npos);  // U+FFFD
+  const auto c = test::run_bfsim({"check", path.string(), "--json"});
+  CHECK(c.exit_code == 0);
+  CHECK_NOTHROW(nlohmann::json::parse(c.out));
+}
