@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   if (sc.n() > 400) return 0;
   const bfsim::Formation f = bfsim::build_formation(sc);
-  (void)bfsim::check_json(sc, f).dump();
+  (void)bfsim::check_json(sc, f);
   const bfsim::Scenario again = bfsim::parse_scenario(bfsim::scenario_yaml(sc), "roundtrip.yaml");
   if (again.n() != sc.n() || again.edges.size() != sc.edges.size()) std::abort();
   return 0;
