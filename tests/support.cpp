@@ -135,6 +135,14 @@ const std::string kBase =
     "  - {name: L2, role: leader, start: [4, 0]}\n"                          // 17
     "  - {name: F1, role: follower, start: [0.5, -3.5], target: [0, -4]}\n"; // 18
 
+const std::string kBumpScenario =
+    "name: bump\ndimension: 2\nduration: 14\n"
+    "controller: {law: finite_time, a: 1, b: 2, h: 3, T: 12, tick: 0.01}\n"
+    "collision: {gamma: 0.3, radius: 0.2}\ngraph: complete\nrobots:\n"
+    "  - {name: L1, role: leader, start: [0, 0]}\n"
+    "  - {name: L2, role: leader, start: [3, -2]}\n"
+    "  - {name: F, role: follower, start: [0.05, 2], target: [0, -2]}\n";
+
 std::string edit(std::string s, const std::string& from, const std::string& to) {
   const auto at = s.find(from);
   REQUIRE(at != std::string::npos);

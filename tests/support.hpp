@@ -42,6 +42,8 @@ std::string read_text(const std::filesystem::path& p);
 
 // A valid 3-robot scenario whose line numbers (in the comments) the bad-input tests assert.
 extern const std::string kBase;
+// L1 sits on F's straight path to its target: F touches L1 at t = 0.45 s and goes round it.
+extern const std::string kBumpScenario;
 // `s` with the first `from` replaced by `to` (the test fails if `from` is absent).
 std::string edit(std::string s, const std::string& from, const std::string& to);
 std::string source_path(const std::string& rel);  // path inside the source tree

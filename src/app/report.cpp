@@ -76,13 +76,6 @@ nlohmann::json check_object(const Scenario& sc, const Formation& f) {
                       {"rhs", f.condition14.rhs},
                       {"applies", sc.finite_time()}};
   j["H_norm"] = f.H_norm;
-  if (sc.sensing.present) {
-    for (const bool targets : {false, true}) {
-      const SensedAt a = sensed_at(sc, f, positions(sc, targets));
-      j[targets ? "sensed_at_target" : "sensed_at_start"] = {
-          {"edges_seen", a.seen}, {"edges_tried", a.candidates}, {"lambda_min_Bff", a.lambda_min}, {"unique", a.unique}};
-    }
-  }
   // How each eigenvalue was obtained (dense, lanczos, ..., gershgorin_bound: a bound, not a value).
   j["eigen_methods"] = {{"lambda_min_Bff", to_string(f.uniqueness.lambda_min_method)},
                         {"lambda_max_Bff", to_string(f.uniqueness.lambda_max_method)},
@@ -97,7 +90,17 @@ nlohmann::json check_object(const Scenario& sc, const Formation& f) {
 }
 
 std::string check_json(const Scenario& sc, const Formation& f, int indent) {
-  return check_object(sc, f).dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+  nlohmann::json j = check_object(sc, f);
+  // What the cameras would see: only `check` reports it (summary.json, which also uses
+  // check_object, does not, so a run does not build two more physics worlds at its end).
+  if (sc.sensing.present) {
+    for (const bool targets : {false, true}) {
+      const SensedAt a = sensed_at(sc, f, positions(sc, targets));
+      j[targets ? "sensed_at_target" : "sensed_at_start"] = {
+          {"edges_seen", a.seen}, {"edges_tried", a.candidates}, {"lambda_min_Bff", a.lambda_min}, {"unique", a.unique}};
+    }
+  }
+  return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::string format_g(double v, int significant) {

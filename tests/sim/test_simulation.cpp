@@ -167,13 +167,7 @@ TEST_CASE("a pair that passes closer than gamma is reported entering and leaving
 TEST_CASE("robots are bodies: a follower steered through a leader collides and goes round",
           "[simulation]") {
   // L1 sits on F's straight path to its target; the contact stops F from passing through.
-  const std::string yaml =
-      "name: bump\ndimension: 2\nduration: 14\n"
-      "controller: {law: finite_time, a: 1, b: 2, h: 3, T: 12, tick: 0.01}\n"
-      "collision: {gamma: 0.3, radius: 0.2}\ngraph: complete\nrobots:\n"
-      "  - {name: L1, role: leader, start: [0, 0]}\n"
-      "  - {name: L2, role: leader, start: [3, -2]}\n"
-      "  - {name: F, role: follower, start: [0.05, 2], target: [0, -2]}\n";
+  const std::string& yaml = test::kBumpScenario;
   const Recording r = record(make_model(parse_scenario(yaml, "bump.yaml")));
   int contacts = 0;
   for (const Event& e : r.events) contacts += e.kind == EventKind::contact;

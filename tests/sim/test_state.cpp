@@ -53,13 +53,7 @@ TEST_CASE("snapshot, run on, restore, run on: bit-identical", "[state]") {
 TEST_CASE("snapshots restore bit for bit through contacts, motor saturation and events", "[state]") {
   // F is steered through L1 (as in the collision test): contacts and saturations happen after
   // the first snapshot, and are going on at the second.
-  const std::string yaml =
-      "name: bump\ndimension: 2\nduration: 14\n"
-      "controller: {law: finite_time, a: 1, b: 2, h: 3, T: 12, tick: 0.01}\n"
-      "collision: {gamma: 0.3, radius: 0.2}\ngraph: complete\nrobots:\n"
-      "  - {name: L1, role: leader, start: [0, 0]}\n"
-      "  - {name: L2, role: leader, start: [3, -2]}\n"
-      "  - {name: F, role: follower, start: [0.05, 2], target: [0, -2]}\n";
+  const std::string& yaml = test::kBumpScenario;
   const Model m = make_model(parse_scenario(yaml, "bump.yaml"));
   auto max_gap = [](const State& x, const State& y) {
     double gap = 0;
