@@ -108,6 +108,7 @@ ScenarioOutcome test_scenario(const std::string& path, const BatchOptions& opt) 
     }
     RunOptions ro;
     ro.stop = opt.stop;
+    if (opt.jobs > 1) ro.threads = 1;  // the cores already run other scenarios
     if (!opt.out.empty()) {
       check_run_size(m, opt.force_size);
       ro.out = opt.out / m.scenario.name;

@@ -44,6 +44,7 @@ Summary run_scenario(const Model& m, const RunOptions& opt, const TickObserver& 
   RunControl ctl;
   ctl.stop = opt.stop;
   ctl.on_progress = opt.on_progress;
+  ctl.threads = opt.threads;
   if (rec || observer) {
     ctl.on_tick = [&](const Model& mm, const State& st) {
       if (rec) rec->on_tick(mm, st);

@@ -647,6 +647,7 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
     const Model m = make_model(sc);
     RunOptions ro;
     ro.stop = opt.stop;
+    if (opt.jobs > 1) ro.threads = 1;  // the cores already run other runs
     if (spec.keep_full) {
       char id[16];
       std::snprintf(id, sizeof id, "%05d", run.id);

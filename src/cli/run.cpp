@@ -20,6 +20,7 @@ struct RunArgs {
   bool plots = false;
   bool force = false;
   bool force_size = false;
+  int threads = 0;
 };
 
 std::string human_summary(const Model& m, const Summary& s, const std::string& dir) {
@@ -55,6 +56,7 @@ int cmd_run(const RunArgs& a) {
   ro.out = dir;
   ro.force = a.force;
   ro.stop = &g_stop;
+  ro.threads = a.threads;
   if (!a.quiet) ro.on_progress = progress_printer(m.scenario.name);
   const Summary s = run_scenario(m, ro);
   if (ro.on_progress) std::fprintf(stderr, "\r\033[K");
@@ -86,6 +88,10 @@ void add_run(CLI::App& app, Action& action) {
   r->add_flag("--force", a->force, "Overwrite a previous run in the output folder");
   r->add_flag("--plots", a->plots, "Also write the PNG plots into the output folder");
   r->add_flag("--force-size", a->force_size, "Allow a run folder larger than 2 GiB (estimated up front)");
+  r->add_option("--threads", a->threads,
+                 "1: one thread; 2: Bullet's steps beside the monitor and the recorder (same outputs); "
+                 "0 (default): 2 from " + std::to_string(kAutoThreadsRobots) + " robots")
+      ->check(CLI::Range(0, 2));
   r->callback([a, &action] { action = [a] { return cmd_run(*a); }; });
 }
 

@@ -6,6 +6,8 @@
 #include "bfsim/sim/clearance.hpp"
 #include "bfsim/sim/state.hpp"
 
+#include <vector>
+
 namespace bfsim::detail {
 
 struct Engine {
@@ -13,6 +15,52 @@ struct Engine {
       : world(sc, p_W, v_W), monitor(sc, p_W) {}
   World world;
   ClearanceMonitor monitor;
+};
+
+// The loop's stages, for control_tick / physics_step (src/sim/step.cpp) and for simulate's
+// two-thread schedule (src/sim/simulate.cpp), which runs the physics steps from tick k to k + 1 on
+// a second thread while the monitor stage, the summary and the observers of tick k run on the first:
+//   command(k)  ->  [ physics(k .. k+1)  ||  monitor(k), summary, on_tick(k) ]  ->  commit
+// The two sides touch disjoint parts of the State: physics writes only the Bullet world, the motor
+// scratch, the disturbance stream and the PhysicsFrame it is given; the other side reads the
+// positions of tick k and writes the clearance, events and error. Same arithmetic in both orders,
+// so the results are bit-identical.
+struct PhysicsFrame {
+  long step = 0;              // physics steps taken
+  std::vector<Vec3> p_W, v_W;  // [m], [m/s] after them
+  double impulse = 0;         // [N s] State::disturbance_impulse after them
+};
+
+struct Stages {
+  // Sensing -> law -> v_cmd = S_i u_i; motor-saturation events of the period just ended. Starts
+  // the tick's events.
+  static void command(const Model& m, State& s);
+  // FCL clearance -> gamma / contact events; the formation error; ends the tick (++tick).
+  static void monitor(const Model& m, State& s);
+  // One physics step from step index `step`: motors track s.v_cmd_W from v_W, disturbances, moving
+  // leaders, Bullet; p_W, v_W and impulse become those one step later (the State's own vectors in
+  // physics_step, a PhysicsFrame's on the worker).
+  static void physics(const Model& m, State& s, long step, std::vector<Vec3>& p_W, std::vector<Vec3>& v_W,
+                      double& impulse);
+  static void physics(const Model& m, State& s, PhysicsFrame& f) {
+    physics(m, s, f.step, f.p_W, f.v_W, f.impulse);
+    ++f.step;
+  }
+  // The frame a worker starts from: the State's own values.
+  static void begin(const State& s, PhysicsFrame& f) {
+    f.step = s.step;
+    f.p_W.resize(s.p_W.size());
+    f.v_W = s.v_W;
+    f.impulse = s.disturbance_impulse;
+  }
+  // The State takes the frame's values.
+  static void commit(const Model& m, State& s, PhysicsFrame& f) {
+    s.p_W.swap(f.p_W);
+    s.v_W.swap(f.v_W);
+    s.step = f.step;
+    s.t = static_cast<double>(s.step) * m.scenario.physics.step;
+    s.disturbance_impulse = f.impulse;
+  }
 };
 
 }  // namespace bfsim::detail

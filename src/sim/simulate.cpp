@@ -3,20 +3,30 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <functional>
 #include <limits>
+#include <mutex>
+#include <thread>
 
 #include "bfsim/control/law.hpp"
+#include "engine.hpp"
 
 namespace bfsim {
 
 namespace {
 
-// Positions within 1e9 m and every position, velocity and command finite.
-bool state_is_sane(const Model& m, const State& s) {
+// Positions within 1e9 m and every position, velocity and command finite (checked before Bullet
+// is given the commands).
+bool motion_is_sane(const Model& m, const State& s) {
   for (int i = 0; i < m.formation.n; ++i) {
     if (!s.p_W[i].allFinite() || !s.v_W[i].allFinite() || !s.u[i].allFinite()) return false;
     if (s.p_W[i].cwiseAbs().maxCoeff() > 1e9) return false;
   }
+  return true;
+}
+bool clearance_is_sane(const State& s) {
   return std::isfinite(s.clearance.min_separation) && std::isfinite(s.clearance.min_clearance);
 }
 
@@ -27,7 +37,71 @@ Eigen::VectorXd stacked_u(const Model& m, const State& s) {
   return u;
 }
 
+// A second thread that runs one fixed job each time it is started; wait() returns when it is done
+// and rethrows what the job threw. The destructor waits for a running job, so nothing the job
+// uses is freed under it.
+class Worker {
+ public:
+  explicit Worker(std::function<void()> job) : job_(std::move(job)), thread_([this] { loop(); }) {}
+  ~Worker() {
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      done_cv_.wait(lock, [this] { return !busy_; });
+      quit_ = true;
+    }
+    start_cv_.notify_one();
+    thread_.join();
+  }
+  Worker(const Worker&) = delete;
+  Worker& operator=(const Worker&) = delete;
+
+  void start() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      busy_ = true;
+    }
+    start_cv_.notify_one();
+  }
+  void wait() {
+    std::unique_lock<std::mutex> lock(mu_);
+    done_cv_.wait(lock, [this] { return !busy_; });
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  void loop() {
+    std::unique_lock<std::mutex> lock(mu_);
+    for (;;) {
+      start_cv_.wait(lock, [this] { return busy_ || quit_; });
+      if (quit_) return;
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        job_();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      error_ = error;
+      busy_ = false;
+      done_cv_.notify_one();
+    }
+  }
+
+  std::function<void()> job_;
+  std::mutex mu_;
+  std::condition_variable start_cv_, done_cv_;
+  bool busy_ = false, quit_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: starts after the members it uses
+};
+
 }  // namespace
+
+int resolve_threads(const Model& m, int threads) {
+  if (threads == 1 || threads == 2) return threads;
+  return m.formation.n >= kAutoThreadsRobots && std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+}
 
 Summary simulate(const Model& m, const RunControl& ctl) {
   using clock = std::chrono::steady_clock;
@@ -44,9 +118,26 @@ Summary simulate(const Model& m, const RunControl& ctl) {
   long last_above_tol = -1;  // last tick whose error exceeded the tolerance
   Eigen::VectorXd u_prev;
   double error = 0;
+  // Two threads (detail::Stages): the physics steps of the next control period run on `worker`
+  // into `next` while this thread finishes tick k; `next` becomes the State's once both are done.
+  detail::PhysicsFrame next;
+  std::unique_ptr<Worker> worker;
+  if (resolve_threads(m, ctl.threads) == 2) {
+    worker = std::make_unique<Worker>([&] {
+      for (long p = 0; p < m.steps_per_tick; ++p) detail::Stages::physics(m, s, next);
+    });
+  }
   for (long k = 0; k <= m.ticks; ++k) {
-    control_tick(m, s);  // tick k at t_k = k * tick
-    if (!state_is_sane(m, s)) {
+    detail::Stages::command(m, s);  // tick k at t_k = k * tick
+    bool sane = motion_is_sane(m, s);
+    const bool overlap = worker && k < m.ticks && sane;
+    if (overlap) {
+      detail::Stages::begin(s, next);
+      worker->start();
+    }
+    detail::Stages::monitor(m, s);
+    sane = sane && clearance_is_sane(s);
+    if (!sane) {
       // Never write a NaN: stop before recording this tick, and say why.
       s.events.assign(1, {m.tick_time(k), EventKind::numerical_failure, -1, -1, 0});
       sum.status = RunStatus::numerical_failure;
@@ -131,8 +222,14 @@ Summary simulate(const Model& m, const RunControl& ctl) {
       }
     }
     if (k == m.ticks) break;
-    for (long p = 0; p < m.steps_per_tick; ++p) physics_step(m, s);
+    if (overlap) {
+      worker->wait();
+      detail::Stages::commit(m, s, next);
+    } else {
+      for (long p = 0; p < m.steps_per_tick; ++p) physics_step(m, s);
+    }
   }
+  if (worker) worker->wait();  // a run that stopped early: the steps it started are discarded
   sum.steps = s.step;
   sum.disturbance_impulse_total = s.disturbance_impulse;
   sum.sim_seconds = m.tick_time(sum.ticks);

@@ -29,6 +29,11 @@ std::vector<T> added(const std::vector<T>& now, const std::vector<T>& before) {
 }  // namespace
 
 void control_tick(const Model& m, State& s) {
+  detail::Stages::command(m, s);
+  detail::Stages::monitor(m, s);
+}
+
+void detail::Stages::command(const Model& m, State& s) {
   const Formation& f = m.formation;
   const double t = m.tick_time(s.tick);
   detail::Engine& eng = engine(m, s);
@@ -77,7 +82,11 @@ void control_tick(const Model& m, State& s) {
     s.saturated[i] = s.saturated_now_[i];
     s.saturated_now_[i] = false;
   }
+}
 
+void detail::Stages::monitor(const Model& m, State& s) {
+  const double t = m.tick_time(s.tick);
+  detail::Engine& eng = engine(m, s);
   // The FCL clearance monitor and its events.
   s.clearance = eng.monitor.measure(s.p_W, s.clearance_hint_);
   for (const RobotPair& p : added(s.clearance.below_gamma, s.below_gamma_prev_)) {
@@ -141,31 +150,37 @@ void add_disturbances(const Model& m, RandomStreams& rng, std::vector<Vec3>& for
 
 }  // namespace
 
-void physics_step(const Model& m, State& s) {
+void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Vec3>& p_W,
+                             std::vector<Vec3>& v_W, double& impulse) {
   detail::Engine& eng = engine(m, s);
   const int n = m.formation.n;
+  const double dt = m.scenario.physics.step;
   for (int i : m.driven) {
-    const MotorOutput out = motor_force(m.motors[i], s.v_cmd_W[i], s.v_W[i]);
+    const MotorOutput out = motor_force(m.motors[i], s.v_cmd_W[i], v_W[i]);
     s.force_W_[i] = out.force_W;
     if (out.saturated) s.saturated_now_[i] = true;
   }
   if (!m.scenario.disturbances.empty()) {
-    add_disturbances(m, s.rng, s.force_W_, s.disturbance_impulse, s.t, m.scenario.physics.step);
+    add_disturbances(m, s.rng, s.force_W_, impulse, static_cast<double>(step) * dt, dt);
   }
   if (m.moving) {
     // Kinematic leaders: placed on their paths at the end of this step; Bullet derives their
     // velocity from the displacement (so contacts see them move), never a jump.
-    const double t_next = static_cast<double>(s.step + 1) * m.scenario.physics.step;
+    const double t_next = static_cast<double>(step + 1) * dt;
     leader_positions(m.scenario, t_next, s.leader_p_);
     for (int i : m.formation.leaders) eng.world.set_kinematic_position(i, s.leader_p_[i]);
   }
-  eng.world.step(s.force_W_, m.scenario.physics.step);
+  eng.world.step(s.force_W_, dt);
+  for (int i = 0; i < n; ++i) {
+    p_W[i] = eng.world.position(i);
+    v_W[i] = eng.world.velocity(i);
+  }
+}
+
+void physics_step(const Model& m, State& s) {
+  detail::Stages::physics(m, s, s.step, s.p_W, s.v_W, s.disturbance_impulse);
   ++s.step;
   s.t = static_cast<double>(s.step) * m.scenario.physics.step;
-  for (int i = 0; i < n; ++i) {
-    s.p_W[i] = eng.world.position(i);
-    s.v_W[i] = eng.world.velocity(i);
-  }
 }
 
 void step(const Model& m, State& s) {

@@ -70,6 +70,45 @@ TEST_CASE("reruns give byte-identical outputs, wall-clock fields aside", "[deter
   CHECK(stable_summary(dir.path() / "a") == stable_summary(dir.path() / "b"));
 }
 
+TEST_CASE("run --threads 2 writes byte-identical run folders to --threads 1", "[determinism][threads]") {
+  // Bullet's steps on a second thread beside the monitor and the recorder: CSV and binary
+  // trajectories, sensing with noise, wind with white noise, and a generated team large enough
+  // that the default (--threads 0) takes two threads itself.
+  test::TempDir dir;
+  const fs::path lattice = dir.path() / "lattice.yaml";
+  REQUIRE(test::run_bfsim({"generate", "--robots", "600", "--out", lattice.string()}).exit_code == 0);
+  struct Case {
+    std::string scenario;
+    std::vector<std::string> sets;
+    std::string threads;  // against --threads 1
+  };
+  const std::vector<Case> cases = {
+      {test::source_path("scenarios/paper_camera.yaml"), {"duration=4"}, "2"},
+      {test::source_path("scenarios/wind.yaml"), {"duration=4", "record.format=binary"}, "2"},
+      {lattice.string(), {"duration=0.3", "record.every=1"}, "0"},
+  };
+  int n = 0;
+  for (const Case& c : cases) {
+    INFO(c.scenario);
+    std::vector<fs::path> outs;
+    for (const std::string& threads : {std::string("1"), c.threads}) {
+      outs.push_back(dir.path() / ("r" + std::to_string(n++)));
+      std::vector<std::string> args = {"run", c.scenario, "-q", "--threads", threads, "--out", outs.back().string()};
+      for (const std::string& set : c.sets) args.insert(args.end(), {"--set", set});
+      REQUIRE(test::run_bfsim(args).exit_code == 0);
+    }
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(outs[0])) {
+      if (e.path().filename() == "summary.json") continue;
+      INFO(e.path().filename());
+      CHECK(test::read_text(e.path()) == test::read_text(outs[1] / e.path().filename()));
+      ++files;
+    }
+    CHECK(files >= 4);  // trajectory, metrics, events, scenario.yaml (+ sensing.csv)
+    CHECK(stable_summary(outs[0]) == stable_summary(outs[1]));
+  }
+}
+
 TEST_CASE("bfsim test --jobs 1 and --jobs 2 write identical runs", "[determinism]") {
   test::TempDir dir;
   const std::string scen = test::source_path("scenarios");

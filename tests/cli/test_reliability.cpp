@@ -439,19 +439,24 @@ TEST_CASE("regression: test | head does not die of SIGPIPE before writing the JU
 // ---- 7. full disk -----------------------------------------------------------------------------
 
 TEST_CASE("regression: a full disk fails the run with exit 1 as it happens, leaving nothing", "[reliability][disk]") {
-  Tmpfs disk("size=64k");
-  REQUIRE_TMPFS(disk);
-  const fs::path out = disk.path() / "r";
-  const auto t0 = std::chrono::steady_clock::now();
-  // 100 000 simulated seconds: only an error noticed during the run ends it within the test.
-  const auto r = test::run_bfsim({"run", paper, "-q", "--set", "duration=100000", "--force-size", "--out", out.string()});
-  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 20);
-  CHECK(r.exit_code == 1);
-  CHECK(contains(r.err, "bfsim: " + out.string()));
-  CHECK(contains(r.err, "No space left on device"));
-  one_line(r);
-  CHECK_FALSE(fs::exists(out));  // the folder it created is removed with the files
-  CHECK(leftovers(disk.path()).empty());
+  // One thread, and two (the recorder writing beside Bullet's steps on the other thread).
+  for (const char* threads : {"1", "2"}) {
+    INFO("--threads " << threads);
+    Tmpfs disk("size=64k");
+    REQUIRE_TMPFS(disk);
+    const fs::path out = disk.path() / "r";
+    const auto t0 = std::chrono::steady_clock::now();
+    // 100 000 simulated seconds: only an error noticed during the run ends it within the test.
+    const auto r = test::run_bfsim({"run", paper, "-q", "--set", "duration=100000", "--force-size", "--threads",
+                                    threads, "--out", out.string()});
+    CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 20);
+    CHECK(r.exit_code == 1);
+    CHECK(contains(r.err, "bfsim: " + out.string()));
+    CHECK(contains(r.err, "No space left on device"));
+    one_line(r);
+    CHECK_FALSE(fs::exists(out));  // the folder it created is removed with the files
+    CHECK(leftovers(disk.path()).empty());
+  }
 }
 
 TEST_CASE("regression: the recorder failing in its constructor leaves no partial file", "[reliability][disk]") {

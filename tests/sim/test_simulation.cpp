@@ -3,7 +3,10 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <map>
+#include <stdexcept>
+#include <thread>
 
+#include "bfsim/app/generate.hpp"
 #include "bfsim/sim/simulate.hpp"
 #include "support.hpp"
 
@@ -213,4 +216,91 @@ TEST_CASE("step(model, state) drives the same loop as simulate()", "[simulation]
   CHECK(s.tick == m.ticks + 1);
   CHECK(max_gap(s.p_W, r.p.back()) == 0.0);  // bit for bit
   CHECK((s.u[2] - r.u.back()[2]).norm() == 0.0);
+}
+
+namespace {
+// Every value an observer can see at every tick, and the Summary, of one run.
+struct Observed {
+  std::vector<std::vector<Vec3>> p, v, u, p_star;
+  std::vector<ClearanceReading> clearance;
+  std::vector<double> error;
+  std::vector<Event> events;
+  Summary summary;
+};
+
+Observed observe(const Model& m, int threads) {
+  Observed o;
+  RunControl ctl;
+  ctl.threads = threads;
+  ctl.on_tick = [&o](const Model&, const State& s) {
+    o.p.push_back(s.p_W);
+    o.v.push_back(s.v_W);
+    o.u.push_back(s.u);
+    o.p_star.push_back(s.p_star_W);
+    o.clearance.push_back(s.clearance);
+    o.error.push_back(s.error);
+    o.events.insert(o.events.end(), s.events.begin(), s.events.end());
+  };
+  o.summary = simulate(m, ctl);
+  return o;
+}
+}  // namespace
+
+TEST_CASE("two threads give every tick bit-identical to one thread", "[simulation][threads]") {
+  // Disturbances with white noise and an impulse (wind), moving leaders (convoy), occlusion with
+  // switching (its line-of-sight queries read the Bullet world the worker steps), contacts and
+  // mixed bodies (mixed_team), and the paper.
+  for (const char* name : {"paper_square", "wind", "convoy", "occlusion_30", "mixed_team"}) {
+    INFO(name);
+    const Model m = make_model(load_scenario(test::source_path(std::string("scenarios/") + name + ".yaml"),
+                                             {{"duration=3"}}));
+    const Observed a = observe(m, 1), b = observe(m, 2);
+    REQUIRE(a.p.size() == static_cast<std::size_t>(m.ticks + 1));
+    REQUIRE(b.p.size() == a.p.size());
+    std::size_t differing = 0;
+    for (std::size_t k = 0; k < a.p.size(); ++k) {
+      differing += a.p[k] != b.p[k] || a.v[k] != b.v[k] || a.u[k] != b.u[k] || a.p_star[k] != b.p_star[k] ||
+                   a.error[k] != b.error[k] || a.clearance[k].min_separation != b.clearance[k].min_separation ||
+                   a.clearance[k].min_clearance != b.clearance[k].min_clearance;
+    }
+    CHECK(differing == 0);
+    REQUIRE(a.events.size() == b.events.size());
+    for (std::size_t e = 0; e < a.events.size(); ++e) {
+      CHECK(a.events[e].kind == b.events[e].kind);
+      CHECK(a.events[e].t == b.events[e].t);
+      CHECK(a.events[e].value == b.events[e].value);
+    }
+    CHECK(a.summary.steps == b.summary.steps);
+    CHECK(a.summary.disturbance_impulse_total == b.summary.disturbance_impulse_total);
+    CHECK(a.summary.error_final == b.summary.error_final);
+    CHECK(a.summary.readings == b.summary.readings);
+  }
+}
+
+TEST_CASE("an observer that throws under two threads stops the run at that tick", "[simulation][threads]") {
+  const Model m = make_model(paper({{"duration=2"}}));
+  RunControl ctl;
+  ctl.threads = 2;
+  long calls = 0;
+  ctl.on_tick = [&calls](const Model&, const State& s) {
+    ++calls;
+    if (s.tick - 1 == 37) throw std::runtime_error("refused");
+  };
+  CHECK_THROWS_WITH(simulate(m, ctl), "refused");
+  CHECK(calls == 38);  // ticks 0 .. 37: none after the one that failed
+  // The worker was joined: the same model runs again, to the end.
+  ctl.on_tick = nullptr;
+  CHECK(simulate(m, ctl).ticks == m.ticks);
+}
+
+TEST_CASE("threads = 0 runs Bullet beside the monitor only for large teams", "[simulation][threads]") {
+  const Model small = make_model(paper({{"duration=1"}}));
+  CHECK(resolve_threads(small, 0) == 1);
+  CHECK(resolve_threads(small, 1) == 1);
+  CHECK(resolve_threads(small, 2) == 2);
+  GenerateOptions g;
+  g.robots = kAutoThreadsRobots;
+  const Model large = make_model(parse_scenario(generate_scenario(g), "lattice.yaml"));
+  CHECK(resolve_threads(large, 0) == (std::thread::hardware_concurrency() >= 2 ? 2 : 1));
+  CHECK(resolve_threads(large, 1) == 1);
 }

@@ -16,6 +16,7 @@ struct RunOptions {
   bool force = false;         // replace a previous run in `out`
   const std::atomic<bool>* stop = nullptr;  // checked every tick; a stopped run is `interrupted`
   std::function<void(double t, double duration)> on_progress;  // about every 0.1 s of wall time
+  int threads = 0;  // RunControl::threads: 0 auto, 1, or 2 (Bullet beside the recorder)
 };
 
 // Called every tick, after the recorder, with the state just measured.

@@ -17,7 +17,17 @@ struct RunControl {
   std::function<void(const Model&, const State&)> on_tick;
   // Called about every 0.1 s of wall time: (t, duration).
   std::function<void(double, double)> on_progress;
+  // 1: one thread. 2: Bullet's physics steps from tick k to k + 1 run on a second thread beside
+  // the clearance monitor, the summary and on_tick of tick k (same results, bit for bit).
+  // 0: 2 for teams of kAutoThreadsRobots robots or more on a machine with two cores or more.
+  int threads = 0;
 };
+
+// The team size from which threads = 0 runs Bullet on a second thread: below it, handing the
+// steps over costs more than the overlap wins (tools/bench_sim.cpp).
+inline constexpr int kAutoThreadsRobots = 500;
+// The thread count `threads` resolves to for model `m` (1 or 2).
+int resolve_threads(const Model& m, int threads);
 
 Summary simulate(const Model& m, const RunControl& ctl = {});
 

@@ -17,7 +17,8 @@
 namespace bfsim {
 
 namespace detail {
-struct Engine;  // the physics world and clearance monitor of a State (src/sim/engine.hpp)
+struct Engine;   // the physics world and clearance monitor of a State (src/sim/engine.hpp)
+struct Stages;   // the stages of a tick and of a physics step (src/sim/engine.hpp)
 // Owns an Engine; copies start empty (the copy rebuilds its own from the copied values).
 class EngineSlot {
  public:
@@ -62,8 +63,7 @@ class State {
   const SenseOutput& sensed() const { return sensed_; }
 
  private:
-  friend void control_tick(const Model& m, State& s);
-  friend void physics_step(const Model& m, State& s);
+  friend struct detail::Stages;
   friend detail::Engine& engine(const Model& m, State& s);
 
   // The loop's bookkeeping.
