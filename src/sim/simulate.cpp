@@ -10,6 +10,8 @@
 #include <mutex>
 #include <thread>
 
+#include <sched.h>
+
 #include "bfsim/control/law.hpp"
 #include "engine.hpp"
 
@@ -98,9 +100,16 @@ class Worker {
 
 }  // namespace
 
+int usable_cores() {
+  // The cores this process may run on (taskset, a Slurm task's cpuset), not the machine's.
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return CPU_COUNT(&set);
+  return static_cast<int>(std::thread::hardware_concurrency());
+}
+
 int resolve_threads(const Model& m, int threads) {
   if (threads == 1 || threads == 2) return threads;
-  return m.formation.n >= kAutoThreadsRobots && std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+  return m.formation.n >= kAutoThreadsRobots && usable_cores() >= 2 ? 2 : 1;
 }
 
 Summary simulate(const Model& m, const RunControl& ctl) {

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
-#include <thread>
 
 #include "bfsim/app/generate.hpp"
 #include "bfsim/sim/simulate.hpp"
@@ -301,6 +300,6 @@ TEST_CASE("threads = 0 runs Bullet beside the monitor only for large teams", "[s
   GenerateOptions g;
   g.robots = kAutoThreadsRobots;
   const Model large = make_model(parse_scenario(generate_scenario(g), "lattice.yaml"));
-  CHECK(resolve_threads(large, 0) == (std::thread::hardware_concurrency() >= 2 ? 2 : 1));
+  CHECK(resolve_threads(large, 0) == (usable_cores() >= 2 ? 2 : 1));
   CHECK(resolve_threads(large, 1) == 1);
 }

@@ -19,7 +19,8 @@ struct RunControl {
   std::function<void(double, double)> on_progress;
   // 1: one thread. 2: Bullet's physics steps from tick k to k + 1 run on a second thread beside
   // the clearance monitor, the summary and on_tick of tick k (same results, bit for bit).
-  // 0: 2 for teams of kAutoThreadsRobots robots or more on a machine with two cores or more.
+  // 0: 2 for teams of kAutoThreadsRobots robots or more when the process may use two cores or
+  // more (its CPU affinity: taskset, a Slurm task's cpuset).
   int threads = 0;
 };
 
@@ -28,6 +29,8 @@ struct RunControl {
 inline constexpr int kAutoThreadsRobots = 500;
 // The thread count `threads` resolves to for model `m` (1 or 2).
 int resolve_threads(const Model& m, int threads);
+// The cores this process may run on.
+int usable_cores();
 
 Summary simulate(const Model& m, const RunControl& ctl = {});
 
