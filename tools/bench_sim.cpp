@@ -1,14 +1,25 @@
 // Benchmark harness: bfsim's simulation loop against a bare loop of the same bodies (Bullet
-// stepping plus the same FCL queries, no bfsim layers), alternating in one run, per case:
-// robots, simulated seconds, wall seconds, real-time factor, time per robot-step, peak memory,
-// and the ratio bfsim / bare. 200 Hz physics, 100 Hz control, clearance every tick, no
-// rendering, no recording. Each case runs in its own process so peak memory is its own.
+// stepping plus the same FCL queries, no bfsim layers) and against Bullet stepping alone,
+// alternating in one run, per case: robots, simulated seconds, wall seconds, real-time factor,
+// time per robot-step, peak memory, the ratio bfsim / bare, and the ceiling columns. 200 Hz
+// physics, 100 Hz control, clearance every tick, no rendering. Each case runs in its own process
+// so peak memory is its own.
+//
+// The ceiling columns (every case but occlusion): "bullet" is the bare loop without FCL — the
+// same bodies and the same servo forces, Bullet's stepSimulation only, Bullet's default world —
+// and "world" is the same loop on bfsim's physics::World (bfsim's Bullet configuration). bfsim
+// cannot run faster than its own World stepping alone.
+//
+// The recording cases ("N-bin": record.format binary every tick, "N-csv10": CSV every 10 control
+// ticks) run bfsim through run_scenario(...) into a fresh temporary folder, as `bfsim run` does;
+// their wall time is the whole call (recorder set-up, every tick, summary, commit).
 //
 // The occlusion cases ("occl-N") compare bfsim with `sensing: {occlusion: true}` against bfsim on
 // the same team without it: there the "bare" columns are bfsim without occlusion, and the ratio
 // is the cost of occlusion (line-of-sight queries for every graph edge at every tick).
 //
-// Usage: build/bench_sim [--smoke] [--markdown] [--cases paper,100,1000,10000,3d,occl-1000,occl-10000]
+// Usage: build/bench_sim [--smoke] [--markdown]
+//          [--cases paper,100,1000,10000,3d,10000-bin,10000-csv10,occl-1000,occl-10000]
 #include <btBulletDynamicsCommon.h>
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -20,7 +31,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -29,6 +42,8 @@
 #include <vector>
 
 #include "bfsim/app/generate.hpp"
+#include "bfsim/app/run.hpp"
+#include "bfsim/physics/world.hpp"
 #include "bfsim/sim/simulate.hpp"
 
 using namespace bfsim;
@@ -36,12 +51,15 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+enum class Record { none, binary_every_tick, csv_every_10 };
+
 struct Case {
   std::string label;
   int robots = 0;      // 0: the paper scenario
   int dimension = 2;
   double seconds = 1;  // simulated
   bool occlusion = false;  // bfsim with occlusion against bfsim without (instead of the bare loop)
+  Record record = Record::none;  // bfsim through run_scenario into a temporary run folder
 };
 
 long peak_rss_kb() {
@@ -59,42 +77,104 @@ long rss_kb() {
   return 0;
 }
 
-// The same bodies and queries as bfsim, written directly against Bullet and FCL: a proportional
-// velocity servo toward each target, Bullet stepped at the physics rate, and at every control tick
-// the FCL tree updated, a nearest-pair query and a halo collide.
-double bare_loop(const Scenario& sc, long ticks, long steps_per_tick) {
+// The same bodies as bfsim, written directly against Bullet (its default world): a proportional
+// velocity servo toward each target, Bullet stepped at the physics rate.
+struct BareBullet {
   btDefaultCollisionConfiguration config;
-  btCollisionDispatcher dispatcher(&config);
+  btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
-  world.setGravity(btVector3(0, 0, 0));
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::unique_ptr<btCollisionShape> shape;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  std::vector<btVector3> target;  // [m]
+  double dt = 0, motor_tau = 0;   // [s]
+
+  explicit BareBullet(const Scenario& sc) : dt(sc.physics.step), motor_tau(sc.physics.motor_tau) {
+    world.setGravity(btVector3(0, 0, 0));
+    const double r = sc.collision.radius;
+    const bool planar = sc.dimension == 2;
+    if (planar) {
+      shape = std::make_unique<btCylinderShapeZ>(btVector3(r, r, r));
+    } else {
+      shape = std::make_unique<btSphereShape>(r);
+    }
+    for (const RobotSpec& s : sc.robots) {
+      const double mass = s.role == Role::follower ? 1.0 : 0.0;
+      btVector3 inertia(0, 0, 0);
+      if (mass > 0) shape->calculateLocalInertia(mass, inertia);
+      btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape.get(), inertia);
+      info.m_startWorldTransform.setIdentity();
+      info.m_startWorldTransform.setOrigin(btVector3(s.start_W.x(), s.start_W.y(), s.start_W.z()));
+      auto b = std::make_unique<btRigidBody>(info);
+      if (mass > 0) {
+        b->setActivationState(DISABLE_DEACTIVATION);
+        b->setLinearFactor(planar ? btVector3(1, 1, 0) : btVector3(1, 1, 1));
+        b->setAngularFactor(btVector3(0, 0, 0));
+        b->setFlags(b->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
+      }
+      world.addRigidBody(b.get());
+      bodies.push_back(std::move(b));
+      target.emplace_back(s.target_W.x(), s.target_W.y(), s.target_W.z());
+    }
+  }
+  ~BareBullet() {
+    for (auto& b : bodies) world.removeRigidBody(b.get());
+  }
+  BareBullet(const BareBullet&) = delete;
+  BareBullet& operator=(const BareBullet&) = delete;
+
+  // The servo's forces, then one Bullet step.
+  void step() {
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      btRigidBody& b = *bodies[i];
+      if (b.getInvMass() == 0) continue;
+      const btVector3 v_cmd = (target[i] - b.getWorldTransform().getOrigin()) * 0.5;
+      b.applyCentralForce((v_cmd - b.getLinearVelocity()) / motor_tau);
+    }
+    world.stepSimulation(dt, 0);
+  }
+};
+
+// Bullet stepping alone: the bare loop without FCL (the ceiling of any loop over these bodies on
+// Bullet's default world).
+double bullet_loop(const Scenario& sc, long ticks, long steps_per_tick) {
+  BareBullet bb(sc);
+  const auto t0 = Clock::now();
+  for (long k = 0; k < ticks; ++k) {
+    for (int s = 0; s < steps_per_tick; ++s) bb.step();
+  }
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The same servo on bfsim's physics::World (bfsim's Bullet configuration), nothing else.
+double world_loop(const Scenario& sc, long ticks, long steps_per_tick) {
+  World world(sc);
+  const int n = sc.n();
+  std::vector<Vec3> force_W(n, Vec3::Zero());
+  std::vector<bool> dynamic(n);
+  for (int i = 0; i < n; ++i) dynamic[i] = sc.body_of(i) == BodyKind::dynamic;
+  const auto t0 = Clock::now();
+  for (long k = 0; k < ticks; ++k) {
+    for (int s = 0; s < steps_per_tick; ++s) {
+      for (int i = 0; i < n; ++i) {
+        if (!dynamic[i]) continue;
+        const Vec3 v_cmd = (sc.robots[i].target_W - world.position(i)) * 0.5;
+        force_W[i] = sc.robots[i].mass * (v_cmd - world.velocity(i)) / sc.physics.motor_tau;
+      }
+      world.step(force_W, sc.physics.step);
+    }
+  }
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The bare loop: Bullet stepping as above, and at every control tick the FCL tree updated, a
+// nearest-pair query and a halo collide.
+double bare_loop(const Scenario& sc, long ticks, long steps_per_tick) {
+  BareBullet bb(sc);
   const double r = sc.collision.radius;
   const bool planar = sc.dimension == 2;
-  std::unique_ptr<btCollisionShape> shape;
-  if (planar) {
-    shape = std::make_unique<btCylinderShapeZ>(btVector3(r, r, r));
-  } else {
-    shape = std::make_unique<btSphereShape>(r);
-  }
-  std::vector<std::unique_ptr<btRigidBody>> bodies;
-  for (const RobotSpec& s : sc.robots) {
-    const double mass = s.role == Role::follower ? 1.0 : 0.0;
-    btVector3 inertia(0, 0, 0);
-    if (mass > 0) shape->calculateLocalInertia(mass, inertia);
-    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape.get(), inertia);
-    info.m_startWorldTransform.setIdentity();
-    info.m_startWorldTransform.setOrigin(btVector3(s.start_W.x(), s.start_W.y(), s.start_W.z()));
-    auto b = std::make_unique<btRigidBody>(info);
-    if (mass > 0) {
-      b->setActivationState(DISABLE_DEACTIVATION);
-      b->setLinearFactor(planar ? btVector3(1, 1, 0) : btVector3(1, 1, 1));
-      b->setAngularFactor(btVector3(0, 0, 0));
-      b->setFlags(b->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);
-    }
-    world.addRigidBody(b.get());
-    bodies.push_back(std::move(b));
-  }
+  auto& bodies = bb.bodies;
   // The same queries as bfsim's monitor: one tree of bounding spheres, a nearest-pair query and a
   // collide per tick, and FCL's narrowphase on the real shapes for the nearest pair.
   std::shared_ptr<fcl::CollisionGeometryd> geom;
@@ -117,7 +197,6 @@ double bare_loop(const Scenario& sc, long ticks, long steps_per_tick) {
   halo_tree.registerObjects(hp);
   halo_tree.setup();
   std::vector<Eigen::Vector3d> p(bodies.size());
-  const double dt = sc.physics.step;
   struct Near {
     const std::vector<Eigen::Vector3d>* p;
     double halo_r, best;
@@ -155,27 +234,19 @@ double bare_loop(const Scenario& sc, long ticks, long steps_per_tick) {
     fcl::DistanceResultd res;
     fcl::distance(&body_a, &body_b, req, res);
     if (k == ticks) break;
-    for (int s = 0; s < steps_per_tick; ++s) {
-      for (std::size_t i = 0; i < bodies.size(); ++i) {
-        btRigidBody& b = *bodies[i];
-        if (b.getInvMass() == 0) continue;
-        const btVector3 target(sc.robots[i].target_W.x(), sc.robots[i].target_W.y(), sc.robots[i].target_W.z());
-        const btVector3 v_cmd = (target - b.getWorldTransform().getOrigin()) * 0.5;
-        b.applyCentralForce((v_cmd - b.getLinearVelocity()) / sc.physics.motor_tau);
-      }
-      world.stepSimulation(dt, 0);
-    }
+    for (int s = 0; s < steps_per_tick; ++s) bb.step();
   }
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  for (auto& b : bodies) world.removeRigidBody(b.get());
-  return wall;
+  return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
 struct Result {
   int robots = 0;
   double sim = 0, bfsim_wall = 0, bare_wall = 0;
+  double bullet_wall = 0, world_wall = 0;  // 0: not measured (occlusion cases)
   long peak_kb = 0, growth_kb = 0;
 };
+
+double keep_best(int rep, double best, double now) { return rep == 0 ? now : std::min(best, now); }
 
 Result run_case(const Case& c) {
   Scenario sc;
@@ -190,6 +261,10 @@ Result run_case(const Case& c) {
     sc = parse_scenario(generate_scenario(g), "generated");
   }
   sc.duration = c.seconds;
+  if (c.record != Record::none) {
+    sc.record_binary = c.record == Record::binary_every_tick;
+    sc.record_every = c.record == Record::binary_every_tick ? 1 : 10;
+  }
   const Model m = make_model(sc);
   Result res;
   res.robots = m.formation.n;
@@ -201,19 +276,36 @@ Result run_case(const Case& c) {
     so.sensing.occlusion = true;
     occluded = make_model(so);
   }
-  for (int rep = 0; rep < 2; ++rep) {  // alternate bfsim and bare; keep each one's best
+  for (int rep = 0; rep < 2; ++rep) {  // alternate bfsim, bare, Bullet alone, World alone; keep each one's best
     long rss_quarter = 0, rss_end = 0;
-    RunControl ctl;
-    ctl.on_tick = [&](const Model& mm, const State& s) {
+    const auto observe = [&](const Model& mm, const State& s) {
       if (s.tick == mm.ticks / 4 + 1) rss_quarter = rss_kb();  // s.tick counts the tick just taken
       if (s.tick == mm.ticks + 1) rss_end = rss_kb();
     };
-    const Summary s = simulate(c.occlusion ? occluded : m, ctl);
-    const long growth = rss_end - rss_quarter;
-    res.bfsim_wall = rep == 0 ? s.wall_seconds : std::min(res.bfsim_wall, s.wall_seconds);
-    res.growth_kb = rep == 0 ? growth : std::min(res.growth_kb, growth);
+    double wall = 0;
+    if (c.record != Record::none) {
+      // As `bfsim run` does: the library's run pipeline writing a fresh run folder.
+      char tmpl[] = "/tmp/bench_sim.XXXXXX";
+      if (!mkdtemp(tmpl)) throw std::runtime_error("mkdtemp failed");
+      RunOptions ro;
+      ro.out = std::filesystem::path(tmpl) / "run";
+      const auto t0 = Clock::now();
+      run_scenario(m, ro, observe);
+      wall = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::filesystem::remove_all(tmpl);
+    } else {
+      RunControl ctl;
+      ctl.on_tick = observe;
+      wall = simulate(c.occlusion ? occluded : m, ctl).wall_seconds;
+    }
+    res.bfsim_wall = keep_best(rep, res.bfsim_wall, wall);
+    res.growth_kb = rep == 0 ? rss_end - rss_quarter : std::min(res.growth_kb, rss_end - rss_quarter);
     const double bare = c.occlusion ? simulate(m).wall_seconds : bare_loop(m.scenario, m.ticks, m.steps_per_tick);
-    res.bare_wall = rep == 0 ? bare : std::min(res.bare_wall, bare);
+    res.bare_wall = keep_best(rep, res.bare_wall, bare);
+    if (!c.occlusion) {
+      res.bullet_wall = keep_best(rep, res.bullet_wall, bullet_loop(m.scenario, m.ticks, m.steps_per_tick));
+      res.world_wall = keep_best(rep, res.world_wall, world_loop(m.scenario, m.ticks, m.steps_per_tick));
+    }
   }
   res.peak_kb = peak_rss_kb();
   return res;
@@ -228,15 +320,28 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[k], "--smoke")) smoke = true;
     if (!std::strcmp(argv[k], "--markdown")) markdown = true;
     if (!std::strcmp(argv[k], "--cases") && k + 1 < argc) only = argv[++k];
-
   }
-  std::vector<Case> cases = {{"paper", 0, 2, 60},        {"100", 100, 2, 20},   {"1000", 1000, 2, 5},
-                             {"10000", 10000, 2, 2},     {"3d", 1000, 3, 5},
-                             {"occl-1000", 1000, 2, 5, true}, {"occl-10000", 10000, 2, 2, true}};
-  if (smoke) cases = {{"paper", 0, 2, 2}, {"100", 100, 2, 0.5}, {"3d", 64, 3, 0.5}, {"occl-100", 100, 2, 0.5, true}};
-  std::printf(markdown ? "| case | robots | sim s | wall s | real-time | us per robot-step | peak MB | RSS growth MB | bare wall s | bfsim / bare |\n|---|---|---|---|---|---|---|---|---|---|\n"
-                       : "%-7s %7s %7s %9s %10s %12s %8s %9s %10s %8s\n",
-              "case", "robots", "sim_s", "wall_s", "realtime", "us/robot-st", "peak_MB", "growth_MB", "bare_s", "ratio");
+  const Record bin = Record::binary_every_tick, csv10 = Record::csv_every_10;
+  std::vector<Case> cases = {{"paper", 0, 2, 60},
+                             {"100", 100, 2, 20},
+                             {"1000", 1000, 2, 5},
+                             {"10000", 10000, 2, 2},
+                             {"3d", 1000, 3, 5},
+                             {"10000-bin", 10000, 2, 2, false, bin},
+                             {"10000-csv10", 10000, 2, 2, false, csv10},
+                             {"occl-1000", 1000, 2, 5, true},
+                             {"occl-10000", 10000, 2, 2, true}};
+  if (smoke) {
+    cases = {{"paper", 0, 2, 2},        {"100", 100, 2, 0.5},       {"3d", 64, 3, 0.5},
+             {"100-bin", 100, 2, 0.5, false, bin}, {"100-csv10", 100, 2, 0.5, false, csv10},
+             {"occl-100", 100, 2, 0.5, true}};
+  }
+  // Columns 1-10 as before (tools/bench-compare.sh reads wall_s and bare_s by position); the
+  // ceiling columns follow: Bullet's default world alone, bfsim's World alone.
+  std::printf(markdown ? "| case | robots | sim s | wall s | real-time | us per robot-step | peak MB | RSS growth MB | bare wall s | bfsim / bare | Bullet-only wall s | Bullet-only real-time | World-only wall s | World-only real-time |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+                       : "%-11s %7s %7s %9s %10s %12s %8s %9s %10s %8s %9s %10s %9s %10s\n",
+              "case", "robots", "sim_s", "wall_s", "realtime", "us/robot-st", "peak_MB", "growth_MB", "bare_s", "ratio",
+              "bullet_s", "bullet_rt", "world_s", "world_rt");
   for (const Case& c : cases) {
     if (!only.empty() && ("," + only + ",").find("," + c.label + ",") == std::string::npos) continue;
     int fds[2];
@@ -256,16 +361,22 @@ int main(int argc, char** argv) {
     int st = 0;
     waitpid(pid, &st, 0);
     if (!ok) {
-      std::printf("%-7s failed\n", c.label.c_str());
+      std::printf("%-11s failed\n", c.label.c_str());
       return 1;
     }
     const double steps = r.sim / 0.005;
     const double us = r.bfsim_wall / (steps * r.robots) * 1e6;
     const std::string label = c.label == "3d" ? "3d-1000" : c.label;
-    std::printf(markdown ? "| %s | %d | %g | %.3f | %.1fx | %.3f | %.1f | %.1f | %.3f | %.2f |\n"
-                         : "%-7s %7d %7g %9.3f %9.1fx %12.3f %8.1f %9.1f %10.3f %8.2f\n",
+    std::printf(markdown ? "| %s | %d | %g | %.3f | %.2fx | %.3f | %.1f | %.1f | %.3f | %.2f |"
+                         : "%-11s %7d %7g %9.3f %9.2fx %12.3f %8.1f %9.1f %10.3f %8.2f",
                 label.c_str(), r.robots, r.sim, r.bfsim_wall, r.sim / r.bfsim_wall, us, static_cast<double>(r.peak_kb) / 1024.0,
                 static_cast<double>(r.growth_kb) / 1024.0, r.bare_wall, r.bfsim_wall / r.bare_wall);
+    if (r.bullet_wall > 0) {
+      std::printf(markdown ? " %.3f | %.2fx | %.3f | %.2fx |\n" : " %9.3f %9.2fx %9.3f %9.2fx\n", r.bullet_wall,
+                  r.sim / r.bullet_wall, r.world_wall, r.sim / r.world_wall);
+    } else {
+      std::printf(markdown ? " - | - | - | - |\n" : " %9s %10s %9s %10s\n", "-", "-", "-", "-");
+    }
   }
   return 0;
 }
