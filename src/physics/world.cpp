@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <new>
 #include <tuple>
@@ -180,6 +181,207 @@ class RayGrid {
 };
 }  // namespace
 
+// Bullet's dynamics world with shortcuts for bfsim's bodies, which never rotate (angular factor 0,
+// no gyroscopic terms), feel no damping, have no motion states and never sleep: every shortcut
+// does, for such a body, exactly the floating-point operations Bullet would do (or skips work
+// whose result Bullet would throw away), so trajectories are bit for bit those of the plain
+// btDiscreteDynamicsWorld (tests/physics/test_world.cpp steps both side by side). Where a
+// body or a step is outside those conditions, Bullet's own code runs. At 10 000 robots Bullet's
+// own step spent ~20 % of its time integrating rotations (three times per body per step, for
+// CCD, the AABB sweep and the move) and ~25 % converting every body into a solver body and back
+// although no body touched another (tools/bench_sim.cpp, README "Simulation at scale").
+//  * A body whose basis is exactly the identity and whose angular velocity is exactly +0:
+//    Bullet's exponential-map integration returns the identity again (checked on the first body
+//    by seal()), so the predicted transform is the origin moved by v dt and the same basis, and
+//    the inverse world inertia (a function of the basis) need not be recomputed. Bodies over
+//    the CCD motion threshold go through Bullet's own sweep code.
+//  * A step in which no contact manifold holds a point (and there are no joints and no
+//    predictive contacts): the solver has no constraint rows, and what it does to each body is
+//    v += F / m dt (and the same for w). Islands (union-find and sort of all bodies) are then
+//    not built either: they only group the solver's work.
+//  * Gravity is zero and applied by World::step with the command (same additions, same order);
+//    damping is zero (v * pow(1, dt) = v); no motion states to synchronise; DISABLE_DEACTIVATION
+//    bodies make updateActivationState a no-op.
+class PlanarWorld final : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+
+  // Called once all bodies are in: checks the conditions above and turns the shortcuts on.
+  void seal(bool enable) {
+    bool ok = enable && m_constraints.size() == 0 && m_actions.size() == 0 && !m_applySpeculativeContactRestitution &&
+              !m_synchronizeAllMotionStates && m_gravity.isZero();
+    // Kinematic bodies (mass 0) are not in m_nonStaticRigidBodies: Bullet finds them among all
+    // collision objects for saveKinematicState.
+    kinematic_.clear();
+    for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      btRigidBody* b = btRigidBody::upcast(m_collisionObjects[i]);
+      if (b && b->isKinematicObject()) kinematic_.push_back(b);
+    }
+    btRigidBody* probe = nullptr;
+    for (int i = 0; i < m_nonStaticRigidBodies.size() && ok; ++i) {
+      btRigidBody* b = m_nonStaticRigidBodies[i];
+      ok = b->getMotionState() == nullptr && b->getActivationState() == DISABLE_DEACTIVATION;
+      if (b->isStaticOrKinematicObject()) continue;
+      ok = ok && b->getLinearDamping() == 0 && b->getAngularDamping() == 0 &&
+           (b->getFlags() & (BT_ENABLE_GYROSCOPIC_FORCE_EXPLICIT | BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_WORLD |
+                             BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY)) == 0 &&
+           b->getGravity().isZero();
+      if (!probe && upright(*b)) probe = b;
+    }
+    if (ok && probe) {
+      // Bullet's own integration (its compiled code) of a body that does not turn must give
+      // back the same basis bit for bit and the origin moved by v dt, for the shortcut to be exact.
+      btTransform predicted;
+      probe->predictIntegratedTransform(btScalar(0.005), predicted);
+      ok = same_basis(predicted.getBasis(), identity()) &&
+           same(predicted.getOrigin(), probe->getWorldTransform().getOrigin() + probe->getLinearVelocity() * btScalar(0.005));
+    }
+    sealed_ = ok;
+  }
+  bool sealed() const { return sealed_; }
+
+ protected:
+  void saveKinematicState(btScalar dt) override {
+    if (!sealed_) return btDiscreteDynamicsWorld::saveKinematicState(dt);
+    for (btRigidBody* b : kinematic_) {
+      if (b->getActivationState() != ISLAND_SLEEPING) b->saveKinematicState(dt);
+    }
+  }
+
+  void applyGravity() override {
+    if (!sealed_) btDiscreteDynamicsWorld::applyGravity();  // else done by World::step
+  }
+
+  void predictUnconstraintMotion(btScalar dt) override {
+    if (!sealed_) return btDiscreteDynamicsWorld::predictUnconstraintMotion(dt);
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* b = m_nonStaticRigidBodies[i];
+      if (b->isStaticOrKinematicObject()) continue;
+      // applyDamping is v *= pow(1 - 0, dt) = v: skipped.
+      btTransform& interp = b->getInterpolationWorldTransform();
+      if (upright(*b)) {
+        interp.setOrigin(b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
+        interp.setBasis(identity());
+      } else {
+        b->predictIntegratedTransform(dt, interp);
+      }
+    }
+  }
+
+  void createPredictiveContacts(btScalar dt) override {
+    if (!sealed_) return btDiscreteDynamicsWorld::createPredictiveContacts(dt);
+    releasePredictiveContacts();
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* b = m_nonStaticRigidBodies[i];
+      b->setHitFraction(1.f);
+      if (!b->isActive() || b->isStaticOrKinematicObject()) continue;
+      if (!upright(*b) || over_ccd_threshold(*b, dt)) createPredictiveContactsInternal(&b, 1, dt);
+    }
+  }
+
+  void calculateSimulationIslands() override {
+    free_step_ = sealed_ && m_predictiveManifolds.size() == 0 && no_contact_points();
+    if (!free_step_) btDiscreteDynamicsWorld::calculateSimulationIslands();
+  }
+
+ public:
+  void solveConstraints(btContactSolverInfo& info) override {
+    if (!free_step_) return btDiscreteDynamicsWorld::solveConstraints(info);
+    const btScalar dt = info.m_timeStep;
+    // What btSequentialImpulseConstraintSolver does to a body without constraint rows:
+    // initSolverBody (deltas 0, external impulses F / m dt and T I^-1 dt), then writeBackBodies.
+    const btVector3 zero(0, 0, 0);
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* b = m_nonStaticRigidBodies[i];
+      if (b->isStaticOrKinematicObject()) continue;
+      write_back_free(*b, dt, zero);
+    }
+    // Kinematic bodies that share a manifold (without points) with a body are solver bodies
+    // too, and get their velocity written back the same way.
+    btDispatcher* d = getDispatcher();
+    for (int m = 0; m < d->getNumManifolds(); ++m) {
+      const btPersistentManifold* pm = d->getManifoldByIndexInternal(m);
+      const btCollisionObject* o0 = pm->getBody0();
+      const btCollisionObject* o1 = pm->getBody1();
+      if (!o0->isKinematicObject() && !o1->isKinematicObject()) continue;
+      if (o0->getActivationState() == ISLAND_SLEEPING && o1->getActivationState() == ISLAND_SLEEPING) continue;
+      if (!d->needsResponse(o0, o1)) continue;
+      for (const btCollisionObject* o : {o0, o1}) {
+        if (!o->isKinematicObject()) continue;
+        btRigidBody* k = const_cast<btRigidBody*>(btRigidBody::upcast(o));
+        if (k) write_back_free(*k, dt, zero);  // idempotent: (v + 0) + 0
+      }
+    }
+  }
+
+ protected:
+  void integrateTransforms(btScalar dt) override {
+    if (!sealed_) return btDiscreteDynamicsWorld::integrateTransforms(dt);
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* b = m_nonStaticRigidBodies[i];
+      b->setHitFraction(1.f);
+      if (!b->isActive() || b->isStaticOrKinematicObject()) continue;
+      if (!upright(*b) || over_ccd_threshold(*b, dt)) {
+        integrateTransformsInternal(&b, 1, dt);
+        continue;
+      }
+      // proceedToTransform without updateInertiaTensor (the basis did not change).
+      btTransform moved(identity(), b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
+      b->setInterpolationWorldTransform(moved);
+      b->setInterpolationLinearVelocity(b->getLinearVelocity());
+      b->setInterpolationAngularVelocity(b->getAngularVelocity());
+      b->setWorldTransform(moved);
+    }
+  }
+
+  void updateActivationState(btScalar dt) override {
+    if (!sealed_) btDiscreteDynamicsWorld::updateActivationState(dt);  // else every body is DISABLE_DEACTIVATION
+  }
+
+ public:
+  void synchronizeMotionStates() override {
+    if (!sealed_) btDiscreteDynamicsWorld::synchronizeMotionStates();  // else no body has a motion state
+  }
+
+ private:
+  static const btMatrix3x3& identity() { return btMatrix3x3::getIdentity(); }
+  static bool same(const btVector3& a, const btVector3& b) {
+    return std::memcmp(&a[0], &b[0], 3 * sizeof(btScalar)) == 0;
+  }
+  static bool same_basis(const btMatrix3x3& a, const btMatrix3x3& b) {
+    return same(a[0], b[0]) && same(a[1], b[1]) && same(a[2], b[2]);
+  }
+  // Exactly the identity basis and exactly +0 angular velocity.
+  static bool upright(const btRigidBody& b) {
+    static const btVector3 zero(0, 0, 0);
+    return same(b.getAngularVelocity(), zero) && same_basis(b.getWorldTransform().getBasis(), identity());
+  }
+  bool over_ccd_threshold(const btRigidBody& b, btScalar dt) const {
+    if (!getDispatchInfo().m_useContinuous || !b.getCcdSquareMotionThreshold()) return false;
+    const btVector3 moved = b.getWorldTransform().getOrigin() + b.getLinearVelocity() * dt;
+    return b.getCcdSquareMotionThreshold() < (moved - b.getWorldTransform().getOrigin()).length2();
+  }
+  bool no_contact_points() {
+    btDispatcher* d = getDispatcher();
+    for (int m = 0; m < d->getNumManifolds(); ++m) {
+      if (d->getManifoldByIndexInternal(m)->getNumContacts() > 0) return false;
+    }
+    return true;
+  }
+  static void write_back_free(btRigidBody& b, btScalar dt, const btVector3& zero) {
+    const btVector3 force_impulse = b.getTotalForce() * b.getInvMass() * dt;
+    const btVector3 torque_impulse = b.getTotalTorque() * b.getInvInertiaTensorWorld() * dt;
+    btVector3 v = b.getLinearVelocity(), w = b.getAngularVelocity();
+    v += zero;  // writebackVelocityAndTransform: + the (zero) delta velocities
+    w += zero;
+    b.setLinearVelocity(v + force_impulse);
+    b.setAngularVelocity(w + torque_impulse);
+  }
+
+  bool sealed_ = false, free_step_ = false;
+  std::vector<btRigidBody*> kinematic_;
+};
+
 // Bullet's pools of contact manifolds and collision algorithms (4096 of each by default, ~3 MB
 // written at construction) sized to the team: a small team's world is built per run, and in a
 // sweep of paper-sized runs filling those pools was the largest single cost of a run (page
@@ -199,7 +401,7 @@ struct World::Impl {
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  PlanarWorld world{&dispatcher, &broadphase, &solver, &config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;  // robots with the same body share one
   // The bodies live in one contiguous block (Bullet walks them every step: scattered heap
   // blocks cost cache misses), constructed in place and destroyed by ~Impl.
@@ -284,6 +486,7 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     w.bodies.push_back(body);
     w.ray_reach.push_back(sc.bounding_radius(i) * 1.01 + 2 * shape->getMargin() + 1e-6);
   }
+  w.world.seal(true);
 }
 
 World::~World() = default;
@@ -291,14 +494,20 @@ World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
 void World::step(const std::vector<Vec3>& force_W, double dt) {
+  const bool gravity_here = impl_->world.sealed();  // PlanarWorld: gravity with the command
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
     btRigidBody& b = *impl_->bodies[i];
-    if (b.getInvMass() > 0) b.applyCentralForce(bt(force_W[i]));
+    if (b.getInvMass() > 0) {
+      b.applyCentralForce(bt(force_W[i]));
+      if (gravity_here) b.applyGravity();  // what stepSimulation's applyGravity would add, in its order
+    }
   }
   // maxSubSteps = 0: one step of exactly dt (no interpolation, no accumulator drift).
   impl_->world.stepSimulation(dt, 0);
   impl_->ray_grid_fresh = false;
 }
+
+void World::use_reference_stepping(bool on) { impl_->world.seal(!on); }
 
 void World::set_kinematic_position(int i, const Vec3& p_W) {
   btRigidBody& b = *impl_->bodies[i];

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "bfsim/physics/world.hpp"
 
@@ -192,4 +195,82 @@ TEST_CASE("line of sight: the grid query agrees with every body tested, for rand
   }
   CHECK(checked > 2500);
   CHECK(hits > 300);  // the case is not trivially empty
+}
+
+namespace {
+// A crowd that keeps colliding: followers in a tight ring pushed at the centre and at each
+// other by changing forces, a kinematic pusher sweeping through them, a static post, bodies of
+// every shape. In d = 3 the same with spheres and boxes.
+Scenario crowd(int d) {
+  Scenario sc;
+  sc.dimension = d;
+  sc.collision = {0.5, 0.2};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  RobotSpec post;
+  post.name = "post";
+  post.role = Role::leader;
+  post.start_W = post.target_W = Vec3(0, 0, 0);
+  RobotSpec pusher = post;
+  pusher.name = "pusher";
+  pusher.start_W = pusher.target_W = Vec3(-3, 0.1, 0);
+  pusher.body = BodyKind::kinematic;
+  sc.robots = {post, pusher};
+  for (int i = 0; i < 24; ++i) {
+    RobotSpec f;
+    f.name = "F" + std::to_string(i);
+    f.role = Role::follower;
+    const double a = 2 * M_PI * i / 24;
+    f.start_W = Vec3(1.2 * std::cos(a) + 0.05 * u(rng), 1.2 * std::sin(a) + 0.05 * u(rng), d == 3 ? 0.3 * u(rng) : 0.0);
+    f.mass = 1.0 + 0.5 * (i % 3);
+    sc.robots.push_back(f);
+  }
+  return sc;
+}
+
+// Bit-for-bit equality of two vectors (distinguishes -0 from +0).
+bool same_bits(const Vec3& a, const Vec3& b) { return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0; }
+}  // namespace
+
+TEST_CASE("bfsim's stepping shortcuts give Bullet's own trajectory bit for bit, with and without contacts",
+          "[world]") {
+  for (int d : {2, 3}) {
+    const Scenario sc = crowd(d);
+    World fast(sc), reference(sc);
+    reference.use_reference_stepping(true);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<Vec3> f_W(sc.robots.size(), Vec3::Zero());
+    long differing = 0, touching_steps = 0, free_steps = 0;
+    for (int k = 0; k < 1500; ++k) {
+      // Phases: inward push (contacts), free flight outward (no contacts), random shoving.
+      for (std::size_t i = 2; i < sc.robots.size(); ++i) {
+        const Vec3 p = fast.position(static_cast<int>(i));
+        const Vec3 r(u(rng), u(rng), d == 3 ? u(rng) : 0.0);
+        f_W[i] = k < 400 ? Vec3(-30 * p.x(), -30 * p.y(), d == 3 ? -30 * p.z() : 0.0) + 3 * r
+                 : k < 700 ? Vec3(6 * p.x(), 6 * p.y(), 0) : 20 * r;
+      }
+      const double t = 0.005 * k;
+      fast.set_kinematic_position(1, Vec3(-3 + 0.8 * t, 0.1, 0));
+      reference.set_kinematic_position(1, Vec3(-3 + 0.8 * t, 0.1, 0));
+      fast.step(f_W, 0.005);
+      reference.step(f_W, 0.005);
+      double closest = 1e9;
+      for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+        const int ii = static_cast<int>(i);
+        if (!same_bits(fast.position(ii), reference.position(ii)) || !same_bits(fast.velocity(ii), reference.velocity(ii))) {
+          ++differing;
+        }
+        for (std::size_t j = 0; j < i; ++j) {
+          closest = std::min(closest, (fast.position(ii) - fast.position(static_cast<int>(j))).norm());
+        }
+      }
+      (closest < 0.4 + 1e-3 ? touching_steps : free_steps) += 1;
+    }
+    INFO("d = " << d << ": " << touching_steps << " steps with bodies touching, " << free_steps << " without");
+    CHECK(differing == 0);
+    CHECK(touching_steps > 100);  // the contact path (Bullet's solver) was exercised
+    CHECK(free_steps > 100);      // and the contact-free one
+    CHECK(fast.position(1).x() > -2);  // the pusher did sweep through
+  }
 }

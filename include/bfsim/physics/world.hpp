@@ -29,6 +29,10 @@ class World final : public WorldQuery {
   // Applies `force_W[i]` [N] to each dynamic robot for one step of `dt` [s], then steps Bullet.
   void step(const std::vector<Vec3>& force_W, double dt);
 
+  // Steps with Bullet's own per-body code instead of bfsim's shortcuts for bodies that never
+  // rotate (the default): the results are the same bit for bit; tests compare the two.
+  void use_reference_stepping(bool on);
+
   // Moves kinematic body i to p_W [m] by the next step (Bullet gives it the velocity of the
   // displacement over that step, so it pushes what it meets); no effect on other kinds.
   void set_kinematic_position(int i, const Vec3& p_W);
