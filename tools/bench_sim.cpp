@@ -20,6 +20,7 @@
 //
 // Usage: build/bench_sim [--smoke] [--markdown]
 //          [--cases paper,100,1000,10000,3d,10000-bin,10000-csv10,occl-1000,occl-10000]
+//          [--only bfsim|bare|bullet|world]   (one loop, once per case: for perf record)
 #include <btBulletDynamicsCommon.h>
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -311,15 +312,33 @@ Result run_case(const Case& c) {
   return res;
 }
 
+// One loop alone, once (for profiling): its wall time [s].
+double run_one_loop(const Case& c, const std::string& loop) {
+  GenerateOptions g;
+  g.robots = std::max(c.robots, 3);
+  g.dimension = c.dimension;
+  g.leaders = std::max(2, c.robots / 10);
+  g.seed = 1;
+  Scenario sc = c.robots == 0 ? load_scenario(BFSIM_SOURCE_DIR "/scenarios/paper_square.yaml")
+                              : parse_scenario(generate_scenario(g), "generated");
+  sc.duration = c.seconds;
+  const Model m = make_model(sc);
+  if (loop == "bare") return bare_loop(m.scenario, m.ticks, m.steps_per_tick);
+  if (loop == "bullet") return bullet_loop(m.scenario, m.ticks, m.steps_per_tick);
+  if (loop == "world") return world_loop(m.scenario, m.ticks, m.steps_per_tick);
+  return simulate(m).wall_seconds;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   bool smoke = false, markdown = false;
-  std::string only;
+  std::string only, loop;
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--smoke")) smoke = true;
     if (!std::strcmp(argv[k], "--markdown")) markdown = true;
     if (!std::strcmp(argv[k], "--cases") && k + 1 < argc) only = argv[++k];
+    if (!std::strcmp(argv[k], "--only") && k + 1 < argc) loop = argv[++k];
   }
   const Record bin = Record::binary_every_tick, csv10 = Record::csv_every_10;
   std::vector<Case> cases = {{"paper", 0, 2, 60},
@@ -335,6 +354,14 @@ int main(int argc, char** argv) {
     cases = {{"paper", 0, 2, 2},        {"100", 100, 2, 0.5},       {"3d", 64, 3, 0.5},
              {"100-bin", 100, 2, 0.5, false, bin}, {"100-csv10", 100, 2, 0.5, false, csv10},
              {"occl-100", 100, 2, 0.5, true}};
+  }
+  if (!loop.empty()) {
+    for (const Case& c : cases) {
+      if (!only.empty() && ("," + only + ",").find("," + c.label + ",") == std::string::npos) continue;
+      const double wall = run_one_loop(c, loop);
+      std::printf("%-11s %s %.3f s, %.2fx real time\n", c.label.c_str(), loop.c_str(), wall, c.seconds / wall);
+    }
+    return 0;
   }
   // Columns 1-10 as before (tools/bench-compare.sh reads wall_s and bare_s by position); the
   // ceiling columns follow: Bullet's default world alone, bfsim's World alone.

@@ -237,6 +237,9 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
            same(predicted.getOrigin(), probe->getWorldTransform().getOrigin() + probe->getLinearVelocity() * btScalar(0.005));
     }
     sealed_ = ok;
+    // Sealed, World::step clears the forces before applying them rather than Bullet after the
+    // step: either way none may be left over at the switch.
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) m_nonStaticRigidBodies[i]->clearForces();
   }
   bool sealed() const { return sealed_; }
 
@@ -252,30 +255,35 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     if (!sealed_) btDiscreteDynamicsWorld::applyGravity();  // else done by World::step
   }
 
+  // predictUnconstraintMotion and createPredictiveContacts in one pass over the bodies: the first
+  // only writes each body's interpolation transform (damping is v *= pow(1 - 0, dt) = v), which
+  // the second's CCD sweeps do not read (they test the other bodies at their world transforms).
   void predictUnconstraintMotion(btScalar dt) override {
-    if (!sealed_) return btDiscreteDynamicsWorld::predictUnconstraintMotion(dt);
-    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
-      btRigidBody* b = m_nonStaticRigidBodies[i];
-      if (b->isStaticOrKinematicObject()) continue;
-      // applyDamping is v *= pow(1 - 0, dt) = v: skipped.
-      btTransform& interp = b->getInterpolationWorldTransform();
-      if (upright(*b)) {
-        interp.setOrigin(b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
-        interp.setBasis(identity());
-      } else {
-        b->predictIntegratedTransform(dt, interp);
-      }
-    }
+    if (!sealed_) btDiscreteDynamicsWorld::predictUnconstraintMotion(dt);
   }
 
   void createPredictiveContacts(btScalar dt) override {
     if (!sealed_) return btDiscreteDynamicsWorld::createPredictiveContacts(dt);
     releasePredictiveContacts();
+    const bool ccd = getDispatchInfo().m_useContinuous;
     for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
       btRigidBody* b = m_nonStaticRigidBodies[i];
+      const bool dynamic = !b->isStaticOrKinematicObject();
+      btTransform& interp = b->getInterpolationWorldTransform();
+      const bool up = dynamic && upright(*b);
+      if (up) {
+        interp.setOrigin(b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
+        interp.setBasis(identity());
+      } else if (dynamic) {
+        b->predictIntegratedTransform(dt, interp);
+      }
       b->setHitFraction(1.f);
-      if (!b->isActive() || b->isStaticOrKinematicObject()) continue;
-      if (!upright(*b) || over_ccd_threshold(*b, dt)) createPredictiveContactsInternal(&b, 1, dt);
+      if (!b->isActive() || !dynamic) continue;
+      // For an upright body the predicted origin is the one just written.
+      if (!up || (ccd && b->getCcdSquareMotionThreshold() &&
+                  b->getCcdSquareMotionThreshold() < (interp.getOrigin() - b->getWorldTransform().getOrigin()).length2())) {
+        createPredictiveContactsInternal(&b, 1, dt);
+      }
     }
   }
 
@@ -288,14 +296,8 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   void solveConstraints(btContactSolverInfo& info) override {
     if (!free_step_) return btDiscreteDynamicsWorld::solveConstraints(info);
     const btScalar dt = info.m_timeStep;
-    // What btSequentialImpulseConstraintSolver does to a body without constraint rows:
-    // initSolverBody (deltas 0, external impulses F / m dt and T I^-1 dt), then writeBackBodies.
     const btVector3 zero(0, 0, 0);
-    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
-      btRigidBody* b = m_nonStaticRigidBodies[i];
-      if (b->isStaticOrKinematicObject()) continue;
-      write_back_free(*b, dt, zero);
-    }
+    // The dynamic bodies' velocities: in integrateTransforms' pass (write_back_free).
     // Kinematic bodies that share a manifold (without points) with a body are solver bodies
     // too, and get their velocity written back the same way.
     btDispatcher* d = getDispatcher();
@@ -315,23 +317,40 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   }
 
  protected:
+  // In a step without contact points this pass also does the solver's work on each body
+  // (write_back_free) just before moving it: the same operations in the same order per body, and
+  // the CCD sweeps of integrateTransformsInternal read the other bodies' world transforms only
+  // (which, as in Bullet, are moved for the bodies before this one and not after).
   void integrateTransforms(btScalar dt) override {
     if (!sealed_) return btDiscreteDynamicsWorld::integrateTransforms(dt);
+    const btVector3 zero(0, 0, 0);
+    const bool ccd = getDispatchInfo().m_useContinuous;
     for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
       btRigidBody* b = m_nonStaticRigidBodies[i];
+      const bool dynamic = !b->isStaticOrKinematicObject();
+      if (free_step_ && dynamic) write_back_free(*b, dt, zero);
       b->setHitFraction(1.f);
-      if (!b->isActive() || b->isStaticOrKinematicObject()) continue;
-      if (!upright(*b) || over_ccd_threshold(*b, dt)) {
+      if (!b->isActive() || !dynamic) continue;
+      if (!upright(*b)) {
+        integrateTransformsInternal(&b, 1, dt);
+        continue;
+      }
+      const btTransform moved(identity(), b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
+      if (ccd && b->getCcdSquareMotionThreshold() &&
+          b->getCcdSquareMotionThreshold() < (moved.getOrigin() - b->getWorldTransform().getOrigin()).length2()) {
         integrateTransformsInternal(&b, 1, dt);
         continue;
       }
       // proceedToTransform without updateInertiaTensor (the basis did not change).
-      btTransform moved(identity(), b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
       b->setInterpolationWorldTransform(moved);
       b->setInterpolationLinearVelocity(b->getLinearVelocity());
       b->setInterpolationAngularVelocity(b->getAngularVelocity());
       b->setWorldTransform(moved);
     }
+  }
+
+  void clearForces() override {
+    if (!sealed_) btDiscreteDynamicsWorld::clearForces();  // else World::step clears before applying
   }
 
   void updateActivationState(btScalar dt) override {
@@ -355,11 +374,6 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   static bool upright(const btRigidBody& b) {
     static const btVector3 zero(0, 0, 0);
     return same(b.getAngularVelocity(), zero) && same_basis(b.getWorldTransform().getBasis(), identity());
-  }
-  bool over_ccd_threshold(const btRigidBody& b, btScalar dt) const {
-    if (!getDispatchInfo().m_useContinuous || !b.getCcdSquareMotionThreshold()) return false;
-    const btVector3 moved = b.getWorldTransform().getOrigin() + b.getLinearVelocity() * dt;
-    return b.getCcdSquareMotionThreshold() < (moved - b.getWorldTransform().getOrigin()).length2();
   }
   bool no_contact_points() {
     btDispatcher* d = getDispatcher();
@@ -494,12 +508,15 @@ World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
 void World::step(const std::vector<Vec3>& force_W, double dt) {
-  const bool gravity_here = impl_->world.sealed();  // PlanarWorld: gravity with the command
+  // PlanarWorld (sealed): the forces are cleared here, before the command, instead of after the
+  // previous step, and gravity is added right after it as stepSimulation's applyGravity would.
+  const bool sealed = impl_->world.sealed();
   for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
     btRigidBody& b = *impl_->bodies[i];
     if (b.getInvMass() > 0) {
+      if (sealed) b.clearForces();
       b.applyCentralForce(bt(force_W[i]));
-      if (gravity_here) b.applyGravity();  // what stepSimulation's applyGravity would add, in its order
+      if (sealed) b.applyCentralForce(b.getGravity());  // btRigidBody::applyGravity of a dynamic body
     }
   }
   // maxSubSteps = 0: one step of exactly dt (no interpolation, no accumulator drift).
