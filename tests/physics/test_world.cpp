@@ -236,7 +236,7 @@ TEST_CASE("bfsim's stepping shortcuts give Bullet's own trajectory bit for bit, 
           "[world]") {
   for (int d : {2, 3}) {
     const Scenario sc = crowd(d);
-    World fast(sc), reference(sc);
+    World fast(sc), reference(sc), switched(sc);  // switched: shortcuts off from step 750 on
     reference.use_reference_stepping(true);
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-1, 1);
@@ -251,15 +251,18 @@ TEST_CASE("bfsim's stepping shortcuts give Bullet's own trajectory bit for bit, 
                  : k < 700 ? Vec3(6 * p.x(), 6 * p.y(), 0) : 20 * r;
       }
       const double t = 0.005 * k;
-      fast.set_kinematic_position(1, Vec3(-3 + 0.8 * t, 0.1, 0));
-      reference.set_kinematic_position(1, Vec3(-3 + 0.8 * t, 0.1, 0));
-      fast.step(f_W, 0.005);
-      reference.step(f_W, 0.005);
+      if (k == 750) switched.use_reference_stepping(true);
+      for (World* w : {&fast, &reference, &switched}) {
+        w->set_kinematic_position(1, Vec3(-3 + 0.8 * t, 0.1, 0));
+        w->step(f_W, 0.005);
+      }
       double closest = 1e9;
       for (std::size_t i = 0; i < sc.robots.size(); ++i) {
         const int ii = static_cast<int>(i);
-        if (!same_bits(fast.position(ii), reference.position(ii)) || !same_bits(fast.velocity(ii), reference.velocity(ii))) {
-          ++differing;
+        for (const World* w : {&fast, &switched}) {
+          if (!same_bits(w->position(ii), reference.position(ii)) || !same_bits(w->velocity(ii), reference.velocity(ii))) {
+            ++differing;
+          }
         }
         for (std::size_t j = 0; j < i; ++j) {
           closest = std::min(closest, (fast.position(ii) - fast.position(static_cast<int>(j))).norm());
