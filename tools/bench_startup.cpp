@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <future>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -60,9 +61,26 @@ Times measure(const std::string& file) {
   t0 = Clock::now();
   const Formation f = build_formation(sc);
   const double whole = since(t0);
+  // The three solves as build_formation runs them: lambda_min(B_ff) on a second thread beside
+  // lambda_max(B_ff) and lambda_max(L) (L, the graph Laplacian, assembled outside the clock).
+  std::vector<Eigen::Triplet<double>> lt;
+  std::vector<double> degree(f.n, 0.0);
+  for (const Edge& e : f.edges) {
+    lt.emplace_back(e.i, e.j, -1.0);
+    lt.emplace_back(e.j, e.i, -1.0);
+    degree[e.i] += 1;
+    degree[e.j] += 1;
+  }
+  for (int i = 0; i < f.n; ++i) lt.emplace_back(i, i, degree[i]);
+  Eigen::SparseMatrix<double> L(f.n, f.n);
+  L.setFromTriplets(lt.begin(), lt.end());
   t0 = Clock::now();
-  (void)lambda_max_psd_verified(f.B_ff, 400);
-  (void)lambda_min_psd_verified(f.B_ff, 400);
+  {
+    auto lmin = std::async(std::launch::async, [&f] { return lambda_min_psd_verified(f.B_ff, 400); });
+    (void)lambda_max_psd_verified(f.B_ff, 400);
+    (void)lambda_max_psd_verified(L, 400);
+    (void)lmin.get();
+  }
   t.s[4] = since(t0);
   t.s[3] = std::max(0.0, whole - t.s[4]);
   // make_model = validate + build_formation + sensor + law: the rest is its remainder.

@@ -2,6 +2,7 @@
 #include "bfsim/model/formation.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/MatOp/SparseSymShiftSolve.h>
@@ -9,6 +10,7 @@
 #include <Spectra/SymEigsSolver.h>
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -34,6 +36,14 @@ constexpr double kResidualTol = 1e-10;
 // Spectra's tolerance on the retries: looser than the first attempt's 1e-12 (clustered spectra,
 // e.g. long paths and cycles, converge far faster) but still 10x inside kResidualTol.
 constexpr double kWideTol = 1e-11;
+// lambda_max on the sparse path: Spectra's relative tolerance and the accepted residual, relative
+// to max|a_ii| as above. lambda_max only scales the singularity threshold (1e-9 lambda_max) and is
+// printed; Lanczos' Ritz value is a Rayleigh quotient, <= lambda_max, and its error is of order
+// residual^2 / gap: on the generated lattices the value agrees with the 1e-12 solve to ~1e-11
+// relative at a third of the restarts (the top of the spectrum is clustered). Residual <= 1e-6
+// still puts an eigenvalue within 1e-6 max|a_ii| of the value.
+constexpr double kMaxTol = 1e-7;
+constexpr double kMaxResidualTol = 1e-6;
 
 double dense_extreme(const SpMat& A, bool smallest) {
   const Eigen::MatrixXd D(A);
@@ -82,7 +92,7 @@ Bounds bounds_of(const SpMat& A) {
 // bounds that the extreme eigenvalue must satisfy. Returns the residual, or an empty optional
 // with `why` set.
 std::optional<double> verify(const SpMat& A, const Bounds& b, double value, Eigen::VectorXd v,
-                             bool smallest, std::string& why) {
+                             bool smallest, std::string& why, double residual_tol = kResidualTol) {
   std::ostringstream o;
   const double nv = v.norm();
   if (!std::isfinite(value) || !(nv > 0) || !std::isfinite(nv)) {
@@ -92,7 +102,7 @@ std::optional<double> verify(const SpMat& A, const Bounds& b, double value, Eige
   }
   v /= nv;
   const double r = (A * v - value * v).norm();
-  const double tol = kResidualTol * std::max(b.scale, std::numeric_limits<double>::min());
+  const double tol = residual_tol * std::max(b.scale, std::numeric_limits<double>::min());
   const double slack = tol + 1e-12 * b.radius;
   if (!(r <= tol)) {
     o << "residual " << r << " > " << tol << " (value " << value << ")";
@@ -169,6 +179,36 @@ std::optional<EigenEstimate> power_max(const SpMat& A, const Bounds& b, std::str
   return std::nullopt;
 }
 
+// Spectra's shift-and-invert operator y = (A - sigma I)^-1 x by a sparse Cholesky (LDL^T)
+// factorisation: for sigma < 0 and A >= 0, A - sigma I is positive definite. Cheaper than the
+// SparseLU of Spectra's SparseSymShiftSolve (one triangle, no pivoting): 0.24 s against 0.62 s
+// of CPU for lambda_min(B_ff) of the 10 000-robot lattice.
+class LdltShiftSolve {
+ public:
+  using Scalar = double;
+  explicit LdltShiftSolve(const SpMat& A) : A_(A) {}
+  Eigen::Index rows() const { return A_.rows(); }
+  Eigen::Index cols() const { return A_.cols(); }
+  void set_shift(double sigma) {
+    SpMat I(A_.rows(), A_.cols());
+    I.setIdentity();
+    const SpMat M = A_ - sigma * I;
+    ldlt_.compute(M);
+    if (ldlt_.info() != Eigen::Success) {
+      throw std::runtime_error("SimplicialLDLT of A - sigma I failed (not positive definite?)");
+    }
+  }
+  void perform_op(const double* x_in, double* y_out) const {
+    Eigen::Map<const Eigen::VectorXd> x(x_in, A_.rows());
+    Eigen::Map<Eigen::VectorXd> y(y_out, A_.rows());
+    y.noalias() = ldlt_.solve(x);
+  }
+
+ private:
+  const SpMat& A_;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt_;
+};
+
 [[noreturn]] void fail(const char* what, Eigen::Index n, const std::vector<std::string>& trail) {
   std::ostringstream o;
   o << what << ": no method gave a verified eigenvalue for a " << n << "x" << n << " matrix";
@@ -205,8 +245,8 @@ EigenEstimate lambda_max_impl(const SpMat& A, int dense_limit, std::vector<std::
   {
     Spectra::SparseSymMatProd<double> op(A);
     Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, krylov_size(n));
-    if (auto got = run_spectra(eigs, Spectra::SortRule::LargestAlge, 2000, 1e-12, nullptr, why)) {
-      if (auto r = verify(A, b, got->first, got->second, false, why)) {
+    if (auto got = run_spectra(eigs, Spectra::SortRule::LargestAlge, 2000, kMaxTol, nullptr, why)) {
+      if (auto r = verify(A, b, got->first, got->second, false, why, kMaxResidualTol)) {
         return {got->first, *r, EigenMethod::lanczos};
       }
     }
@@ -265,6 +305,18 @@ EigenEstimate lambda_min_psd_verified(const SpMat& A, int dense_limit) {
   // eigenvalue nearest sigma is lambda_min because A >= 0. Scale from Gershgorin's bound
   // (>= lambda_max): no second eigensolve.
   const double sigma = -1e-3 * b.radius;
+  try {
+    LdltShiftSolve op(A);
+    Spectra::SymEigsShiftSolver<LdltShiftSolve> eigs(op, 1, krylov_size(n), sigma);
+    if (auto got = run_spectra(eigs, Spectra::SortRule::LargestMagn, 2000, 1e-12, nullptr, why)) {
+      if (auto r = verify(A, b, got->first, got->second, true, why)) {
+        return {got->first, *r, EigenMethod::lanczos};
+      }
+    }
+  } catch (const std::exception& e) {
+    why = std::string("threw: ") + e.what();
+  }
+  trail.push_back("Spectra shift-invert, LDL^T (ncv " + std::to_string(krylov_size(n)) + "): " + why);
   for (int attempt = 0; attempt < 2; ++attempt) {
     const int ncv = attempt == 0 ? krylov_size(n) : wide_krylov_size(n);
     try {
@@ -419,14 +471,18 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   // Lemma 1. B depends on bearings only, so it is invariant to the formation's scale; the
   // singularity threshold is relative to ||B_ff|| (= lambda_max), i.e. to the graph's degree.
   Uniqueness& u = f.uniqueness;
+  // The sparse solves are independent: lambda_min(B_ff) on a second thread while this one finds
+  // lambda_max(B_ff) and lambda_max(L) below (each result is the same as computed alone).
+  const bool concurrent = f.B_ff.rows() > opt.dense_limit && f.B_ff.rows() >= 3;
+  std::future<EigenEstimate> bff_min_async;
+  if (concurrent) {
+    bff_min_async = std::async(std::launch::async, [&f, &opt] {
+      return lambda_min_psd_verified(f.B_ff, opt.dense_limit);
+    });
+  }
   const EigenEstimate bff_max = lambda_max_psd_verified(f.B_ff, opt.dense_limit);
-  const EigenEstimate bff_min = lambda_min_psd_verified(f.B_ff, opt.dense_limit);
   u.lambda_max_Bff = bff_max.value;
   u.lambda_max_method = bff_max.method;
-  u.lambda_min_Bff = bff_min.value;
-  u.lambda_min_method = bff_min.method;
-  u.threshold = 1e-9 * std::max(u.lambda_max_Bff, 1.0);
-  u.holds = u.lambda_min_Bff > u.threshold;
 
   // ||H_bar|| = ||H||: sqrt of the largest eigenvalue of the graph Laplacian L = H^T H.
   std::vector<Eigen::Triplet<double>> lt;
@@ -443,6 +499,14 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   const EigenEstimate l_max = lambda_max_psd_verified(L, opt.dense_limit);
   f.H_norm = std::sqrt(std::max(0.0, l_max.value));
   f.H_norm_method = l_max.method;
+
+  // get() rethrows the solver's exception, if any.
+  const EigenEstimate bff_min =
+      concurrent ? bff_min_async.get() : lambda_min_psd_verified(f.B_ff, opt.dense_limit);
+  u.lambda_min_Bff = bff_min.value;
+  u.lambda_min_method = bff_min.method;
+  u.threshold = 1e-9 * std::max(u.lambda_max_Bff, 1.0);
+  u.holds = u.lambda_min_Bff > u.threshold;
 
   // p~* = p* - 1 (x) centroid.
   Vec3 centroid = Vec3::Zero();

@@ -5,8 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
+#include <optional>
 #include <unordered_set>
+#include <utility>
+#include <vector>
 
 #include "bfsim/control/registry.hpp"
 #include "bfsim/spec/geometry.hpp"
@@ -383,6 +387,55 @@ void check_robot(const Checker& ck, const Scenario& sc, int k) {
 // Two bodies closer than the sum of their bounding radii overlap; two points that coincide
 // (spec/geometry.hpp) have no bearing, whatever the radii. Sweep-and-prune along the axis of
 // widest spread (a team on a line x = 0 must not make it O(n^2)): O(n log n) for spread teams.
+// Whether some pair of points is flagged by check_spacing's test (closer than the sum of their
+// bounding radii, or coincident), found in linear time: points binned into cells of side
+// `window` (>= 2 r_max, >= every coincidence distance), each compared with the points of its
+// 3^d neighbouring cells. Returns nullopt when the extent is too large for the cell keys (or a
+// coordinate is not finite): the caller's sweep decides then.
+std::optional<bool> any_close_pair(const Scenario& sc, const std::vector<Vec3>& p,
+                                   const std::vector<double>& radius, double window) {
+  const int n = static_cast<int>(p.size());
+  const int d = sc.dimension;
+  constexpr double kMaxCells = 1 << 20;  // per axis: 21 bits of a 64-bit key each
+  Vec3 lo = p[0];
+  for (const Vec3& q : p) {
+    if (!q.allFinite()) return std::nullopt;
+    lo = lo.cwiseMin(q);
+  }
+  std::vector<std::pair<std::uint64_t, int>> cell(n);
+  std::uint64_t c[3] = {0, 0, 0};
+  auto key = [](const std::uint64_t* k) { return k[0] | (k[1] << 21) | (k[2] << 42); };
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < d; ++k) {
+      const double x = std::floor((p[i][k] - lo[k]) / window);
+      if (!(x >= 0 && x < kMaxCells - 2)) return std::nullopt;
+      c[k] = static_cast<std::uint64_t>(x) + 1;  // + 1: the cell below is never negative
+    }
+    cell[i] = {key(c), i};
+  }
+  std::sort(cell.begin(), cell.end());
+  std::uint64_t nb[3] = {0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < d; ++k) {
+      c[k] = static_cast<std::uint64_t>(std::floor((p[i][k] - lo[k]) / window)) + 1;
+    }
+    const int cells = d == 2 ? 9 : 27;
+    for (int m = 0; m < cells; ++m) {
+      int rest = m;
+      for (int k = 0; k < d; ++k, rest /= 3) nb[k] = c[k] + rest % 3 - 1;
+      const std::uint64_t want = key(nb);
+      auto it = std::lower_bound(cell.begin(), cell.end(), std::make_pair(want, 0));
+      for (; it != cell.end() && it->first == want; ++it) {
+        const int j = it->second;
+        if (j == i) continue;
+        const double dist = (p[j] - p[i]).norm();
+        if (dist < radius[i] + radius[j] || coincident(p[i], p[j])) return true;
+      }
+    }
+  }
+  return false;
+}
+
 void check_spacing(const Checker& ck, const Scenario& sc, bool targets) {
   const bool uniform = sc.uniform_bodies();
   auto pos = [&](int i) -> const Vec3& {
@@ -402,6 +455,18 @@ void check_spacing(const Checker& ck, const Scenario& sc, bool targets) {
   }
   // Coincident points are within 1e-12 * max(1, |p|) of each other (a little margin on top).
   const double window = std::max(2.0 * r_max, 2e-12 * p_max);
+  // The sweep below compares every pair within `window` along one axis: n^1.5 pairs on a lattice
+  // (a whole column each). It only reports; the binned pre-pass says in linear time whether it
+  // has anything to report.
+  {
+    std::vector<Vec3> p(sc.robots.size());
+    std::vector<double> radius(sc.robots.size());
+    for (int i = 0; i < sc.n(); ++i) {
+      p[i] = pos(i);
+      radius[i] = sc.bounding_radius(i);
+    }
+    if (!p.empty() && any_close_pair(sc, p, radius, window) == std::optional<bool>(false)) return;
+  }
   std::vector<int> order(sc.robots.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int x, int y) { return pos(x)[axis] < pos(y)[axis]; });
