@@ -5,11 +5,12 @@
 // and FCL trees built, one control tick). Also the growth per 10x robots, to show which stages
 // are linear. Not a timed test: CI runs `--smoke`.
 //
-// Usage: build/bench_startup [--smoke] [--markdown] [--sizes 1000,10000,100000] [--repeat N]
+// Usage: build/bench_startup [--smoke] [--markdown] [--cpu] [--sizes 1000,10000,100000] [--repeat N]
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -38,27 +39,40 @@ struct Times {
   double s[kStages] = {};
 };
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// --cpu: process CPU time (all threads) instead of wall time; steadier on a loaded machine, but
+// it counts the second eigen-solve thread's work instead of hiding it.
+bool g_cpu = false;
+
+double now_s() {
+  if (g_cpu) {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+
+double since(double t0) { return now_s() - t0; }
 
 Times measure(const std::string& file) {
   Times t;
-  auto t0 = Clock::now();
+  auto t0 = now_s();
   const auto start = t0;
   std::ifstream in(file, std::ios::binary);
   std::stringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();
   t.s[0] = since(t0);
-  t0 = Clock::now();
+  t0 = now_s();
   Scenario sc = parse_scenario(text, file);  // includes one validate()
   t.s[1] = since(t0);
-  t0 = Clock::now();
+  t0 = now_s();
   validate(sc);
   t.s[2] = since(t0);
   t.s[1] -= t.s[2];  // parse alone
   // The formation without its eigen-checks is not a public step: time build_formation whole
   // and the three eigen-solves it contains on their own, and report the difference.
-  t0 = Clock::now();
+  t0 = now_s();
   const Formation f = build_formation(sc);
   const double whole = since(t0);
   // The three solves as build_formation runs them: lambda_min(B_ff) on a second thread beside
@@ -74,7 +88,7 @@ Times measure(const std::string& file) {
   for (int i = 0; i < f.n; ++i) lt.emplace_back(i, i, degree[i]);
   Eigen::SparseMatrix<double> L(f.n, f.n);
   L.setFromTriplets(lt.begin(), lt.end());
-  t0 = Clock::now();
+  t0 = now_s();
   {
     auto lmin = std::async(std::launch::async, [&f] { return lambda_min_psd_verified(f.B_ff, 400); });
     (void)lambda_max_psd_verified(f.B_ff, 400);
@@ -84,10 +98,10 @@ Times measure(const std::string& file) {
   t.s[4] = since(t0);
   t.s[3] = std::max(0.0, whole - t.s[4]);
   // make_model = validate + build_formation + sensor + law: the rest is its remainder.
-  t0 = Clock::now();
+  t0 = now_s();
   Model m = make_model(sc, true);
   t.s[5] = std::max(0.0, since(t0) - whole - t.s[2]);
-  t0 = Clock::now();
+  t0 = now_s();
   State s(m);
   control_tick(m, s);
   t.s[6] = since(t0);
@@ -106,6 +120,7 @@ int main(int argc, char** argv) {
   for (int k = 1; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--smoke")) smoke = true;
     if (!std::strcmp(argv[k], "--markdown")) markdown = true;
+    if (!std::strcmp(argv[k], "--cpu")) g_cpu = true;
     if (!std::strcmp(argv[k], "--repeat") && k + 1 < argc) repeat = std::max(1, std::atoi(argv[++k]));
     if (!std::strcmp(argv[k], "--sizes") && k + 1 < argc) {
       sizes.clear();

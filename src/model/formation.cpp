@@ -10,6 +10,7 @@
 #include <Spectra/SymEigsSolver.h>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <future>
 #include <limits>
 #include <numeric>
@@ -209,6 +210,83 @@ class LdltShiftSolve {
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt_;
 };
 
+// The closest pair of points and its distance, as the x-sweep of build_formation finds it: the
+// minimum of (p_b - p_a).norm() over pairs, and of the pairs at that distance the one first in
+// the sweep's order (smallest rank in `order`, then the other's smallest rank), returned as
+// (lower index, higher index). Points are binned into cubes of side s, an estimate of the typical
+// spacing from the bounding box: every pair closer than s lies in neighbouring cubes, so once a
+// pair within s is found the minimum is exact. Returns nullopt (the caller sweeps) when no pair
+// is within s, when the cubes would be too many for the keys, or when the cubes are so crowded
+// that the distance tests exceed 64 per point.
+std::optional<std::pair<double, std::pair<int, int>>> closest_pair_binned(
+    const std::vector<Vec3>& p, const std::vector<int>& order) {
+  const int n = static_cast<int>(p.size());
+  if (n < 64) return std::nullopt;  // the sweep is as fast
+  Vec3 lo = p[0], hi = p[0];
+  for (const Vec3& q : p) {
+    if (!q.allFinite()) return std::nullopt;
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Vec3 extent = hi - lo;
+  int dims = 0;
+  double volume = 1;
+  for (int k = 0; k < 3; ++k) {
+    if (extent[k] > 0) {
+      ++dims;
+      volume *= extent[k];
+    }
+  }
+  if (dims == 0) return std::nullopt;
+  // Side: twice the edge of a cube holding one point on average (a lattice's spacing or so).
+  const double s = 2.0 * std::pow(volume / n, 1.0 / dims);
+  constexpr double kMaxCells = 1 << 20;
+  for (int k = 0; k < 3; ++k) {
+    if (!(s > 0) || !(extent[k] / s < kMaxCells - 2)) return std::nullopt;
+  }
+  auto cell_of = [&](const Vec3& q, int k) {
+    return static_cast<std::uint64_t>(std::floor((q[k] - lo[k]) / s)) + 1;
+  };
+  auto key = [](std::uint64_t x, std::uint64_t y, std::uint64_t z) { return x | (y << 21) | (z << 42); };
+  std::vector<std::pair<std::uint64_t, int>> cell(n);
+  for (int i = 0; i < n; ++i) cell[i] = {key(cell_of(p[i], 0), cell_of(p[i], 1), cell_of(p[i], 2)), i};
+  std::sort(cell.begin(), cell.end());
+  std::vector<int> rank(n);
+  for (int r = 0; r < n; ++r) rank[order[r]] = r;
+  double best = std::numeric_limits<double>::infinity();
+  std::pair<int, int> best_rank{n, n};  // (rank of the pair's first point in the sweep, other's)
+  long tests = 0;
+  const long max_tests = 64L * n;
+  const int span[3] = {extent[0] > 0 ? 1 : 0, extent[1] > 0 ? 1 : 0, extent[2] > 0 ? 1 : 0};
+  for (int i = 0; i < n; ++i) {
+    const std::uint64_t c[3] = {cell_of(p[i], 0), cell_of(p[i], 1), cell_of(p[i], 2)};
+    for (int dx = -span[0]; dx <= span[0]; ++dx) {
+      for (int dy = -span[1]; dy <= span[1]; ++dy) {
+        for (int dz = -span[2]; dz <= span[2]; ++dz) {
+          const std::uint64_t want = key(c[0] + dx, c[1] + dy, c[2] + dz);
+          auto it = std::lower_bound(cell.begin(), cell.end(), std::make_pair(want, 0));
+          for (; it != cell.end() && it->first == want; ++it) {
+            const int j = it->second;
+            if (rank[j] <= rank[i]) continue;  // each pair once, i first in the sweep's order
+            if (++tests > max_tests) return std::nullopt;
+            const double dist = (p[j] - p[i]).norm();
+            const std::pair<int, int> r{rank[i], rank[j]};
+            if (dist < best || (dist == best && r < best_rank)) {
+              best = dist;
+              best_rank = r;
+            }
+          }
+        }
+      }
+    }
+  }
+  // A closer pair may straddle non-neighbouring cubes unless best < s (a margin for the rounding
+  // of the cube indices).
+  if (!(best < 0.999 * s)) return std::nullopt;
+  const int a = order[best_rank.first], b = order[best_rank.second];
+  return std::make_pair(best, std::make_pair(std::min(a, b), std::max(a, b)));
+}
+
 [[noreturn]] void fail(const char* what, Eigen::Index n, const std::vector<std::string>& trail) {
   std::ostringstream o;
   o << what << ": no method gave a verified eigenvalue for a " << n << "x" << n << " matrix";
@@ -305,18 +383,23 @@ EigenEstimate lambda_min_psd_verified(const SpMat& A, int dense_limit) {
   // eigenvalue nearest sigma is lambda_min because A >= 0. Scale from Gershgorin's bound
   // (>= lambda_max): no second eigensolve.
   const double sigma = -1e-3 * b.radius;
-  try {
-    LdltShiftSolve op(A);
-    Spectra::SymEigsShiftSolver<LdltShiftSolve> eigs(op, 1, krylov_size(n), sigma);
-    if (auto got = run_spectra(eigs, Spectra::SortRule::LargestMagn, 2000, 1e-12, nullptr, why)) {
-      if (auto r = verify(A, b, got->first, got->second, true, why)) {
-        return {got->first, *r, EigenMethod::lanczos};
+  // The simplicial LDL^T pays on sparse rows (a lattice's 12-30 per row); on dense ones (complete
+  // graphs) the supernodal SparseLU below is the faster factorisation.
+  const bool sparse_rows = static_cast<double>(A.nonZeros()) <= 64.0 * static_cast<double>(n);
+  if (sparse_rows) {
+    try {
+      LdltShiftSolve op(A);
+      Spectra::SymEigsShiftSolver<LdltShiftSolve> eigs(op, 1, krylov_size(n), sigma);
+      if (auto got = run_spectra(eigs, Spectra::SortRule::LargestMagn, 2000, 1e-12, nullptr, why)) {
+        if (auto r = verify(A, b, got->first, got->second, true, why)) {
+          return {got->first, *r, EigenMethod::lanczos};
+        }
       }
+    } catch (const std::exception& e) {
+      why = std::string("threw: ") + e.what();
     }
-  } catch (const std::exception& e) {
-    why = std::string("threw: ") + e.what();
+    trail.push_back("Spectra shift-invert, LDL^T (ncv " + std::to_string(krylov_size(n)) + "): " + why);
   }
-  trail.push_back("Spectra shift-invert, LDL^T (ncv " + std::to_string(krylov_size(n)) + "): " + why);
   for (int attempt = 0; attempt < 2; ++attempt) {
     const int ncv = attempt == 0 ? krylov_size(n) : wide_krylov_size(n);
     try {
@@ -516,13 +599,21 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   for (const Vec3& p : f.p_star_W) pt2 += (p - centroid).squaredNorm();
   f.ptilde_norm = std::sqrt(pt2);
 
-  // Closest pair of targets: sweep on x with the best distance as the pruning window.
+  // Closest pair of targets: sweep on x with the best distance as the pruning window. The pair
+  // reported is the first in the sweep's order (ranks in `order`) at the minimum distance; the
+  // binned search finds the same pair in linear time (the sweep visits a lattice's whole
+  // columns: n^1.5) and the sweep remains for what it cannot bin.
   std::vector<int> order(f.n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return f.p_star_W[a].x() < f.p_star_W[b].x(); });
   double best = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < f.n; ++a) {
+  const auto binned = closest_pair_binned(f.p_star_W, order);
+  if (binned) {
+    best = binned->first;
+    f.min_target_pair = binned->second;
+  }
+  for (int a = 0; a < f.n && !binned; ++a) {
     for (int b = a + 1; b < f.n; ++b) {
       const Vec3& pa = f.p_star_W[order[a]];
       const Vec3& pb = f.p_star_W[order[b]];

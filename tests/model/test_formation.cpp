@@ -2,10 +2,17 @@
 // is derived by hand, and conditions (13)/(14) on a case computed by hand.
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
 #include <random>
+#include <set>
+#include <tuple>
 
+#include "bfsim/app/generate.hpp"
 #include "bfsim/model/formation.hpp"
+#include "bfsim/spec/validate.hpp"
 
 using namespace bfsim;
 
@@ -225,4 +232,120 @@ TEST_CASE("the paper's own example meets neither (13) nor (14)", "[formation][pa
   CHECK_FALSE(f.condition14.holds);
   CHECK(f.condition14.lhs == Approx(30 * (1 - 1 / std::sqrt(2.0))));
   CHECK(f.condition14.rhs == Approx(4 * (std::sqrt(22.75) + std::sqrt(32.0))));
+}
+
+// ---- start-up at scale (issue #16) ------------------------------------------------------------
+
+namespace {
+
+// The closest-pair sweep build_formation used before its binned search (reference): sorted on x,
+// pruned by the best distance so far; the first pair in the sweep's order at the minimum wins.
+std::pair<double, std::pair<int, int>> closest_pair_sweep(const std::vector<Vec3>& p) {
+  const int n = static_cast<int>(p.size());
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return p[a].x() < p[b].x(); });
+  double best = std::numeric_limits<double>::infinity();
+  std::pair<int, int> pair{0, 0};
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      const Vec3& pa = p[order[a]];
+      const Vec3& pb = p[order[b]];
+      if (pb.x() - pa.x() >= best) break;
+      const double dist = (pb - pa).norm();
+      if (dist < best) {
+        best = dist;
+        pair = {std::min(order[a], order[b]), std::max(order[a], order[b])};
+      }
+    }
+  }
+  return {best, pair};
+}
+
+Scenario lattice(int robots, int d) {
+  GenerateOptions g;
+  g.robots = robots;
+  g.dimension = d;
+  return parse_scenario(generate_scenario(g), "lattice.yaml");
+}
+
+}  // namespace
+
+TEST_CASE("sparse eigenvalues of a generated lattice agree with the dense solver to 1e-9",
+          "[formation][eigen]") {
+  // lambda_min(B_ff) by the LDL^T shift-invert, lambda_max(B_ff) and lambda_max(L) by Lanczos
+  // to their looser tolerance, lambda_min on its own thread: against the dense solver.
+  for (int d : {2, 3}) {
+    const Scenario sc = lattice(d == 2 ? 300 : 200, d);
+    const Formation dense = build_formation(sc, {100000});
+    const Formation sparse = build_formation(sc, {10});
+    REQUIRE(sparse.B_ff.rows() > 400);
+    CHECK(sparse.uniqueness.lambda_min_method == EigenMethod::lanczos);
+    CHECK(sparse.uniqueness.lambda_max_method == EigenMethod::lanczos);
+    CHECK(sparse.H_norm_method == EigenMethod::lanczos);
+    CHECK(dense.uniqueness.lambda_min_method == EigenMethod::dense);
+    const auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
+    CHECK(rel(sparse.uniqueness.lambda_min_Bff, dense.uniqueness.lambda_min_Bff) <= 1e-9);
+    CHECK(rel(sparse.uniqueness.lambda_max_Bff, dense.uniqueness.lambda_max_Bff) <= 1e-9);
+    CHECK(rel(sparse.H_norm, dense.H_norm) <= 1e-9);
+    CHECK(sparse.uniqueness.holds == dense.uniqueness.holds);
+    CHECK(sparse.uniqueness.holds);
+  }
+}
+
+TEST_CASE("the closest pair of targets: the binned search finds the sweep's pair, ties included",
+          "[formation]") {
+  // Integer grid points (every distance and x repeated many times): the pair reported must be the
+  // sweep's first at the minimum, not just any pair at that distance.
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int d = trial % 2 ? 3 : 2;
+    Scenario sc = base(d);
+    std::uniform_int_distribution<int> u(0, d == 2 ? 30 : 9);
+    std::set<std::tuple<int, int, int>> used;
+    while (static_cast<int>(sc.robots.size()) < 300) {
+      const std::tuple<int, int, int> c{u(rng), u(rng), d == 3 ? u(rng) : 0};
+      if (!used.insert(c).second) continue;
+      // Spacing 1.5 m (or a random scale on odd trials): not a power of two, so norms round.
+      const double s = trial < 2 ? 1.5 : 0.37 + 0.1 * trial;
+      const Vec3 p(s * std::get<0>(c), s * std::get<1>(c), s * std::get<2>(c));
+      const int i = static_cast<int>(sc.robots.size());
+      sc.robots.push_back(robot("R" + std::to_string(i), i < 3 ? Role::leader : Role::follower, p, p));
+    }
+    for (int i = 1; i < 300; ++i) sc.edges.push_back({0, i});
+    const Formation f = build_formation(sc, {100000});
+    const auto [best, pair] = closest_pair_sweep(f.p_star_W);
+    CHECK(f.min_target_separation == best);
+    CHECK(f.min_target_pair == pair);
+  }
+  // The generated lattices (a whole column within the sweep's window).
+  for (int d : {2, 3}) {
+    const Formation f = build_formation(lattice(1000, d));
+    const auto [best, pair] = closest_pair_sweep(f.p_star_W);
+    CHECK(f.min_target_separation == best);
+    CHECK(f.min_target_pair == pair);
+    CHECK(std::abs(best - 2.0) < 1e-5);  // the lattice spacing
+  }
+}
+
+TEST_CASE("a 5 000-robot generated lattice goes through the sparse path: verified, unique",
+          "[formation][eigen]") {
+  const Scenario sc = lattice(5000, 2);
+  const Formation f = build_formation(sc);
+  REQUIRE(f.B_ff.rows() == 2 * 4997);
+  CHECK(f.uniqueness.lambda_min_method == EigenMethod::lanczos);
+  CHECK(f.uniqueness.lambda_max_method == EigenMethod::lanczos);
+  CHECK(f.H_norm_method == EigenMethod::lanczos);
+  CHECK(f.uniqueness.holds);
+  // lambda_min(B_ff) is a minimum of Rayleigh quotients and lambda_max a maximum: a random
+  // vector's quotient lies between them.
+  Eigen::VectorXd v = Eigen::VectorXd::Random(f.B_ff.rows());
+  const double rho = v.dot(f.B_ff * v) / v.squaredNorm();
+  CHECK(f.uniqueness.lambda_min_Bff > 0);
+  CHECK(f.uniqueness.lambda_min_Bff < rho);
+  CHECK(rho < f.uniqueness.lambda_max_Bff);
+  // The triangulated lattice's Laplacian: lambda_max <= 2 max degree = 12, ||H||^2 near 9.
+  CHECK(f.H_norm * f.H_norm > 8.5);
+  CHECK(f.H_norm * f.H_norm < 12);
+  CHECK(std::abs(f.min_target_separation - 2.0) < 1e-5);
 }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <functional>
 
+#include "bfsim/app/generate.hpp"
 #include "bfsim/model/model.hpp"
 #include "bfsim/spec/scenario.hpp"
 #include "bfsim/spec/validate.hpp"
@@ -274,4 +275,34 @@ TEST_CASE("regression: a team on the line x = 0 is spacing-checked in O(n log n)
   const auto t0 = std::chrono::steady_clock::now();
   CHECK_NOTHROW(validate(sc));
   CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10));
+}
+
+TEST_CASE("spacing on a 3 000-robot lattice: the binned pre-pass passes it, and an overlap is "
+          "still reported as the sweep words it", "[validate]") {
+  GenerateOptions g;
+  g.robots = 3000;
+  const std::string text = generate_scenario(g);
+  Scenario sc = parse_scenario(text, "lattice.yaml");  // validated: no overlap
+  const std::string later = sc.robots[2500].name, earlier = sc.robots[1000].name;
+  for (const bool targets : {false, true}) {
+    Scenario bad = sc;
+    RobotSpec& r = bad.robots[2500];
+    if (targets) {
+      r.target_W = bad.robots[1000].target_W + Vec3(0, 0.25, 0);
+    } else {
+      r.start_W = bad.robots[1000].start_W + Vec3(0.25, 0, 0);
+    }
+    std::string what;
+    try {
+      validate(bad);
+    } catch (const InputError& e) {
+      what = e.what();
+    }
+    const std::string field = targets ? "target" : "start";
+    const std::string want = ": robots." + later + "." + field + ": " + field + " is 0.25 m from robot '" +
+                             earlier + "', closer than 2*radius = 0.4 m (the bodies would overlap)";
+    CHECK(what.rfind("lattice.yaml:", 0) == 0);
+    REQUIRE(what.size() > want.size());
+    CHECK(what.substr(what.size() - want.size()) == want);
+  }
 }
