@@ -182,8 +182,8 @@ std::optional<EigenEstimate> power_max(const SpMat& A, const Bounds& b, std::str
 
 // Spectra's shift-and-invert operator y = (A - sigma I)^-1 x by a sparse Cholesky (LDL^T)
 // factorisation: for sigma < 0 and A >= 0, A - sigma I is positive definite. Cheaper than the
-// SparseLU of Spectra's SparseSymShiftSolve (one triangle, no pivoting): 0.24 s against 0.62 s
-// of CPU for lambda_min(B_ff) of the 10 000-robot lattice.
+// SparseLU of Spectra's SparseSymShiftSolve (one triangle, no pivoting): 0.17 s against 0.48 s
+// of CPU for lambda_min(B_ff) of the 10 000-robot lattice (one run, side by side).
 class LdltShiftSolve {
  public:
   using Scalar = double;
