@@ -2,6 +2,7 @@
 #include "bfsim/model/formation.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/MatOp/SparseSymShiftSolve.h>
@@ -9,6 +10,8 @@
 #include <Spectra/SymEigsSolver.h>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <future>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -34,6 +37,14 @@ constexpr double kResidualTol = 1e-10;
 // Spectra's tolerance on the retries: looser than the first attempt's 1e-12 (clustered spectra,
 // e.g. long paths and cycles, converge far faster) but still 10x inside kResidualTol.
 constexpr double kWideTol = 1e-11;
+// lambda_max on the sparse path: Spectra's relative tolerance and the accepted residual, relative
+// to max|a_ii| as above. lambda_max only scales the singularity threshold (1e-9 lambda_max) and is
+// printed; Lanczos' Ritz value is a Rayleigh quotient, <= lambda_max, and its error is of order
+// residual^2 / gap: on the generated lattices the value agrees with the 1e-12 solve to ~1e-11
+// relative at a third of the restarts (the top of the spectrum is clustered). Residual <= 1e-6
+// still puts an eigenvalue within 1e-6 max|a_ii| of the value.
+constexpr double kMaxTol = 1e-7;
+constexpr double kMaxResidualTol = 1e-6;
 
 double dense_extreme(const SpMat& A, bool smallest) {
   const Eigen::MatrixXd D(A);
@@ -82,7 +93,7 @@ Bounds bounds_of(const SpMat& A) {
 // bounds that the extreme eigenvalue must satisfy. Returns the residual, or an empty optional
 // with `why` set.
 std::optional<double> verify(const SpMat& A, const Bounds& b, double value, Eigen::VectorXd v,
-                             bool smallest, std::string& why) {
+                             bool smallest, std::string& why, double residual_tol = kResidualTol) {
   std::ostringstream o;
   const double nv = v.norm();
   if (!std::isfinite(value) || !(nv > 0) || !std::isfinite(nv)) {
@@ -92,7 +103,7 @@ std::optional<double> verify(const SpMat& A, const Bounds& b, double value, Eige
   }
   v /= nv;
   const double r = (A * v - value * v).norm();
-  const double tol = kResidualTol * std::max(b.scale, std::numeric_limits<double>::min());
+  const double tol = residual_tol * std::max(b.scale, std::numeric_limits<double>::min());
   const double slack = tol + 1e-12 * b.radius;
   if (!(r <= tol)) {
     o << "residual " << r << " > " << tol << " (value " << value << ")";
@@ -169,6 +180,113 @@ std::optional<EigenEstimate> power_max(const SpMat& A, const Bounds& b, std::str
   return std::nullopt;
 }
 
+// Spectra's shift-and-invert operator y = (A - sigma I)^-1 x by a sparse Cholesky (LDL^T)
+// factorisation: for sigma < 0 and A >= 0, A - sigma I is positive definite. Cheaper than the
+// SparseLU of Spectra's SparseSymShiftSolve (one triangle, no pivoting): 0.17 s against 0.48 s
+// of CPU for lambda_min(B_ff) of the 10 000-robot lattice (one run, side by side).
+class LdltShiftSolve {
+ public:
+  using Scalar = double;
+  explicit LdltShiftSolve(const SpMat& A) : A_(A) {}
+  Eigen::Index rows() const { return A_.rows(); }
+  Eigen::Index cols() const { return A_.cols(); }
+  void set_shift(double sigma) {
+    SpMat I(A_.rows(), A_.cols());
+    I.setIdentity();
+    const SpMat M = A_ - sigma * I;
+    ldlt_.compute(M);
+    if (ldlt_.info() != Eigen::Success) {
+      throw std::runtime_error("SimplicialLDLT of A - sigma I failed (not positive definite?)");
+    }
+  }
+  void perform_op(const double* x_in, double* y_out) const {
+    Eigen::Map<const Eigen::VectorXd> x(x_in, A_.rows());
+    Eigen::Map<Eigen::VectorXd> y(y_out, A_.rows());
+    y.noalias() = ldlt_.solve(x);
+  }
+
+ private:
+  const SpMat& A_;
+  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt_;
+};
+
+// The closest pair of points and its distance, as the x-sweep of build_formation finds it: the
+// minimum of (p_b - p_a).norm() over pairs, and of the pairs at that distance the one first in
+// the sweep's order (smallest rank in `order`, then the other's smallest rank), returned as
+// (lower index, higher index). Points are binned into cubes of side s, an estimate of the typical
+// spacing from the bounding box: every pair closer than s lies in neighbouring cubes, so once a
+// pair within s is found the minimum is exact. Returns nullopt (the caller sweeps) when no pair
+// is within s, when the cubes would be too many for the keys, or when the cubes are so crowded
+// that the distance tests exceed 64 per point.
+std::optional<std::pair<double, std::pair<int, int>>> closest_pair_binned(
+    const std::vector<Vec3>& p, const std::vector<int>& order) {
+  const int n = static_cast<int>(p.size());
+  if (n < 64) return std::nullopt;  // the sweep is as fast
+  Vec3 lo = p[0], hi = p[0];
+  for (const Vec3& q : p) {
+    if (!q.allFinite()) return std::nullopt;
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Vec3 extent = hi - lo;
+  int dims = 0;
+  double volume = 1;
+  for (int k = 0; k < 3; ++k) {
+    if (extent[k] > 0) {
+      ++dims;
+      volume *= extent[k];
+    }
+  }
+  if (dims == 0) return std::nullopt;
+  // Side: twice the edge of a cube holding one point on average (a lattice's spacing or so).
+  const double s = 2.0 * std::pow(volume / n, 1.0 / dims);
+  constexpr double kMaxCells = 1 << 20;
+  for (int k = 0; k < 3; ++k) {
+    if (!(s > 0) || !(extent[k] / s < kMaxCells - 2)) return std::nullopt;
+  }
+  auto cell_of = [&](const Vec3& q, int k) {
+    return static_cast<std::uint64_t>(std::floor((q[k] - lo[k]) / s)) + 1;
+  };
+  auto key = [](std::uint64_t x, std::uint64_t y, std::uint64_t z) { return x | (y << 21) | (z << 42); };
+  std::vector<std::pair<std::uint64_t, int>> cell(n);
+  for (int i = 0; i < n; ++i) cell[i] = {key(cell_of(p[i], 0), cell_of(p[i], 1), cell_of(p[i], 2)), i};
+  std::sort(cell.begin(), cell.end());
+  std::vector<int> rank(n);
+  for (int r = 0; r < n; ++r) rank[order[r]] = r;
+  double best = std::numeric_limits<double>::infinity();
+  std::pair<int, int> best_rank{n, n};  // (rank of the pair's first point in the sweep, other's)
+  long tests = 0;
+  const long max_tests = 64L * n;
+  const int span[3] = {extent[0] > 0 ? 1 : 0, extent[1] > 0 ? 1 : 0, extent[2] > 0 ? 1 : 0};
+  for (int i = 0; i < n; ++i) {
+    const std::uint64_t c[3] = {cell_of(p[i], 0), cell_of(p[i], 1), cell_of(p[i], 2)};
+    for (int dx = -span[0]; dx <= span[0]; ++dx) {
+      for (int dy = -span[1]; dy <= span[1]; ++dy) {
+        for (int dz = -span[2]; dz <= span[2]; ++dz) {
+          const std::uint64_t want = key(c[0] + dx, c[1] + dy, c[2] + dz);
+          auto it = std::lower_bound(cell.begin(), cell.end(), std::make_pair(want, 0));
+          for (; it != cell.end() && it->first == want; ++it) {
+            const int j = it->second;
+            if (rank[j] <= rank[i]) continue;  // each pair once, i first in the sweep's order
+            if (++tests > max_tests) return std::nullopt;
+            const double dist = (p[j] - p[i]).norm();
+            const std::pair<int, int> r{rank[i], rank[j]};
+            if (dist < best || (dist == best && r < best_rank)) {
+              best = dist;
+              best_rank = r;
+            }
+          }
+        }
+      }
+    }
+  }
+  // A closer pair may straddle non-neighbouring cubes unless best < s (a margin for the rounding
+  // of the cube indices).
+  if (!(best < 0.999 * s)) return std::nullopt;
+  const int a = order[best_rank.first], b = order[best_rank.second];
+  return std::make_pair(best, std::make_pair(std::min(a, b), std::max(a, b)));
+}
+
 [[noreturn]] void fail(const char* what, Eigen::Index n, const std::vector<std::string>& trail) {
   std::ostringstream o;
   o << what << ": no method gave a verified eigenvalue for a " << n << "x" << n << " matrix";
@@ -205,8 +323,8 @@ EigenEstimate lambda_max_impl(const SpMat& A, int dense_limit, std::vector<std::
   {
     Spectra::SparseSymMatProd<double> op(A);
     Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, krylov_size(n));
-    if (auto got = run_spectra(eigs, Spectra::SortRule::LargestAlge, 2000, 1e-12, nullptr, why)) {
-      if (auto r = verify(A, b, got->first, got->second, false, why)) {
+    if (auto got = run_spectra(eigs, Spectra::SortRule::LargestAlge, 2000, kMaxTol, nullptr, why)) {
+      if (auto r = verify(A, b, got->first, got->second, false, why, kMaxResidualTol)) {
         return {got->first, *r, EigenMethod::lanczos};
       }
     }
@@ -265,6 +383,23 @@ EigenEstimate lambda_min_psd_verified(const SpMat& A, int dense_limit) {
   // eigenvalue nearest sigma is lambda_min because A >= 0. Scale from Gershgorin's bound
   // (>= lambda_max): no second eigensolve.
   const double sigma = -1e-3 * b.radius;
+  // The simplicial LDL^T pays on sparse rows (a lattice's 12-30 per row); on dense ones (complete
+  // graphs) the supernodal SparseLU below is the faster factorisation.
+  const bool sparse_rows = static_cast<double>(A.nonZeros()) <= 64.0 * static_cast<double>(n);
+  if (sparse_rows) {
+    try {
+      LdltShiftSolve op(A);
+      Spectra::SymEigsShiftSolver<LdltShiftSolve> eigs(op, 1, krylov_size(n), sigma);
+      if (auto got = run_spectra(eigs, Spectra::SortRule::LargestMagn, 2000, 1e-12, nullptr, why)) {
+        if (auto r = verify(A, b, got->first, got->second, true, why)) {
+          return {got->first, *r, EigenMethod::lanczos};
+        }
+      }
+    } catch (const std::exception& e) {
+      why = std::string("threw: ") + e.what();
+    }
+    trail.push_back("Spectra shift-invert, LDL^T (ncv " + std::to_string(krylov_size(n)) + "): " + why);
+  }
   for (int attempt = 0; attempt < 2; ++attempt) {
     const int ncv = attempt == 0 ? krylov_size(n) : wide_krylov_size(n);
     try {
@@ -419,14 +554,18 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   // Lemma 1. B depends on bearings only, so it is invariant to the formation's scale; the
   // singularity threshold is relative to ||B_ff|| (= lambda_max), i.e. to the graph's degree.
   Uniqueness& u = f.uniqueness;
+  // The sparse solves are independent: lambda_min(B_ff) on a second thread while this one finds
+  // lambda_max(B_ff) and lambda_max(L) below (each result is the same as computed alone).
+  const bool concurrent = f.B_ff.rows() > opt.dense_limit && f.B_ff.rows() >= 3;
+  std::future<EigenEstimate> bff_min_async;
+  if (concurrent) {
+    bff_min_async = std::async(std::launch::async, [&f, &opt] {
+      return lambda_min_psd_verified(f.B_ff, opt.dense_limit);
+    });
+  }
   const EigenEstimate bff_max = lambda_max_psd_verified(f.B_ff, opt.dense_limit);
-  const EigenEstimate bff_min = lambda_min_psd_verified(f.B_ff, opt.dense_limit);
   u.lambda_max_Bff = bff_max.value;
   u.lambda_max_method = bff_max.method;
-  u.lambda_min_Bff = bff_min.value;
-  u.lambda_min_method = bff_min.method;
-  u.threshold = 1e-9 * std::max(u.lambda_max_Bff, 1.0);
-  u.holds = u.lambda_min_Bff > u.threshold;
 
   // ||H_bar|| = ||H||: sqrt of the largest eigenvalue of the graph Laplacian L = H^T H.
   std::vector<Eigen::Triplet<double>> lt;
@@ -444,6 +583,14 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   f.H_norm = std::sqrt(std::max(0.0, l_max.value));
   f.H_norm_method = l_max.method;
 
+  // get() rethrows the solver's exception, if any.
+  const EigenEstimate bff_min =
+      concurrent ? bff_min_async.get() : lambda_min_psd_verified(f.B_ff, opt.dense_limit);
+  u.lambda_min_Bff = bff_min.value;
+  u.lambda_min_method = bff_min.method;
+  u.threshold = 1e-9 * std::max(u.lambda_max_Bff, 1.0);
+  u.holds = u.lambda_min_Bff > u.threshold;
+
   // p~* = p* - 1 (x) centroid.
   Vec3 centroid = Vec3::Zero();
   for (const Vec3& p : f.p_star_W) centroid += p;
@@ -452,13 +599,21 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   for (const Vec3& p : f.p_star_W) pt2 += (p - centroid).squaredNorm();
   f.ptilde_norm = std::sqrt(pt2);
 
-  // Closest pair of targets: sweep on x with the best distance as the pruning window.
+  // Closest pair of targets: sweep on x with the best distance as the pruning window. The pair
+  // reported is the first in the sweep's order (ranks in `order`) at the minimum distance; the
+  // binned search finds the same pair in linear time (the sweep visits a lattice's whole
+  // columns: n^1.5) and the sweep remains for what it cannot bin.
   std::vector<int> order(f.n);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return f.p_star_W[a].x() < f.p_star_W[b].x(); });
   double best = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < f.n; ++a) {
+  const auto binned = closest_pair_binned(f.p_star_W, order);
+  if (binned) {
+    best = binned->first;
+    f.min_target_pair = binned->second;
+  }
+  for (int a = 0; a < f.n && !binned; ++a) {
     for (int b = a + 1; b < f.n; ++b) {
       const Vec3& pa = f.p_star_W[order[a]];
       const Vec3& pb = f.p_star_W[order[b]];
