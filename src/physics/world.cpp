@@ -54,14 +54,25 @@ class RayGrid {
   void build(const std::vector<btRigidBody*>& bodies, const std::vector<double>& reach) {
     const std::size_t n = bodies.size();
     centre_.resize(n);
-    reach_ = &reach;
+    if (reach_.size() != n) {
+      // The given reach (bounding radius + margins) is a disc's for upright cylinders, which in
+      // 3-D reach further at their rims: there take the sphere through the rims, with the same
+      // slack, so that no body a segment can hit is left out of the grid.
+      reach_.assign(reach.begin(), reach.end());
+      for (std::size_t i = 0; i < n; ++i) {
+        const btCollisionShape& shape = *bodies[i]->getCollisionShape();
+        if (shape.getShapeType() != CYLINDER_SHAPE_PROXYTYPE) continue;
+        const btVector3 h = static_cast<const btCylinderShape&>(shape).getHalfExtentsWithMargin();
+        reach_[i] = std::max(reach[i], h.length() * 1.01 + 2 * shape.getMargin() + 1e-6);
+      }
+    }
     Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
     double r_max = 0;
     for (std::size_t i = 0; i < n; ++i) {
       centre_[i] = eig(bodies[i]->getWorldTransform().getOrigin());
-      lo = lo.cwiseMin(centre_[i] - Vec3::Constant(reach[i]));
-      hi = hi.cwiseMax(centre_[i] + Vec3::Constant(reach[i]));
-      r_max = std::max(r_max, reach[i]);
+      lo = lo.cwiseMin(centre_[i] - Vec3::Constant(reach_[i]));
+      hi = hi.cwiseMax(centre_[i] + Vec3::Constant(reach_[i]));
+      r_max = std::max(r_max, reach_[i]);
     }
     lo_ = lo;
     const Vec3 ext = (hi - lo).cwiseMax(1e-9);
@@ -85,13 +96,13 @@ class RayGrid {
       if (pass == 1) {
         for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
         items_.resize(start_[cells]);
-        fill_ = std::vector<int>(start_.begin(), start_.end() - 1);
+        fill_.assign(start_.begin(), start_.end() - 1);
       }
       for (std::size_t i = 0; i < n; ++i) {
         int c0[3], c1[3];
         for (int a = 0; a < 3; ++a) {
-          c0[a] = clamp_cell(a, std::floor((centre_[i][a] - reach[i] - lo_[a]) / cell_));
-          c1[a] = clamp_cell(a, std::floor((centre_[i][a] + reach[i] - lo_[a]) / cell_));
+          c0[a] = clamp_cell(a, std::floor((centre_[i][a] - reach_[i] - lo_[a]) / cell_));
+          c1[a] = clamp_cell(a, std::floor((centre_[i][a] + reach_[i] - lo_[a]) / cell_));
         }
         for (int z = c0[2]; z <= c1[2]; ++z) {
           for (int y = c0[1]; y <= c1[1]; ++y) {
@@ -107,18 +118,40 @@ class RayGrid {
         }
       }
     }
-    stamp_.assign(n, 0);
-    visit_ = 0;
+    if (stamp_.size() != n) {  // stamps of earlier builds stay below visit_
+      stamp_.assign(n, 0);
+      visit_ = 0;
+    }
+    if (inner_.size() != n) {
+      inner_.resize(n);
+      inner_planar_.resize(n);
+      for (std::size_t i = 0; i < n; ++i) inscribed(*bodies[i]->getCollisionShape(), inner_[i], inner_planar_[i]);
+    }
   }
 
-  // Calls f(body) once for every body whose bounding sphere the segment from -> to may touch.
+  const Vec3& centre(int i) const { return centre_[i]; }
+  double reach(int i) const { return reach_[i]; }
+
+  // A radius [m] around body i's centre that the body surely fills, with a tolerance far above
+  // Bullet's ray test's (its GJK stops within 0.01 m of the surface): a segment passing nearer
+  // the centre than this, with both ends outside the body's reach, enters the body, and Bullet's
+  // ray test reports it. `planar`: the segment lies in the plane z = centre z (d = 2), where a
+  // cylinder or box fills its full cross-section. 0 for shapes without a known inscribed sphere
+  // (meshes): those always go to Bullet.
+  double inner(int i, bool planar) const { return planar ? inner_planar_[i] : inner_[i]; }
+  // Calls f(body, distance²) once for every body whose bounding sphere the segment from -> to may
+  // touch (distance² [m²]: from the body's centre to the segment), in the order the segment meets
+  // their cells, until f returns true.
   template <class F>
   void candidates(const Vec3& from, const Vec3& to, F&& f) {
     if (++visit_ == 0) {  // wrapped: clear the stamps
       std::fill(stamp_.begin(), stamp_.end(), 0u);
       visit_ = 1;
     }
-    const Vec3 a = (from - lo_) / cell_, dir = (to - from) / cell_;
+    const Vec3 ab = to - from;
+    const double len2 = ab.squaredNorm();
+    const double inv_len2 = len2 > 0 ? 1 / len2 : 0.0;  // a point segment: t = 0
+    const Vec3 a = (from - lo_) / cell_, dir = ab / cell_;
     double t0 = 0, t1 = 1;
     for (int k = 0; k < 3; ++k) {  // clip the segment to the grid's box
       if (dir[k] == 0) {
@@ -145,7 +178,12 @@ class RayGrid {
         const int i = items_[k];
         if (stamp_[i] == visit_) continue;
         stamp_[i] = visit_;
-        if (segment_distance(from, to, centre_[i]) <= (*reach_)[i]) f(i);
+        // Squared distance from the centre to the segment (the segment's terms computed once).
+        const Vec3 ap = centre_[i] - from;
+        const double t = std::clamp(ap.dot(ab) * inv_len2, 0.0, 1.0);
+        const double dist2 = (ap - t * ab).squaredNorm();
+        const double reach = reach_[i];
+        if (dist2 <= reach * reach && f(i, dist2)) return;
       }
       const int k = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
       if (t_max[k] > t1) break;
@@ -162,21 +200,43 @@ class RayGrid {
   std::size_t index(int x, int y, int z) const {
     return (static_cast<std::size_t>(z) * size_[1] + y) * size_[0] + x;
   }
-  static double segment_distance(const Vec3& a, const Vec3& b, const Vec3& p) {
-    const Vec3 ab = b - a;
-    const double len2 = ab.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-    return (a + t * ab - p).norm();
+  static void inscribed(const btCollisionShape& shape, double& inner, double& inner_planar) {
+    double r = 0, r_planar = 0;  // [m] radius of the largest ball about the centre inside the body
+    switch (shape.getShapeType()) {
+      case SPHERE_SHAPE_PROXYTYPE:
+        r = r_planar = static_cast<const btSphereShape&>(shape).getRadius();
+        break;
+      case CYLINDER_SHAPE_PROXYTYPE: {
+        const auto& c = static_cast<const btCylinderShape&>(shape);
+        const btVector3 h = c.getHalfExtentsWithMargin();  // the rounding stays outside the ball
+        if (c.getUpAxis() == 2) {
+          r = std::min({h.x(), h.y(), h.z()});
+          r_planar = std::min(h.x(), h.y());
+        }
+        break;
+      }
+      case BOX_SHAPE_PROXYTYPE: {
+        const btVector3 h = static_cast<const btBoxShape&>(shape).getHalfExtentsWithMargin();
+        r = std::min({h.x(), h.y(), h.z()});
+        r_planar = std::min(h.x(), h.y());
+        break;
+      }
+      default: break;
+    }
+    inner = std::max(0.0, 0.9 * r - 0.02);
+    inner_planar = std::max(0.0, 0.9 * r_planar - 0.02);
   }
+
 
   Vec3 lo_ = Vec3::Zero();
   double cell_ = 1;
   int size_[3] = {1, 1, 1};
   std::vector<Vec3> centre_;
-  const std::vector<double>* reach_ = nullptr;
+  std::vector<double> reach_;  // [m] per body: a ball about its centre holding all of it
   std::vector<int> start_, items_, fill_;
   std::vector<unsigned> stamp_;
   unsigned visit_ = 0;
+  std::vector<double> inner_, inner_planar_;  // [m] per body, see inner()
 };
 }  // namespace
 
@@ -324,13 +384,54 @@ std::optional<int> World::first_hit(const Vec3& from_W, const Vec3& to_W, int ig
   to.setOrigin(bt(to_W));
   // Bullet's exact ray test on each candidate body, keeping the closest hit.
   btCollisionWorld::ClosestRayResultCallback cb(bt(from_W), bt(to_W));
-  w.ray_grid.candidates(from_W, to_W, [&](int i) {
-    if (i == ignore_a || i == ignore_b) return;
+  w.ray_grid.candidates(from_W, to_W, [&](int i, double) {
+    if (i == ignore_a || i == ignore_b) return false;
     btRigidBody* b = w.bodies[i];
     btCollisionWorld::rayTestSingle(from, to, b, b->getCollisionShape(), b->getWorldTransform(), cb);
+    return false;
   });
   if (!cb.hasHit() || !cb.m_collisionObject) return std::nullopt;
   return cb.m_collisionObject->getUserIndex();
+}
+
+bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric) const {
+  Impl& w = *impl_;
+  if (!w.ray_grid_fresh) {
+    w.ray_grid.build(w.bodies, w.ray_reach);
+    w.ray_grid_fresh = true;
+  }
+  // Any hit, not the closest: stop at the first body on the segment. Whether Bullet's ray test
+  // hits one body does not depend on the others (its callback only orders the hits), so this is
+  // first_hit(...).has_value(). Bodies the segment passes deep inside (inner()) are hits without
+  // asking Bullet; bodies it passes outside of their reach were never candidates. Both answers
+  // hold for the reversed segment too; an answer Bullet gave need not (`symmetric` false).
+  bool asked_bullet = false, hit = false, deep = false;
+  const RayGrid& grid = w.ray_grid;
+  const bool planar_line = from_W.z() == to_W.z();
+  w.ray_grid.candidates(from_W, to_W, [&](int i, double dist2) {
+    if (i == ignore_a || i == ignore_b) return false;
+    const Vec3& c = grid.centre(i);
+    const double reach = grid.reach(i);
+    const double inner = grid.inner(i, planar_line && c.z() == from_W.z());
+    if (dist2 < inner * inner && (from_W - c).squaredNorm() > reach * reach &&
+        (to_W - c).squaredNorm() > reach * reach) {
+      hit = deep = true;
+      return true;
+    }
+    btTransform from, to;
+    from.setIdentity();
+    to.setIdentity();
+    from.setOrigin(bt(from_W));
+    to.setOrigin(bt(to_W));
+    btCollisionWorld::ClosestRayResultCallback cb(bt(from_W), bt(to_W));
+    btRigidBody* b = w.bodies[i];
+    btCollisionWorld::rayTestSingle(from, to, b, b->getCollisionShape(), b->getWorldTransform(), cb);
+    asked_bullet = true;
+    hit = cb.hasHit();
+    return hit;
+  });
+  if (symmetric) *symmetric = deep || !asked_bullet;
+  return hit;
 }
 
 }  // namespace bfsim

@@ -1,6 +1,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 
@@ -53,7 +54,8 @@ SensorState CameraSensor::initial_state(const Formation& f) const {
   return st;
 }
 
-SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world) const {
+SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world,
+                                   std::uint8_t* los) const {
   const Vec3 e = p[j] - p[i];
   const double dist = e.norm();
   if (dist < spec_.range_min || dist > spec_.range_max) return SenseReason::range;
@@ -62,7 +64,15 @@ SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, con
     // of a few ulps so that an edge exactly on the boundary is seen.
     if (heading_[i].dot(e) / dist < cos_half_fov_ - 1e-15) return SenseReason::fov;
   }
-  if (spec_.occlusion && world && world->first_hit(p[i], p[j], i, j)) return SenseReason::occluded;
+  if (spec_.occlusion && world) {
+    // `los`: this tick's line of sight of the pair, when the opposite robot's query already
+    // settled it for both directions (0: not yet, 1: clear, 2: blocked).
+    if (los && *los) return *los == 2 ? SenseReason::occluded : SenseReason::visible;
+    bool symmetric = false;
+    const bool hidden = world->blocked(p[i], p[j], i, j, los ? &symmetric : nullptr);
+    if (los && symmetric) *los = hidden ? 2 : 1;
+    if (hidden) return SenseReason::occluded;
+  }
   return SenseReason::visible;
 }
 
@@ -92,20 +102,42 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
                          SenseOutput& out) const {
   const std::vector<Vec3>& p = *in.p_W;
   const int n = f.n;
+  const std::size_t slots = f.followers.size();
   out.undefined.clear();
   out.changes.clear();
   out.readings = out.missing_range = out.missing_fov = out.missing_occluded = out.missing_dropout = 0;
-  out.measured.resize(f.followers.size());
+  // Without noise and bias, perturb() draws nothing and returns the true bearing renormalised:
+  // the same value, computed here without its branches.
+  const bool exact = spec_.noise == NoiseModel::none && spec_.bias_deg == 0;
+  // Readings go straight into the output rows (their capacity is kept from tick to tick), or,
+  // with latency, into the newest entry of the delay line.
+  std::vector<std::vector<Measurement>>* fresh = &out.measured;
+  if (latency_ticks_ > 0) {
+    if (static_cast<long>(st.delay_line.size()) > latency_ticks_) {
+      // Recycle the entry that is about to leave the line (its rows keep their capacity).
+      std::vector<std::vector<Measurement>> reuse = std::move(st.delay_line.front());
+      st.delay_line.erase(st.delay_line.begin());
+      st.delay_line.push_back(std::move(reuse));
+    } else {
+      st.delay_line.emplace_back();
+    }
+    fresh = &st.delay_line.back();
+  }
+  fresh->resize(slots);
+  // Line of sight per graph edge this tick, shared by its two ends (classify()).
+  std::vector<std::uint8_t>& los = out.los_scratch;
+  if (spec_.occlusion) los.assign(f.edges.size(), 0);
+  std::vector<std::pair<int, int>>& raw = out.raw_scratch;  // directed readings, in order
+  raw.clear();
   double err2 = 0;
   int min_visible = n;
-  std::vector<EdgeStatus> now;
-  std::vector<std::pair<int, int>> graph;
-  std::vector<std::vector<Measurement>> fresh(f.followers.size());
-  for (std::size_t s = 0; s < f.followers.size(); ++s) {
+  std::vector<EdgeStatus>& now = out.now_scratch;
+  for (std::size_t s = 0; s < slots; ++s) {
     const int i = f.followers[s];
     const auto& nbs = f.neighbors[i];
     now.clear();
-    auto& row = fresh[s];
+    auto& row = (*fresh)[s];
+    row.clear();
     int visible = 0;
     auto deliver = [&](int j, const std::optional<Bearing>& truth, const Bearing& g_star, SenseReason why) {
       if (!seen(why) || !truth) {
@@ -117,15 +149,16 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
         row.push_back({j, std::nullopt, g_star});
         return;
       }
-      const Bearing g = perturb(*truth, rng);
-      err2 += std::pow(std::acos(std::clamp(g.g().dot(truth->g()), -1.0, 1.0)), 2);
+      const Bearing g = exact ? *Bearing::from_unit(truth->g().normalized()) : perturb(*truth, rng);
+      const double c = g.g().dot(truth->g());
+      if (!(c >= 1.0)) err2 += std::pow(std::acos(std::clamp(c, -1.0, 1.0)), 2);  // acos(1) = 0
       ++out.readings;
       row.push_back({j, g, g_star});
-      graph.emplace_back(std::min(i, j), std::max(i, j));
+      raw.emplace_back(std::min(i, j), std::max(i, j));
     };
     for (std::size_t k = 0; k < nbs.size(); ++k) {
       const int j = nbs[k].j;
-      const SenseReason why = classify(i, j, p, in.world);
+      const SenseReason why = classify(i, j, p, in.world, spec_.occlusion ? &los[nbs[k].edge] : nullptr);
       now.push_back({j, why});
       std::optional<Bearing> truth = Bearing::between(p[i], p[j]);
       if (truth) {
@@ -153,7 +186,7 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
       std::sort(cand.begin(), cand.end());
       for (const auto& [dist, j] : cand) {
         if (visible >= spec_.min_neighbours) break;
-        if (classify(i, j, p, in.world) != SenseReason::visible) continue;
+        if (classify(i, j, p, in.world, nullptr) != SenseReason::visible) continue;
         const auto g_star = Bearing::between(p_star_[i], p_star_[j]);
         const auto truth = Bearing::between(p[i], p[j]);
         if (!g_star || !truth) continue;
@@ -164,11 +197,12 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
     }
     min_visible = std::min(min_visible, visible);
     // Changes against the last tick (every edge at the first tick).
-    std::sort(now.begin(), now.end(), [](const EdgeStatus& a, const EdgeStatus& b) { return a.neighbour < b.neighbour; });
+    const auto by_neighbour = [](const EdgeStatus& a, const EdgeStatus& b) { return a.neighbour < b.neighbour; };
+    if (!std::is_sorted(now.begin(), now.end(), by_neighbour)) std::sort(now.begin(), now.end(), by_neighbour);
     auto& before = st.edges[s];
     if (!st.started) {
       for (const EdgeStatus& e : now) out.changes.push_back({i, e.neighbour, seen(e.reason), e.reason});
-    } else {
+    } else if (before != now) {
       std::size_t a = 0, b = 0;
       while (a < before.size() || b < now.size()) {
         if (b == now.size() || (a < before.size() && before[a].neighbour < now[b].neighbour)) {
@@ -186,31 +220,33 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
           ++b;
         }
       }
+      before.assign(now.begin(), now.end());
     }
-    before = now;
+    if (!st.started) before.assign(now.begin(), now.end());
   }
   st.started = true;
   out.bearing_error_rms = out.readings > 0 ? std::sqrt(err2 / static_cast<double>(out.readings)) : 0.0;
-  out.min_visible = f.followers.empty() ? 0 : min_visible;
+  out.min_visible = slots == 0 ? 0 : min_visible;
 
-  // The sensed graph and its uniqueness, recomputed only when it changes.
-  std::sort(graph.begin(), graph.end());
-  graph.erase(std::unique(graph.begin(), graph.end()), graph.end());
-  out.graph_changed = graph != st.sensed_graph || st.sensed_graph.empty();
+  // The sensed graph and its uniqueness, recomputed only when it changes. The same readings in
+  // the same order as at the last tick are the same graph: no sort needed.
+  out.graph_changed = st.sensed_graph.empty() || raw != st.sensed_raw;
   if (out.graph_changed) {
-    st.sensed_graph = graph;
-    st.lambda_min_sensed = lambda_min_for_edges(f, graph);
+    std::vector<std::pair<int, int>>& graph = out.graph_scratch;
+    graph.assign(raw.begin(), raw.end());
+    std::sort(graph.begin(), graph.end());
+    graph.erase(std::unique(graph.begin(), graph.end()), graph.end());
+    out.graph_changed = graph != st.sensed_graph || st.sensed_graph.empty();
+    if (out.graph_changed) {
+      st.sensed_graph = graph;
+      st.lambda_min_sensed = lambda_min_for_edges(f, graph);
+    }
+    st.sensed_raw.swap(raw);
   }
   out.lambda_min_sensed = st.lambda_min_sensed;
 
   // Latency: deliver the readings of `latency` ago (the oldest available during the first ticks).
-  if (latency_ticks_ > 0) {
-    st.delay_line.push_back(fresh);
-    if (static_cast<long>(st.delay_line.size()) > latency_ticks_ + 1) st.delay_line.erase(st.delay_line.begin());
-    out.measured = st.delay_line.front();
-  } else {
-    out.measured = std::move(fresh);
-  }
+  if (latency_ticks_ > 0) out.measured = st.delay_line.front();
 }
 
 std::unique_ptr<SensorModel> make_sensor(const Scenario& sc, const Formation& f) {

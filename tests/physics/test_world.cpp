@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
 
 #include "bfsim/physics/world.hpp"
 
@@ -192,4 +193,98 @@ TEST_CASE("line of sight: the grid query agrees with every body tested, for rand
   }
   CHECK(checked > 2500);
   CHECK(hits > 300);  // the case is not trivially empty
+}
+
+TEST_CASE("line of sight: blocked() gives Bullet's answer, with its geometric fast path, on 10 000 random segments",
+          "[world]") {
+  // Spheres, upright cylinders and boxes of several sizes, some overlapping (segment ends inside
+  // a third body), in 2-D (segments in the plane, where a cylinder fills its full radius) and
+  // 3-D. blocked() stops at the first body and decides bodies the segment passes deep inside
+  // without Bullet; it must agree with first_hit(), which asks Bullet's ray test about every
+  // body near the segment, every time. When it says its answer holds for the reversed segment,
+  // that must be true as well.
+  for (int d : {2, 3}) {
+    std::mt19937_64 rng(11 + d);
+    std::uniform_real_distribution<double> u(-20, 20);
+    Scenario sc;
+    sc.dimension = d;
+    sc.collision = {0.1, 0.3};
+    const int n = 400;
+    for (int i = 0; i < n; ++i) {
+      RobotSpec r;
+      r.name = "R" + std::to_string(i);
+      r.role = i < 3 ? Role::leader : Role::follower;
+      r.start_W = Vec3(u(rng), u(rng), d == 3 ? 0.25 * u(rng) : 0.0);
+      if (i >= n - 40) {  // overlapping another body
+        r.start_W = sc.robots[static_cast<std::size_t>(i - 200)].start_W + Vec3(0.15, -0.1, d == 3 ? 0.05 : 0.0);
+      }
+      r.shape = i % 3 == 0 ? Shape::sphere : i % 3 == 1 ? Shape::cylinder : Shape::box;
+      r.radius = i % 2 ? 0.3 : 0.8;
+      if (i % 3 == 2) r.size = Vec3(0.6 + 0.1 * (i % 5), 0.5, 0.4);
+      sc.robots.push_back(r);
+    }
+    World w(sc);
+    int checked = 0, hits = 0, deep = 0, mismatches = 0, reversed_wrong = 0;
+    std::ostringstream first_wrong;
+    for (int k = 0; k < 10000; ++k) {
+      const int i = static_cast<int>(rng() % n);
+      const Vec3 a = w.position(i);
+      Vec3 b;
+      int j = -1;
+      if (k % 4 == 0) {
+        b = Vec3(2 * u(rng), 2 * u(rng), d == 3 ? u(rng) : 0.0);  // long, leaving the box
+      } else if (k % 4 == 1) {
+        b = a + Vec3(0.2 * u(rng), 0.2 * u(rng), d == 3 ? 0.2 * u(rng) : 0.0);  // short
+      } else {
+        j = static_cast<int>(rng() % n);
+        b = w.position(j);
+      }
+      if (j == i) continue;
+      bool symmetric = false;
+      const bool got = w.blocked(a, b, i, j, &symmetric);
+      const bool want = w.first_hit(a, b, i, j).has_value();
+      if (got != want && mismatches++ == 0) {
+        first_wrong << "first mismatch: segment " << k << " from robot " << i << " to " << j << "; ";
+      }
+      if (symmetric && w.first_hit(b, a, j, i).has_value() != got && reversed_wrong++ == 0) {
+        first_wrong << "first reversed mismatch: segment " << k << " from robot " << i << " to " << j << "; ";
+      }
+      hits += want;
+      deep += got && symmetric;  // a hit decided without Bullet
+      ++checked;
+    }
+    INFO("d = " << d << ": " << checked << " segments, " << hits << " blocked, " << deep << " by the fast path; "
+                << first_wrong.str());
+    CHECK(mismatches == 0);
+    CHECK(reversed_wrong == 0);
+    CHECK(checked > 9900);
+    CHECK(hits > 1500);  // not trivially empty
+    CHECK(deep > 1000);  // the fast path is exercised
+    CHECK(hits - deep > 100);  // and so is Bullet
+  }
+}
+
+TEST_CASE("line of sight: a segment through the rim of an upright cylinder in 3-D hits it", "[world]") {
+  // The cylinder (radius 0.5, height 1) reaches 0.71 m from its centre at its rims, further
+  // than its radius: a segment passing 0.64 m from the centre, 0.45 m out and 0.45 m up, is
+  // inside the body and must be found by the grid (it once kept only the radius).
+  Scenario sc;
+  sc.dimension = 3;
+  sc.collision = {0.1, 0.5};
+  for (int i = 0; i < 3; ++i) {
+    RobotSpec r;
+    r.name = "R" + std::to_string(i);
+    r.role = i == 0 ? Role::leader : Role::follower;
+    r.shape = Shape::cylinder;
+    r.start_W = Vec3(4.0 * (i - 1), 0.45, 0.45);
+    sc.robots.push_back(r);
+  }
+  sc.robots[1].start_W = Vec3(0, 0, 0);
+  World w(sc);
+  CHECK(w.first_hit(w.position(0), w.position(2), 0, 2) == std::optional<int>(1));
+  CHECK(w.blocked(w.position(0), w.position(2), 0, 2));
+  CHECK(w.blocked(w.position(2), w.position(0), 2, 0));
+  // 0.1 m further up it passes above the top face.
+  const Vec3 up(0, 0, 0.1);
+  CHECK(w.first_hit(w.position(0) + up, w.position(2) + up, 0, 2) == std::nullopt);
 }

@@ -1,6 +1,7 @@
 // The camera sensor model: field of view, range, occlusion, dropout, latency, switching, seeds.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -221,4 +222,57 @@ TEST_CASE("noise: the same seed gives identical readings, another seed different
   CHECK_FALSE(a.out.measured == c.out.measured);
   CHECK(a.out.bearing_error_rms > 0);
   CHECK(a.out.bearing_error_rms < 0.2);  // kappa 500: about 1/sqrt(kappa) = 0.045 rad
+}
+
+TEST_CASE("the sensed graph is recomputed when the readings change and kept when they repeat", "[camera]") {
+  // F at the origin, followers N0 and N1 on the x axis, leader N2 off it. With N0 between F and
+  // N1, both ends of the pair F-N1 are hidden (the second end reuses the first end's answer).
+  Scenario sc = team(2, {Vec3(2, 1, 0), Vec3(4, 0, 0), Vec3(0, 3, 0)}, 0.2);
+  sc.sensing.occlusion = true;
+  for (int k : {1, 2}) {
+    sc.robots[k].role = Role::follower;
+    sc.robots[k].target_W = sc.robots[k].start_W + Vec3(0.01, 0.02 * k, 0);
+  }
+  const Model m = make_model(sc, true);
+  const Formation& f = m.formation;
+  SensorState st = m.sensor->initial_state(f);
+  RandomStreams rng(0);
+  SenseOutput out;
+  auto sense_at = [&](const Vec3& p_N0) {
+    std::vector<Vec3> p;
+    for (const RobotSpec& rb : sc.robots) p.push_back(rb.start_W);
+    p[1] = p_N0;
+    const World w(sc, p, std::vector<Vec3>(p.size(), Vec3::Zero()));
+    SenseInput in;
+    in.p_W = &p;
+    in.world = &w;
+    m.sensor->sense(f, in, st, rng, out);
+    // No noise: every reading is the true bearing.
+    for (std::size_t s = 0; s < f.followers.size(); ++s) {
+      for (const Measurement& ms : out.measured[s]) {
+        if (ms.g) CHECK(*ms.g == *Bearing::from_unit(Bearing::between(p[f.followers[s]], p[ms.neighbour])->g().normalized()));
+      }
+    }
+  };
+  sense_at(Vec3(2, 1, 0));
+  CHECK(out.graph_changed);
+  CHECK(out.missing_occluded == 0);
+  CHECK(st.sensed_graph.size() == 6);  // the complete graph on 4 robots
+  const double lambda_all = out.lambda_min_sensed;
+  CHECK(lambda_all == lambda_min_for_edges(f, st.sensed_graph));
+  sense_at(Vec3(2, 1, 0));
+  CHECK_FALSE(out.graph_changed);
+  CHECK(out.lambda_min_sensed == lambda_all);
+  sense_at(Vec3(2, 0, 0));  // N0 hides N1 from F and F from N1
+  CHECK(out.graph_changed);
+  CHECK(out.missing_occluded == 2);
+  CHECK(st.sensed_graph.size() == 5);
+  CHECK(std::find(st.sensed_graph.begin(), st.sensed_graph.end(), std::pair<int, int>(0, 2)) == st.sensed_graph.end());
+  CHECK(out.lambda_min_sensed == lambda_min_for_edges(f, st.sensed_graph));
+  CHECK(out.lambda_min_sensed != lambda_all);
+  sense_at(Vec3(2, 0, 0));
+  CHECK_FALSE(out.graph_changed);
+  sense_at(Vec3(2, 1, 0));
+  CHECK(out.graph_changed);
+  CHECK(out.lambda_min_sensed == lambda_all);
 }

@@ -41,6 +41,10 @@ class World final : public WorldQuery {
   // `ignore_b`. Positions as of the last step.
   std::optional<int> first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a,
                                int ignore_b) const override;
+  // Line of sight for occlusion: first_hit(...).has_value(), stopping at the first body found and
+  // deciding bodies the segment passes deep inside without Bullet (sensing/sensor.hpp).
+  bool blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b,
+               bool* symmetric = nullptr) const override;
 
  private:
   struct Impl;

@@ -4,6 +4,7 @@
 // seeded streams, so a State can be copied and restored with its sensors.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -24,6 +25,15 @@ class WorldQuery {
   // clear.
   virtual std::optional<int> first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a,
                                        int ignore_b) const = 0;
+  // Whether any body (but robots `ignore_a`, `ignore_b`) is on the segment: first_hit(...) has a
+  // value. When `symmetric` is given it is set true if the answer is known to hold for the
+  // reversed segment too (decided by geometry alone, far from every body's surface), so a
+  // caller may reuse it for the opposite line of sight.
+  virtual bool blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b,
+                       bool* symmetric = nullptr) const {
+    if (symmetric) *symmetric = false;
+    return first_hit(from_W, to_W, ignore_a, ignore_b).has_value();
+  }
 };
 
 struct SenseInput {
@@ -63,6 +73,9 @@ struct SensorState {
   // The sensed graph (undirected pairs with a reading) and its lambda_min(B_ff).
   std::vector<std::pair<int, int>> sensed_graph;
   double lambda_min_sensed = 0;
+  // The (min, max) pairs of the last tick's readings in the order they were taken (sensed_graph
+  // is them sorted and unique): the same sequence at the next tick means the same graph.
+  std::vector<std::pair<int, int>> sensed_raw;
   bool operator==(const SensorState&) const = default;
 };
 
@@ -77,6 +90,11 @@ struct SenseOutput {
   int min_visible = 0;              // fewest readings any follower got
   bool graph_changed = false;       // the sensed graph differs from the last tick's
   double lambda_min_sensed = 0;     // lambda_min(B_ff) of the sensed graph
+  // Scratch of the camera model, kept here so that a tick allocates nothing (no meaning outside
+  // sense()).
+  std::vector<EdgeStatus> now_scratch;
+  std::vector<std::pair<int, int>> raw_scratch, graph_scratch;
+  std::vector<std::uint8_t> los_scratch;
 };
 
 class SensorModel {
@@ -108,7 +126,10 @@ class CameraSensor final : public SensorModel {
              SenseOutput& out) const override;
 
  private:
-  SenseReason classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world) const;
+  // `los`: the pair's line of sight this tick, shared with the opposite robot's query (0 unknown,
+  // 1 clear, 2 blocked), or nullptr.
+  SenseReason classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world,
+                       std::uint8_t* los) const;
   Bearing perturb(const Bearing& g, RandomStreams& rng) const;
 
   SensingSpec spec_;
