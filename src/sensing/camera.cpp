@@ -37,6 +37,15 @@ Vec3 rotate_z(const Vec3& v, double angle) {
 }  // namespace
 
 double lambda_min_for_edges(const Formation& f, const std::vector<std::pair<int, int>>& edges) {
+  // The formation's own graph, edge for edge in its order (a sensor that sees every edge of a
+  // sorted graph, as at the start of most runs): the same B_ff as build_formation's, whose
+  // lambda_min it computed with the same solver and dense limit, so the same value without a
+  // second eigensolve (at 10 000 robots, most of an occluded 2 s run's extra cost).
+  const bool formation_graph =
+      edges.size() == f.edges.size() &&
+      std::equal(edges.begin(), edges.end(), f.edges.begin(),
+                 [](const std::pair<int, int>& a, const Edge& e) { return a.first == e.i && a.second == e.j; });
+  if (formation_graph) return std::max(0.0, f.uniqueness.lambda_min_Bff);
   return std::max(0.0, lambda_min_psd(follower_block(f, edges), 400));
 }
 
