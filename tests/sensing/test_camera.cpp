@@ -225,9 +225,10 @@ TEST_CASE("noise: the same seed gives identical readings, another seed different
 }
 
 TEST_CASE("the sensed graph is recomputed when the readings change and kept when they repeat", "[camera]") {
-  // F at the origin, followers N0 and N1 on the x axis, leader N2 off it. With N0 between F and
-  // N1, both ends of the pair F-N1 are hidden (the second end reuses the first end's answer).
-  Scenario sc = team(2, {Vec3(2, 1, 0), Vec3(4, 0, 0), Vec3(0, 3, 0)}, 0.2);
+  // F at the origin, followers N0 and N1 on the x axis, leaders N2 and N3 off it. With N0
+  // between F and N1, both ends of the pair F-N1 are hidden (the second end reuses the first
+  // end's answer).
+  Scenario sc = team(2, {Vec3(2, 1, 0), Vec3(4, 0, 0), Vec3(0, 3, 0), Vec3(0, -3, 0)}, 0.2);
   sc.sensing.occlusion = true;
   for (int k : {1, 2}) {
     sc.robots[k].role = Role::follower;
@@ -257,16 +258,23 @@ TEST_CASE("the sensed graph is recomputed when the readings change and kept when
   sense_at(Vec3(2, 1, 0));
   CHECK(out.graph_changed);
   CHECK(out.missing_occluded == 0);
-  CHECK(st.sensed_graph.size() == 6);  // the complete graph on 4 robots
+  CHECK(st.sensed_graph.size() == 9);  // the complete graph on 5 robots but the leaders' edge
   const double lambda_all = out.lambda_min_sensed;
   CHECK(lambda_all == lambda_min_for_edges(f, st.sensed_graph));
+  CHECK(lambda_all > 1e-3);  // unique
+  // The scenario's own graph reuses the formation's eigenvalue: the same as solving again.
+  std::vector<std::pair<int, int>> own;
+  for (const Edge& e : f.edges) own.emplace_back(e.i, e.j);
+  const double lambda_own = lambda_min_for_edges(f, own);
+  CHECK(lambda_own == std::max(0.0, f.uniqueness.lambda_min_Bff));
+  CHECK(lambda_own == std::max(0.0, lambda_min_psd(follower_block(f, own), 400)));
   sense_at(Vec3(2, 1, 0));
   CHECK_FALSE(out.graph_changed);
   CHECK(out.lambda_min_sensed == lambda_all);
   sense_at(Vec3(2, 0, 0));  // N0 hides N1 from F and F from N1
   CHECK(out.graph_changed);
   CHECK(out.missing_occluded == 2);
-  CHECK(st.sensed_graph.size() == 5);
+  CHECK(st.sensed_graph.size() == 8);
   CHECK(std::find(st.sensed_graph.begin(), st.sensed_graph.end(), std::pair<int, int>(0, 2)) == st.sensed_graph.end());
   CHECK(out.lambda_min_sensed == lambda_min_for_edges(f, st.sensed_graph));
   CHECK(out.lambda_min_sensed != lambda_all);
