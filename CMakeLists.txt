@@ -129,6 +129,12 @@ target_link_libraries(bfsim_core
   PUBLIC Eigen3::Eigen
   PRIVATE PkgConfig::BULLET fcl yaml-cpp nlohmann_json::nlohmann_json Threads::Threads assimp::assimp)
 bfsim_warnings(bfsim_core)
+# With -fPIC (above) GCC treats every exported function as interposable and never inlines it within
+# its own file (mu_dot_over_mu into the law's command, formation_error into control_tick, each
+# tick); nothing interposes the core's symbols, so let it inline as the non-PIC build did.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(bfsim_core PRIVATE -fno-semantic-interposition)
+endif()
 # Third-party headers are system headers: their warnings are not ours.
 target_include_directories(bfsim_core SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 

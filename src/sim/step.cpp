@@ -61,8 +61,9 @@ void control_tick(const Model& m, State& s) {
                         : m.law->command(static_cast<int>(slot), measured, t);
     if (f.d == 2) u.z() = 0;
     s.u[i] = u;
-    Vec3 v = m.scenario.robots[i].S.cwiseProduct(u);
-    const double cap = m.scenario.robots[i].max_speed;
+    const detail::Engine::Plant& plant = eng.plant[i];
+    Vec3 v = plant.S.cwiseProduct(u);
+    const double cap = plant.max_speed;
     if (cap < std::numeric_limits<double>::infinity() && v.norm() > cap) {
       v *= cap / v.norm();  // the motor cannot be commanded faster
     }
