@@ -77,17 +77,7 @@ Times measure(const std::string& file) {
   const double whole = since(t0);
   // The three solves as build_formation runs them: lambda_min(B_ff) on a second thread beside
   // lambda_max(B_ff) and lambda_max(L) (L, the graph Laplacian, assembled outside the clock).
-  std::vector<Eigen::Triplet<double>> lt;
-  std::vector<double> degree(f.n, 0.0);
-  for (const Edge& e : f.edges) {
-    lt.emplace_back(e.i, e.j, -1.0);
-    lt.emplace_back(e.j, e.i, -1.0);
-    degree[e.i] += 1;
-    degree[e.j] += 1;
-  }
-  for (int i = 0; i < f.n; ++i) lt.emplace_back(i, i, degree[i]);
-  Eigen::SparseMatrix<double> L(f.n, f.n);
-  L.setFromTriplets(lt.begin(), lt.end());
+  const Eigen::SparseMatrix<double> L = graph_laplacian(f);
   t0 = now_s();
   {
     auto lmin = std::async(std::launch::async, [&f] { return lambda_min_psd_verified(f.B_ff, 400); });

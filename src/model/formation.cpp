@@ -493,6 +493,21 @@ SpMat follower_block(const Formation& f, const std::vector<std::pair<int, int>>&
   return Bff;
 }
 
+Eigen::SparseMatrix<double> graph_laplacian(const Formation& f) {
+  std::vector<Eigen::Triplet<double>> lt;
+  std::vector<double> degree(f.n, 0.0);
+  for (const Edge& e : f.edges) {
+    lt.emplace_back(e.i, e.j, -1.0);
+    lt.emplace_back(e.j, e.i, -1.0);
+    degree[e.i] += 1;
+    degree[e.j] += 1;
+  }
+  for (int i = 0; i < f.n; ++i) lt.emplace_back(i, i, degree[i]);
+  Eigen::SparseMatrix<double> L(f.n, f.n);
+  L.setFromTriplets(lt.begin(), lt.end());
+  return L;
+}
+
 Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   Formation f;
   f.n = sc.n();
@@ -568,17 +583,7 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   u.lambda_max_method = bff_max.method;
 
   // ||H_bar|| = ||H||: sqrt of the largest eigenvalue of the graph Laplacian L = H^T H.
-  std::vector<Eigen::Triplet<double>> lt;
-  std::vector<double> degree(f.n, 0.0);
-  for (const Edge& e : f.edges) {
-    lt.emplace_back(e.i, e.j, -1.0);
-    lt.emplace_back(e.j, e.i, -1.0);
-    degree[e.i] += 1;
-    degree[e.j] += 1;
-  }
-  for (int i = 0; i < f.n; ++i) lt.emplace_back(i, i, degree[i]);
-  SpMat L(f.n, f.n);
-  L.setFromTriplets(lt.begin(), lt.end());
+  const SpMat L = graph_laplacian(f);
   const EigenEstimate l_max = lambda_max_psd_verified(L, opt.dense_limit);
   f.H_norm = std::sqrt(std::max(0.0, l_max.value));
   f.H_norm_method = l_max.method;

@@ -597,23 +597,33 @@ void World::set_kinematic_position(int i, const Vec3& p_W) {
 Vec3 World::position(int i) const { return eig(impl_->bodies[i]->getWorldTransform().getOrigin()); }
 Vec3 World::velocity(int i) const { return eig(impl_->bodies[i]->getLinearVelocity()); }
 
-std::optional<int> World::first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b) const {
-  Impl& w = *impl_;
-  if (!w.ray_grid_fresh) {
-    w.ray_grid.build(w.bodies, w.ray_reach);
-    w.ray_grid_fresh = true;
-  }
+namespace {
+// Bullet's exact ray test of the segment from_W -> to_W against one body, into cb.
+void ray_test(btRigidBody& b, const Vec3& from_W, const Vec3& to_W, btCollisionWorld::RayResultCallback& cb) {
   btTransform from, to;
   from.setIdentity();
   to.setIdentity();
   from.setOrigin(bt(from_W));
   to.setOrigin(bt(to_W));
+  btCollisionWorld::rayTestSingle(from, to, &b, b.getCollisionShape(), b.getWorldTransform(), cb);
+}
+}  // namespace
+
+// The line-of-sight grid, rebuilt from the positions after a step.
+void World::fresh_ray_grid(Impl& w) {
+  if (!w.ray_grid_fresh) {
+    w.ray_grid.build(w.bodies, w.ray_reach);
+    w.ray_grid_fresh = true;
+  }
+}
+
+std::optional<int> World::first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b) const {
+  Impl& w = *impl_;
+  fresh_ray_grid(w);
   // Bullet's exact ray test on each candidate body, keeping the closest hit.
   btCollisionWorld::ClosestRayResultCallback cb(bt(from_W), bt(to_W));
   w.ray_grid.candidates(from_W, to_W, [&](int i, double) {
-    if (i == ignore_a || i == ignore_b) return false;
-    btRigidBody* b = w.bodies[i];
-    btCollisionWorld::rayTestSingle(from, to, b, b->getCollisionShape(), b->getWorldTransform(), cb);
+    if (i != ignore_a && i != ignore_b) ray_test(*w.bodies[i], from_W, to_W, cb);
     return false;
   });
   if (!cb.hasHit() || !cb.m_collisionObject) return std::nullopt;
@@ -622,10 +632,7 @@ std::optional<int> World::first_hit(const Vec3& from_W, const Vec3& to_W, int ig
 
 bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric) const {
   Impl& w = *impl_;
-  if (!w.ray_grid_fresh) {
-    w.ray_grid.build(w.bodies, w.ray_reach);
-    w.ray_grid_fresh = true;
-  }
+  fresh_ray_grid(w);
   // Any hit, not the closest: stop at the first body on the segment. Whether Bullet's ray test
   // hits one body does not depend on the others (its callback only orders the hits), so this is
   // first_hit(...).has_value(). Bodies the segment passes deep inside (inner()) are hits without
@@ -644,14 +651,8 @@ bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int igno
       hit = deep = true;
       return true;
     }
-    btTransform from, to;
-    from.setIdentity();
-    to.setIdentity();
-    from.setOrigin(bt(from_W));
-    to.setOrigin(bt(to_W));
     btCollisionWorld::ClosestRayResultCallback cb(bt(from_W), bt(to_W));
-    btRigidBody* b = w.bodies[i];
-    btCollisionWorld::rayTestSingle(from, to, b, b->getCollisionShape(), b->getWorldTransform(), cb);
+    ray_test(*w.bodies[i], from_W, to_W, cb);
     asked_bullet = true;
     hit = cb.hasHit();
     return hit;

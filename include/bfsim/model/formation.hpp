@@ -112,6 +112,9 @@ struct FormationOptions {
 // columns in the order of f.followers (d per follower). Edges between two leaders add nothing;
 // an edge whose targets coincide is skipped. The one assembly of B_ff: build_formation (the
 // scenario's graph), the camera's sensed graph and the check diagnostics all use it.
+// The graph Laplacian L = H^T H of f's graph (n x n; ||H|| = sqrt(lambda_max(L))).
+Eigen::SparseMatrix<double> graph_laplacian(const Formation& f);
+
 Eigen::SparseMatrix<double> follower_block(const Formation& f,
                                            const std::vector<std::pair<int, int>>& edges);
 

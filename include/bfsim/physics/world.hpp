@@ -52,6 +52,7 @@ class World final : public WorldQuery {
 
  private:
   struct Impl;
+  static void fresh_ray_grid(Impl& w);
   std::unique_ptr<Impl> impl_;
 };
 
