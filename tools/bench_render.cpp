@@ -21,6 +21,7 @@
 #include "bfsim/render/renderer.hpp"
 #include "bfsim/render/video.hpp"
 #include "bfsim/sim/simulate.hpp"
+#include "bench_team.hpp"
 
 using namespace bfsim;
 namespace fs = std::filesystem;
@@ -52,18 +53,11 @@ struct Result {
 };
 
 fs::path record(const Case& c, const fs::path& dir) {
-  Scenario sc;
-  if (c.robots == 0) {
-    sc = load_scenario(BFSIM_SOURCE_DIR "/scenarios/paper_square.yaml");
-  } else {
-    GenerateOptions g;
-    g.robots = c.robots;
-    g.leaders = std::max(3, c.robots / 10);
-    g.seed = 1;
-    const int every = c.robots >= 5000 ? 10 : 5;
-    sc = parse_scenario(generate_scenario(g), "generated",
-                        {{"duration=" + std::to_string(c.duration)}, {"record.every=" + std::to_string(every)}});
-  }
+  const int every = c.robots >= 5000 ? 10 : 5;
+  Scenario sc = c.robots == 0 ? bench::team(0, 2, 3)
+                              : bench::team(c.robots, 2, 3,
+                                            {{"duration=" + std::to_string(c.duration)},
+                                             {"record.every=" + std::to_string(every)}});
   const Model m = make_model(std::move(sc));
   const fs::path out = dir / c.name;
   Recorder rec(m, out);

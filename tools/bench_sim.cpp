@@ -46,6 +46,7 @@
 #include "bfsim/app/run.hpp"
 #include "bfsim/physics/world.hpp"
 #include "bfsim/sim/simulate.hpp"
+#include "bench_team.hpp"
 
 using namespace bfsim;
 using Clock = std::chrono::steady_clock;
@@ -250,17 +251,7 @@ struct Result {
 double keep_best(int rep, double best, double now) { return rep == 0 ? now : std::min(best, now); }
 
 Result run_case(const Case& c) {
-  Scenario sc;
-  if (c.robots == 0) {
-    sc = load_scenario(BFSIM_SOURCE_DIR "/scenarios/paper_square.yaml");
-  } else {
-    GenerateOptions g;
-    g.robots = c.robots;
-    g.dimension = c.dimension;
-    g.leaders = std::max(2, c.robots / 10);
-    g.seed = 1;
-    sc = parse_scenario(generate_scenario(g), "generated");
-  }
+  Scenario sc = bench::team(c.robots, c.dimension, 2);
   sc.duration = c.seconds;
   if (c.record != Record::none) {
     sc.record_binary = c.record == Record::binary_every_tick;
@@ -314,13 +305,7 @@ Result run_case(const Case& c) {
 
 // One loop alone, once (for profiling): its wall time [s].
 double run_one_loop(const Case& c, const std::string& loop) {
-  GenerateOptions g;
-  g.robots = std::max(c.robots, 3);
-  g.dimension = c.dimension;
-  g.leaders = std::max(2, c.robots / 10);
-  g.seed = 1;
-  Scenario sc = c.robots == 0 ? load_scenario(BFSIM_SOURCE_DIR "/scenarios/paper_square.yaml")
-                              : parse_scenario(generate_scenario(g), "generated");
+  Scenario sc = bench::team(c.robots, c.dimension, 2);
   sc.duration = c.seconds;
   const Model m = make_model(sc);
   if (loop == "bare") return bare_loop(m.scenario, m.ticks, m.steps_per_tick);
