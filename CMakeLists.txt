@@ -22,6 +22,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)   # BT_USE_DOU
 find_package(fcl REQUIRED)          # pulls ccd, Eigen3, octomap through its config
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+pkg_check_modules(LIBYAML REQUIRED IMPORTED_TARGET yaml-0.1)   # libyaml-dev: the fast scenario reader
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
@@ -82,6 +83,7 @@ add_library(bfsim_core STATIC
   src/spec/geometry.cpp
   src/spec/bound.cpp
   src/spec/scenario.cpp
+  src/spec/yaml_doc.cpp
   src/spec/validate.cpp
   src/spec/mesh.cpp
   src/spec/classes.cpp
@@ -127,7 +129,7 @@ target_include_directories(bfsim_core
 target_compile_features(bfsim_core PUBLIC cxx_std_20)
 target_link_libraries(bfsim_core
   PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::BULLET fcl yaml-cpp nlohmann_json::nlohmann_json Threads::Threads assimp::assimp)
+  PRIVATE PkgConfig::BULLET fcl yaml-cpp PkgConfig::LIBYAML nlohmann_json::nlohmann_json Threads::Threads assimp::assimp)
 bfsim_warnings(bfsim_core)
 # With -fPIC (above) GCC treats every exported function as interposable and never inlines it within
 # its own file (mu_dot_over_mu into the law's command, formation_error into control_tick, each

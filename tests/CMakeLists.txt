@@ -7,7 +7,7 @@ add_executable(bfsim_tests
   main.cpp
   support.cpp
   spec/test_scenario.cpp spec/test_validate.cpp spec/test_limits.cpp spec/test_bound.cpp
-  spec/test_mesh.cpp spec/test_classes.cpp
+  spec/test_mesh.cpp spec/test_classes.cpp spec/test_yaml_doc.cpp
   model/test_model.cpp
   model/test_bearing.cpp
   model/test_formation.cpp
@@ -45,7 +45,7 @@ add_executable(bfsim_tests
   cli/test_motion_cli.cpp
   cli/test_diag_cli.cpp
 )
-target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2 nlohmann_json::nlohmann_json
+target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2 nlohmann_json::nlohmann_json yaml-cpp
                                           fcl)  # FCL: mesh distances computed independently
 target_include_directories(bfsim_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(bfsim_tests PRIVATE

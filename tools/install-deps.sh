@@ -9,7 +9,7 @@ PACKAGES=(
   libfcl-dev libccd-dev liboctomap-dev   # FCL 0.7 and what its CMake config requires
   libeigen3-dev libspectra-dev
   libassimp-dev            # robot meshes (OBJ, STL)
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libyaml-cpp-dev libyaml-dev libcli11-dev nlohmann-json3-dev
   catch2                   # Catch2 v2.13
   libosmesa6-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri   # off-screen GL (llvmpipe)
   libstb-dev fonts-dejavu-core   # text in frames

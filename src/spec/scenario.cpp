@@ -9,6 +9,7 @@
 #include "bfsim/spec/validate.hpp"
 #include "checks.hpp"
 #include "text.hpp"
+#include "yaml_doc.hpp"
 
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
@@ -132,15 +133,29 @@ bool Scenario::uniform_bodies() const {
   return true;
 }
 
+namespace {
+// A slot of SourceMap's table: 0 when empty, else the high half of the path's hash (a tag that
+// spares most probes a look at the path itself) and 1 + the site's index.
+std::uint64_t path_hash(std::string_view path) { return std::hash<std::string_view>{}(path); }
+std::uint64_t slot_of(std::uint64_t hash, std::size_t site) { return (hash >> 32 << 32) | (site + 1); }
+}  // namespace
+
+// The slot holding `path`, or the empty slot where it would go (slots_ must not be empty).
+std::size_t SourceMap::probe(std::string_view path, std::uint64_t hash) const {
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t h = hash & mask;; h = (h + 1) & mask) {
+    const std::uint64_t s = slots_[h];
+    if (s == 0) return h;
+    if ((s >> 32) != (hash >> 32)) continue;
+    const Site& site = sites_[(s & 0xffffffffu) - 1];
+    if (std::string_view(keys_).substr(site.key_offset, site.key_size) == path) return h;
+  }
+}
+
 const SourceMap::Site* SourceMap::lookup(const std::string& path) const {
   if (slots_.empty()) return nullptr;
-  const std::size_t mask = slots_.size() - 1;
-  for (std::size_t h = std::hash<std::string_view>{}(path) & mask;; h = (h + 1) & mask) {
-    const std::uint32_t s = slots_[h];
-    if (s == 0) return nullptr;
-    const Site& site = sites_[s - 1];
-    if (std::string_view(keys_).substr(site.key_offset, site.key_size) == path) return &site;
-  }
+  const std::uint64_t s = slots_[probe(path, path_hash(path))];
+  return s == 0 ? nullptr : &sites_[(s & 0xffffffffu) - 1];
 }
 
 std::shared_ptr<const TriangleMesh> Scenario::mesh_of(int i) const {
@@ -158,8 +173,30 @@ std::optional<Location> SourceMap::find(const std::string& path) const {
   return Location{files_[site->file], site->line, site->column};
 }
 
+void SourceMap::reserve(std::size_t paths, std::size_t path_bytes) {
+  sites_.reserve(paths);
+  keys_.reserve(path_bytes);
+  std::size_t cap = 64;
+  while (cap < 4 * paths) cap *= 2;
+  if (cap <= slots_.size()) return;
+  slots_.assign(cap, 0);  // and the sites already noted, again
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t k = 0; k < sites_.size(); ++k) {
+    const std::string_view key = std::string_view(keys_).substr(sites_[k].key_offset, sites_[k].key_size);
+    const std::uint64_t h0 = path_hash(key);
+    std::size_t h = h0 & mask;
+    while (slots_[h] != 0) h = (h + 1) & mask;
+    slots_[h] = slot_of(h0, k);
+  }
+}
+
 void SourceMap::note(const std::string& path, const Location& where) {
-  if (lookup(path)) return;
+  const std::uint64_t hash = path_hash(path);
+  std::size_t at = 0;  // the empty slot for path
+  if (!slots_.empty()) {
+    at = probe(path, hash);
+    if (slots_[at] != 0) return;  // the first location recorded wins
+  }
   std::size_t f = files_.size();
   // Few distinct files (the scenario and each --set argument); the latest is the likeliest.
   for (std::size_t k = files_.size(); k-- > 0;) {
@@ -172,23 +209,11 @@ void SourceMap::note(const std::string& path, const Location& where) {
   sites_.push_back({static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(keys_.size()),
                     static_cast<std::uint32_t>(path.size()), where.line, where.column});
   keys_ += path;
-  if (2 * sites_.size() > slots_.size()) {  // keep the table at most half full
-    std::size_t cap = 64;
-    while (cap < 4 * sites_.size()) cap *= 2;  // a power of two: the mask below needs it
-    slots_.assign(cap, 0);
-    const std::size_t mask = slots_.size() - 1;
-    for (std::size_t k = 0; k < sites_.size(); ++k) {
-      const std::string_view key = std::string_view(keys_).substr(sites_[k].key_offset, sites_[k].key_size);
-      std::size_t h = std::hash<std::string_view>{}(key) & mask;
-      while (slots_[h] != 0) h = (h + 1) & mask;
-      slots_[h] = static_cast<std::uint32_t>(k + 1);
-    }
+  if (2 * sites_.size() > slots_.size()) {  // keep the table at most half full: a new table
+    reserve(sites_.size(), keys_.size());    // a quarter full (a power of two in size)
     return;
   }
-  const std::size_t mask = slots_.size() - 1;
-  std::size_t h = std::hash<std::string_view>{}(path) & mask;
-  while (slots_[h] != 0) h = (h + 1) & mask;
-  slots_[h] = static_cast<std::uint32_t>(sites_.size());
+  slots_[at] = slot_of(hash, sites_.size() - 1);
 }
 
 Location Scenario::location_of(const std::string& path, const std::string& fallback) const {
@@ -204,6 +229,7 @@ namespace {
 using spec_text::printable;
 using spec_text::quoted;
 using spec_text::valid_identifier;
+using YNode = yaml_doc::Node;
 
 // Levenshtein distance, for "did you mean" hints on misspelt field names.
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -221,15 +247,15 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-const char* kind_name(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
+const char* kind_name(const YNode& n) {
+  switch (n.type()) {
+    case yaml_doc::Type::null:
       return "nothing";
-    case YAML::NodeType::Scalar:
+    case yaml_doc::Type::scalar:
       return "a value";
-    case YAML::NodeType::Sequence:
+    case yaml_doc::Type::sequence:
       return "a list";
-    case YAML::NodeType::Map:
+    case yaml_doc::Type::map:
       return "a map";
     default:
       return "nothing";
@@ -260,21 +286,21 @@ class Context {
 
   void add_override(OverrideSite site) { overrides_.push_back(std::move(site)); }
 
-  Location where(const YAML::Node& n, const std::string& path) const {
+  Location where(const YNode& n, const std::string& path) const {
     for (const auto& o : overrides_) {
       if (path == o.path || path.rfind(o.path + ".", 0) == 0 || path.rfind(o.path + "[", 0) == 0) {
-        const int col = (n.IsDefined() && !n.Mark().is_null()) ? n.Mark().column : 0;
+        const int col = (n.defined() && !n.mark().is_null()) ? n.mark().column : 0;
         return {set_site(o.arg), 1, o.value_column + col};
       }
     }
-    if (!n.IsDefined() || n.Mark().is_null()) return {file_, 0, 0};
-    return {file_, n.Mark().line + 1, n.Mark().column + 1};
+    if (!n.defined() || n.mark().is_null()) return {file_, 0, 0};
+    return {file_, n.mark().line + 1, n.mark().column + 1};
   }
 
   // Records where the field at `path` was read.
-  void note(const YAML::Node& n, const std::string& path) const { map_.note(path, where(n, path)); }
+  void note(const YNode& n, const std::string& path) const { map_.note(path, where(n, path)); }
 
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& path,
+  [[noreturn]] void fail(const YNode& n, const std::string& path,
                          const std::string& problem) const {
     throw InputError(where(n, path), path, problem);
   }
@@ -294,19 +320,20 @@ std::string join(const std::string& path, const std::string& key) {
 // A YAML map whose keys are checked against the schema: unknown keys and duplicates are errors.
 class MapReader {
  public:
-  MapReader(const Context& ctx, const YAML::Node& node, std::string path,
+  MapReader(const Context& ctx, const YNode& node, std::string path,
             std::vector<std::string> allowed)
       : ctx_(ctx), node_(node), path_(std::move(path)) {
-    if (!node_.IsMap()) {
+    if (!node_.is_map()) {
       ctx_.fail(node_, path_, std::string("expected a map of fields, got ") + kind_name(node_));
     }
     if (!path_.empty()) ctx_.note(node_, path_);
     std::set<std::string> seen;
-    for (const auto& kv : node_) {
-      if (!kv.first.IsScalar()) ctx_.fail(kv.first, path_, "field names must be plain words");
-      const std::string key = kv.first.Scalar();
+    for (std::size_t k = 0; k < node_.size(); ++k) {
+      const YNode name = node_.key(k);
+      if (!name.is_scalar()) ctx_.fail(name, path_, "field names must be plain words");
+      const std::string key = name.str();
       if (!seen.insert(key).second) {
-        ctx_.fail(kv.first, join(path_, printable(key)), "field given twice");
+        ctx_.fail(name, join(path_, printable(key)), "field given twice");
       }
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string hint;
@@ -324,63 +351,63 @@ class MapReader {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
         msg += "; allowed here: " + list;
-        ctx_.fail(kv.first, join(path_, printable(key)), msg);
+        ctx_.fail(name, join(path_, printable(key)), msg);
       }
     }
   }
 
   bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
 
-  YAML::Node required(const std::string& key) const {
-    YAML::Node v = node_[key];
+  YNode required(const std::string& key) const {
+    YNode v = node_[key];
     if (!v) ctx_.fail(node_, join(path_, key), "required field is missing");
     return v;
   }
-  YAML::Node optional(const std::string& key) const { return node_[key]; }
+  YNode optional(const std::string& key) const { return node_[key]; }
   std::string path(const std::string& key) const { return join(path_, key); }
-  const YAML::Node& node() const { return node_; }
+  const YNode& node() const { return node_; }
 
  private:
   const Context& ctx_;
-  YAML::Node node_;
+  YNode node_;
   std::string path_;
 };
 
 // ---- values: the reader checks form (a number, a list of d numbers, text), validate() ranges --
 
-double as_number(const Context& ctx, const YAML::Node& n, const std::string& path) {
+double as_number(const Context& ctx, const YNode& n, const std::string& path) {
   ctx.note(n, path);
-  if (!n.IsScalar()) ctx.fail(n, path, std::string("expected a number, got ") + kind_name(n));
+  if (!n.is_scalar()) ctx.fail(n, path, std::string("expected a number, got ") + kind_name(n));
   double v = 0;
-  if (!YAML::convert<double>::decode(n, v)) {
-    ctx.fail(n, path, "expected a number, got " + quoted(n.Scalar()));
+  if (!yaml_doc::decode(n.scalar(), v)) {
+    ctx.fail(n, path, "expected a number, got " + quoted(n.str()));
   }
-  if (!std::isfinite(v)) ctx.fail(n, path, "must be a finite number, got " + quoted(n.Scalar()));
+  if (!std::isfinite(v)) ctx.fail(n, path, "must be a finite number, got " + quoted(n.str()));
   return v;
 }
 
-long as_integer(const Context& ctx, const YAML::Node& n, const std::string& path) {
+long as_integer(const Context& ctx, const YNode& n, const std::string& path) {
   ctx.note(n, path);
-  if (!n.IsScalar()) ctx.fail(n, path, std::string("expected an integer, got ") + kind_name(n));
+  if (!n.is_scalar()) ctx.fail(n, path, std::string("expected an integer, got ") + kind_name(n));
   long v = 0;
-  if (!YAML::convert<long>::decode(n, v)) {
-    ctx.fail(n, path, "expected an integer, got " + quoted(n.Scalar()));
+  if (!yaml_doc::decode(n.scalar(), v)) {
+    ctx.fail(n, path, "expected an integer, got " + quoted(n.str()));
   }
   return v;
 }
 
 // Text is not recorded (validate() reports few text fields, and edges name two robots each):
 // callers note() the ones validate() needs.
-std::string as_string(const Context& ctx, const YAML::Node& n, const std::string& path) {
-  if (!n.IsScalar()) ctx.fail(n, path, std::string("expected text, got ") + kind_name(n));
-  return n.Scalar();
+std::string as_string(const Context& ctx, const YNode& n, const std::string& path) {
+  if (!n.is_scalar()) ctx.fail(n, path, std::string("expected text, got ") + kind_name(n));
+  return n.str();
 }
 
 // A number that may also be written .inf (a cap that is off): +infinity is kept, NaN and -inf are not.
-double as_number_or_inf(const Context& ctx, const YAML::Node& n, const std::string& path) {
-  if (n.IsScalar()) {
+double as_number_or_inf(const Context& ctx, const YNode& n, const std::string& path) {
+  if (n.is_scalar()) {
     double v = 0;
-    if (YAML::convert<double>::decode(n, v) && std::isinf(v) && v > 0) {
+    if (yaml_doc::decode(n.scalar(), v) && std::isinf(v) && v > 0) {
       ctx.note(n, path);
       return v;
     }
@@ -388,25 +415,25 @@ double as_number_or_inf(const Context& ctx, const YAML::Node& n, const std::stri
   return as_number(ctx, n, path);
 }
 
-bool as_bool(const Context& ctx, const YAML::Node& n, const std::string& path) {
+bool as_bool(const Context& ctx, const YNode& n, const std::string& path) {
   ctx.note(n, path);
   bool v = false;
-  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
-    ctx.fail(n, path, "expected true or false, got " + (n.IsScalar() ? quoted(n.Scalar()) : std::string(kind_name(n))));
+  if (!n.is_scalar() || !yaml_doc::decode(n.scalar(), v)) {
+    ctx.fail(n, path, "expected true or false, got " + (n.is_scalar() ? quoted(n.str()) : std::string(kind_name(n))));
   }
   return v;
 }
 
 double number_or(const Context& ctx, const MapReader& m, const std::string& key, double dflt) {
-  const YAML::Node n = m.optional(key);
+  const YNode n = m.optional(key);
   return n ? as_number(ctx, n, m.path(key)) : dflt;
 }
 
 // A list of `d` numbers [x, y] or [x, y, z]; unused axes are filled with `fill`.
-Vec3 as_vector(const Context& ctx, const YAML::Node& n, const std::string& path, int d,
+Vec3 as_vector(const Context& ctx, const YNode& n, const std::string& path, int d,
                double fill) {
   ctx.note(n, path);
-  if (!n.IsSequence()) {
+  if (!n.is_sequence()) {
     ctx.fail(n, path, "expected a list of " + std::to_string(d) + " numbers, got " + kind_name(n));
   }
   if (n.size() != static_cast<std::size_t>(d)) {
@@ -420,7 +447,7 @@ Vec3 as_vector(const Context& ctx, const YAML::Node& n, const std::string& path,
 }
 
 // A list the reader walks: refused before walking when longer than its limit.
-void check_length(const Context& ctx, const YAML::Node& n, const std::string& path,
+void check_length(const Context& ctx, const YNode& n, const std::string& path,
                   std::size_t limit, const char* what) {
   if (n.size() > limit) {
     ctx.fail(n, path, std::to_string(n.size()) + " " + what + ", more than the limit of " +
@@ -431,15 +458,15 @@ void check_length(const Context& ctx, const YAML::Node& n, const std::string& pa
 // ---- --set overrides --------------------------------------------------------------------
 
 // The reader's name for robot element `idx` of `robots` (by name when it has a usable one).
-std::string robot_path(const YAML::Node& robot, std::size_t idx) {
-  if (robot.IsMap() && robot["name"] && robot["name"].IsScalar() &&
-      valid_identifier(robot["name"].Scalar())) {
-    return "robots." + robot["name"].Scalar();
+std::string robot_path(const YNode& robot, std::size_t idx) {
+  if (robot.is_map() && robot["name"] && robot["name"].is_scalar() &&
+      valid_identifier(robot["name"].str())) {
+    return "robots." + robot["name"].str();
   }
   return "robots[" + std::to_string(idx) + "]";
 }
 
-void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
+void apply_override(Context& ctx, yaml_doc::Tree& tree, const Override& ov) {
   const std::string& arg = ov.text;
   const Location here{set_site(arg), 1, 1};
   const auto eq = arg.find('=');
@@ -464,9 +491,9 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
   if (text.find_first_not_of(" \t") == std::string::npos) {
     throw InputError({here.file, 1, static_cast<int>(eq) + 2}, shown, "missing value after '='");
   }
-  YAML::Node value;
+  yaml_doc::Tree value_tree;
   try {
-    value = YAML::Load(text);
+    value_tree = yaml_doc::from_yaml_cpp(YAML::Load(text));  // a few bytes: the reference reader
   } catch (const YAML::Exception& e) {
     throw InputError({here.file, 1, static_cast<int>(eq) + 2 + e.mark.column}, shown,
                      "value is not valid YAML: " + yaml_problem(e));
@@ -479,9 +506,17 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
     throw InputError(here, shown, "empty path segment; use dotted paths like controller.T");
   }
 
-  if (!root.IsMap()) throw InputError(here, shown, "the scenario is not a map of fields");
-  YAML::Node cur;
-  cur.reset(root);  // reset() rebinds; operator= would overwrite the tree
+  const YNode value = value_tree.root();
+  // Assignment is in place, as yaml-cpp's: the node (and an alias of it) becomes the value.
+  auto assign = [&](const YNode& at) { tree.assign(at.id(), value); };
+  auto add_field = [&](const YNode& map, const std::string& name, bool section) {
+    const int id = section ? tree.add_map() : tree.add(yaml_doc::Type::null, {});
+    if (!section) tree.assign(id, value);
+    tree.append_pair(map.id(), name, id);
+    return tree.node(id);
+  };
+  if (!tree.root().is_map()) throw InputError(here, shown, "the scenario is not a map of fields");
+  YNode cur = tree.root();
   // A robot has two paths: by name ("robots.F1", the fields) and by index ("robots[2]", its name):
   // both are blamed on this argument.
   std::string norm, alt;
@@ -492,29 +527,32 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
   for (std::size_t s = 0; s < segs.size(); ++s) {
     const std::string& seg = segs[s];
     const bool last = s + 1 == segs.size();
-    if (cur.IsMap()) {
+    if (cur.is_map()) {
       norm = join(norm, seg);
       alt = join(alt, seg);
       if (last) {
-        if (!cur[seg]) blame(1);  // a field the override created
-        cur[seg] = value;
+        if (!cur[seg]) {
+          blame(1);  // a field the override created
+          add_field(cur, seg, false);
+        } else {
+          assign(cur[seg]);
+        }
       } else {
         if (!cur[seg]) {
-          cur[seg] = YAML::Node(YAML::NodeType::Map);
+          add_field(cur, seg, true);
           blame(1);  // a section the override created
         }
-        YAML::Node next = cur[seg];
-        cur.reset(next);
+        cur = cur[seg];
       }
-    } else if (cur.IsSequence()) {
+    } else if (cur.is_sequence()) {
       std::size_t idx = cur.size();
       if (std::all_of(seg.begin(), seg.end(), [](unsigned char c) { return std::isdigit(c); })) {
         // Bounded parse: a 30-digit index must be an error, not an out_of_range exception.
         idx = seg.size() <= 9 ? std::stoul(seg) : cur.size();
       } else {
         for (std::size_t k = 0; k < cur.size(); ++k) {
-          if (cur[k].IsMap() && cur[k]["name"] && cur[k]["name"].IsScalar() &&
-              cur[k]["name"].Scalar() == seg) {
+          if (cur[k].is_map() && cur[k]["name"] && cur[k]["name"].is_scalar() &&
+              cur[k]["name"].str() == seg) {
             idx = k;
           }
         }
@@ -527,10 +565,9 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
       alt = alt + "[" + std::to_string(idx) + "]";
       norm = (norm == "robots") ? robot_path(cur[idx], idx) : norm + "[" + std::to_string(idx) + "]";
       if (last) {
-        cur[idx] = value;
+        assign(cur[idx]);
       } else {
-        YAML::Node next = cur[idx];
-        cur.reset(next);
+        cur = cur[idx];
       }
     } else {
       throw InputError(here, shown, "'" + norm + "' is a single value, it has no field " + quoted(seg));
@@ -541,11 +578,11 @@ void apply_override(Context& ctx, YAML::Node& root, const Override& ov) {
 
 // ---- sections ----------------------------------------------------------------------------
 
-void read_controller(const Context& ctx, const YAML::Node& n, Scenario& sc) {
+void read_controller(const Context& ctx, const YNode& n, Scenario& sc) {
   const MapReader m(ctx, n, "controller", {"law", "a", "b", "h", "T", "tick", "max_gain",
                                                       "ki"});
   ControllerSpec& c = sc.controller;
-  const YAML::Node law = m.required("law");
+  const YNode law = m.required("law");
   ctx.note(law, m.path("law"));
   c.law = as_string(ctx, law, m.path("law"));
   c.a = as_number(ctx, m.required("a"), m.path("a"));
@@ -558,19 +595,19 @@ void read_controller(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   }
   c.T = as_number(ctx, m.required("T"), m.path("T"));
   c.tick = as_number(ctx, m.required("tick"), m.path("tick"));
-  if (const YAML::Node g = m.optional("max_gain")) c.max_gain = as_number_or_inf(ctx, g, m.path("max_gain"));
-  if (const YAML::Node ki = m.optional("ki")) c.ki = as_number(ctx, ki, m.path("ki"));
+  if (const YNode g = m.optional("max_gain")) c.max_gain = as_number_or_inf(ctx, g, m.path("max_gain"));
+  if (const YNode ki = m.optional("ki")) c.ki = as_number(ctx, ki, m.path("ki"));
 }
 
-void read_sensing(const Context& ctx, const YAML::Node& n, Scenario& sc) {
+void read_sensing(const Context& ctx, const YNode& n, Scenario& sc) {
   const MapReader m(ctx, n, "sensing",
                     {"noise", "bias_deg", "dropout", "latency", "range", "fov_deg", "occlusion",
                      "switching", "min_neighbours"});
   SensingSpec& s = sc.sensing;
   s.present = true;
-  if (const YAML::Node nz = m.optional("noise")) {
+  if (const YNode nz = m.optional("noise")) {
     const MapReader nm(ctx, nz, "sensing.noise", {"model", "kappa", "sigma_deg"});
-    const YAML::Node model = nm.required("model");
+    const YNode model = nm.required("model");
     ctx.note(model, "sensing.noise.model");
     const std::string k = as_string(ctx, model, "sensing.noise.model");
     if (k == "vmf") {
@@ -588,15 +625,15 @@ void read_sensing(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   s.bias_deg = number_or(ctx, m, "bias_deg", s.bias_deg);
   s.dropout = number_or(ctx, m, "dropout", s.dropout);
   s.latency = number_or(ctx, m, "latency", s.latency);
-  if (const YAML::Node r = m.optional("range")) {
+  if (const YNode r = m.optional("range")) {
     ctx.note(r, "sensing.range");
-    if (!r.IsSequence() || r.size() != 2) ctx.fail(r, "sensing.range", "expected [min, max] in metres (max may be .inf)");
+    if (!r.is_sequence() || r.size() != 2) ctx.fail(r, "sensing.range", "expected [min, max] in metres (max may be .inf)");
     s.range_min = as_number(ctx, r[0], "sensing.range[0]");
     s.range_max = as_number_or_inf(ctx, r[1], "sensing.range[1]");
   }
   s.fov_deg = number_or(ctx, m, "fov_deg", s.fov_deg);
-  if (const YAML::Node o = m.optional("occlusion")) s.occlusion = as_bool(ctx, o, "sensing.occlusion");
-  if (const YAML::Node sw = m.optional("switching")) {
+  if (const YNode o = m.optional("occlusion")) s.occlusion = as_bool(ctx, o, "sensing.occlusion");
+  if (const YNode sw = m.optional("switching")) {
     ctx.note(sw, "sensing.switching");
     const std::string k = as_string(ctx, sw, "sensing.switching");
     if (k == "none") {
@@ -607,18 +644,18 @@ void read_sensing(const Context& ctx, const YAML::Node& n, Scenario& sc) {
       ctx.fail(sw, "sensing.switching", "expected none or nearest, got " + quoted(k));
     }
   }
-  if (const YAML::Node mn = m.optional("min_neighbours")) {
+  if (const YNode mn = m.optional("min_neighbours")) {
     const long v = as_integer(ctx, mn, "sensing.min_neighbours");
     s.min_neighbours = static_cast<int>(std::clamp<long>(v, 0, 1L << 30));
   }
 }
 
 // robots: all | [names]; names are resolved to indices (an unknown name is a form error).
-std::vector<int> read_robot_set(const Context& ctx, const YAML::Node& n, const std::string& path,
+std::vector<int> read_robot_set(const Context& ctx, const YNode& n, const std::string& path,
                                 const Scenario& sc) {
   ctx.note(n, path);
-  if (n.IsScalar() && n.Scalar() == "all") return {};
-  if (!n.IsSequence()) ctx.fail(n, path, "expected all or a list of robot names");
+  if (n.is_scalar() && n.str() == "all") return {};
+  if (!n.is_sequence()) ctx.fail(n, path, "expected all or a list of robot names");
   check_length(ctx, n, path, limits::kMaxRobots, "robots");
   std::unordered_map<std::string, int> by_name;
   for (int k = 0; k < sc.n(); ++k) by_name.emplace(sc.robots[k].name, k);
@@ -634,9 +671,9 @@ std::vector<int> read_robot_set(const Context& ctx, const YAML::Node& n, const s
   return out;
 }
 
-void read_disturbances(const Context& ctx, const YAML::Node& n, Scenario& sc) {
+void read_disturbances(const Context& ctx, const YNode& n, Scenario& sc) {
   ctx.note(n, "disturbances");
-  if (!n.IsSequence()) ctx.fail(n, "disturbances", std::string("expected a list of disturbances, got ") + kind_name(n));
+  if (!n.is_sequence()) ctx.fail(n, "disturbances", std::string("expected a list of disturbances, got ") + kind_name(n));
   check_length(ctx, n, "disturbances", 10000, "disturbances");
   const int d = sc.dimension;
   for (std::size_t k = 0; k < n.size(); ++k) {
@@ -644,7 +681,7 @@ void read_disturbances(const Context& ctx, const YAML::Node& n, Scenario& sc) {
     const MapReader m(ctx, n[k], path,
                       {"kind", "robots", "force", "from", "until", "t", "impulse", "amplitude", "period", "sigma"});
     DisturbanceSpec ds;
-    const YAML::Node kind = m.required("kind");
+    const YNode kind = m.required("kind");
     ctx.note(kind, m.path("kind"));
     const std::string kn = as_string(ctx, kind, m.path("kind"));
     if (kn == "constant") {
@@ -670,22 +707,22 @@ void read_disturbances(const Context& ctx, const YAML::Node& n, Scenario& sc) {
       ctx.fail(kind, m.path("kind"), "expected constant, step, impulse, sine or white, got " + quoted(kn));
     }
     if (kn != "step") {
-      if (const YAML::Node f = m.optional("from")) ds.from = as_number(ctx, f, m.path("from"));
-      if (const YAML::Node u = m.optional("until")) ds.until = as_number_or_inf(ctx, u, m.path("until"));
+      if (const YNode f = m.optional("from")) ds.from = as_number(ctx, f, m.path("from"));
+      if (const YNode u = m.optional("until")) ds.until = as_number_or_inf(ctx, u, m.path("until"));
     }
-    const YAML::Node rs = m.required("robots");
+    const YNode rs = m.required("robots");
     ds.robots = read_robot_set(ctx, rs, m.path("robots"), sc);
     sc.disturbances.push_back(std::move(ds));
   }
 }
 
-void read_collision(const Context& ctx, const YAML::Node& n, Scenario& sc) {
+void read_collision(const Context& ctx, const YNode& n, Scenario& sc) {
   const MapReader m(ctx, n, "collision", {"gamma", "radius"});
   sc.collision.gamma = as_number(ctx, m.required("gamma"), m.path("gamma"));
   sc.collision.radius = as_number(ctx, m.required("radius"), m.path("radius"));
 }
 
-void read_physics(const Context& ctx, const YAML::Node& n, Scenario& sc) {
+void read_physics(const Context& ctx, const YNode& n, Scenario& sc) {
   const MapReader m(ctx, n, "physics", {"step", "max_force", "motor_tau", "height"});
   PhysicsSpec& p = sc.physics;
   p.step = number_or(ctx, m, "step", p.step);
@@ -721,17 +758,17 @@ std::string resolve_mesh_path(const std::string& source, const std::string& writ
 
 // A display colour: "#rrggbb" (hex digits), or [r, g, b] with entries in [0, 1] (range checked
 // by validate()).
-Vec3 as_color(const Context& ctx, const YAML::Node& n, const std::string& path) {
+Vec3 as_color(const Context& ctx, const YNode& n, const std::string& path) {
   ctx.note(n, path);
   const char* want = "expected a colour '#rrggbb' or [r, g, b] with entries in [0, 1], got ";
-  if (n.IsSequence()) {
+  if (n.is_sequence()) {
     if (n.size() != 3) ctx.fail(n, path, want + std::to_string(n.size()) + " entries");
     Vec3 c;
     for (int k = 0; k < 3; ++k) c[k] = as_number(ctx, n[k], path + "[" + std::to_string(k) + "]");
     return c;
   }
-  if (!n.IsScalar()) ctx.fail(n, path, want + std::string(kind_name(n)));
-  const std::string t = n.Scalar();
+  if (!n.is_scalar()) ctx.fail(n, path, want + std::string(kind_name(n)));
+  const std::string t = n.str();
   const bool hex = t.size() == 7 && t[0] == '#' &&
                    std::all_of(t.begin() + 1, t.end(), [](unsigned char ch) { return std::isxdigit(ch) != 0; });
   if (!hex) ctx.fail(n, path, want + quoted(t));
@@ -741,31 +778,31 @@ Vec3 as_color(const Context& ctx, const YAML::Node& n, const std::string& path) 
 }
 
 // motion: {velocity: [..]} | {waypoints: [[t, [..]], ...], smooth: bool} | {circle: {centre, radius, period}}
-LeaderMotion read_motion(const Context& ctx, const YAML::Node& n, const std::string& path, int d) {
+LeaderMotion read_motion(const Context& ctx, const YNode& n, const std::string& path, int d) {
   const MapReader m(ctx, n, path, {"velocity", "waypoints", "smooth", "circle"});
   LeaderMotion mo;
   const int kinds = m.has("velocity") + m.has("waypoints") + m.has("circle");
   if (kinds != 1) ctx.fail(n, path, "give exactly one of velocity, waypoints or circle");
   if (m.has("smooth") && !m.has("waypoints")) ctx.fail(m.optional("smooth"), m.path("smooth"), "smooth is for waypoints");
-  if (const YAML::Node v = m.optional("velocity")) {
+  if (const YNode v = m.optional("velocity")) {
     mo.kind = MotionKind::velocity;
     mo.velocity_W = as_vector(ctx, v, m.path("velocity"), d, 0.0);
-  } else if (const YAML::Node w = m.optional("waypoints")) {
+  } else if (const YNode w = m.optional("waypoints")) {
     mo.kind = MotionKind::waypoints;
     const std::string wp = m.path("waypoints");
     ctx.note(w, wp);
-    if (!w.IsSequence() || w.size() == 0) ctx.fail(w, wp, "expected a list of [t, [x, y...]] pairs");
+    if (!w.is_sequence() || w.size() == 0) ctx.fail(w, wp, "expected a list of [t, [x, y...]] pairs");
     check_length(ctx, w, wp, 100000, "waypoints");
     for (std::size_t k = 0; k < w.size(); ++k) {
       const std::string at = wp + "[" + std::to_string(k) + "]";
       ctx.note(w[k], at);
-      if (!w[k].IsSequence() || w[k].size() != 2) ctx.fail(w[k], at, "a waypoint is [t, [x, y...]] (seconds, metres)");
+      if (!w[k].is_sequence() || w[k].size() != 2) ctx.fail(w[k], at, "a waypoint is [t, [x, y...]] (seconds, metres)");
       Waypoint p;
       p.t = as_number(ctx, w[k][0], at + "[0]");
       p.p_W = as_vector(ctx, w[k][1], at + "[1]", d, 0.0);
       mo.waypoints.push_back(p);
     }
-    if (const YAML::Node sm = m.optional("smooth")) mo.smooth = as_bool(ctx, sm, m.path("smooth"));
+    if (const YNode sm = m.optional("smooth")) mo.smooth = as_bool(ctx, sm, m.path("smooth"));
   } else {
     mo.kind = MotionKind::circle;
     const MapReader c(ctx, m.optional("circle"), m.path("circle"), {"centre", "radius", "period"});
@@ -776,23 +813,23 @@ LeaderMotion read_motion(const Context& ctx, const YAML::Node& n, const std::str
   return mo;
 }
 
-void read_maneuver(const Context& ctx, const YAML::Node& n, Scenario& sc) {
+void read_maneuver(const Context& ctx, const YNode& n, Scenario& sc) {
   const MapReader m(ctx, n, "maneuver", {"translate", "scale_rate", "rotate_deg_s", "from", "until"});
   ManeuverSpec& mv = sc.maneuver;
   mv.present = true;
-  if (const YAML::Node t = m.optional("translate")) mv.translate_W = as_vector(ctx, t, m.path("translate"), sc.dimension, 0.0);
+  if (const YNode t = m.optional("translate")) mv.translate_W = as_vector(ctx, t, m.path("translate"), sc.dimension, 0.0);
   mv.scale_rate = number_or(ctx, m, "scale_rate", 0.0);
   mv.rotate_deg_s = number_or(ctx, m, "rotate_deg_s", 0.0);
   mv.from = number_or(ctx, m, "from", 0.0);
-  if (const YAML::Node u = m.optional("until")) mv.until = as_number_or_inf(ctx, u, m.path("until"));
+  if (const YNode u = m.optional("until")) mv.until = as_number_or_inf(ctx, u, m.path("until"));
 }
 
-RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, int d) {
+RobotSpec read_robot(const Context& ctx, const YNode& n, std::size_t idx, int d) {
   const std::string fallback = "robots[" + std::to_string(idx) + "]";
-  if (!n.IsMap()) ctx.fail(n, fallback, std::string("expected a robot map, got ") + kind_name(n));
+  if (!n.is_map()) ctx.fail(n, fallback, std::string("expected a robot map, got ") + kind_name(n));
   RobotSpec r;
   {
-    const YAML::Node nm = n["name"];
+    const YNode nm = n["name"];
     if (!nm) ctx.fail(n, fallback + ".name", "required field is missing");
     ctx.note(nm, fallback + ".name");
     r.name = as_string(ctx, nm, fallback + ".name");
@@ -802,7 +839,7 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
                     {"name", "role", "start", "target", "S", "S_model", "mass", "body", "shape",
                      "radius", "size", "heading", "max_speed", "mesh", "max_force", "motor_tau",
                      "color", "motion", "start_velocity"});
-  const YAML::Node role = m.required("role");
+  const YNode role = m.required("role");
   const std::string role_s = as_string(ctx, role, m.path("role"));
   if (role_s == "leader") {
     r.role = Role::leader;
@@ -816,16 +853,16 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
     r.target_W = as_vector(ctx, m.required("target"), m.path("target"), d, 0.0);
   } else {
     // validate() checks a leader's target equals its start; parse_scenario() then uses the start.
-    const YAML::Node t = m.optional("target");
+    const YNode t = m.optional("target");
     r.target_W = t ? as_vector(ctx, t, m.path("target"), d, 0.0) : r.start_W;
   }
-  if (const YAML::Node s = m.optional("S")) r.S = as_vector(ctx, s, m.path("S"), d, 1.0);
+  if (const YNode s = m.optional("S")) r.S = as_vector(ctx, s, m.path("S"), d, 1.0);
   r.S_model = r.S;
-  if (const YAML::Node s = m.optional("S_model")) {
+  if (const YNode s = m.optional("S_model")) {
     r.S_model = as_vector(ctx, s, m.path("S_model"), d, 1.0);
   }
   r.mass = number_or(ctx, m, "mass", 1.0);
-  if (const YAML::Node b = m.optional("body")) {
+  if (const YNode b = m.optional("body")) {
     const std::string k = as_string(ctx, b, m.path("body"));
     if (k == "static") {
       r.body = BodyKind::static_body;
@@ -837,7 +874,7 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
       ctx.fail(b, m.path("body"), "expected static, kinematic or dynamic, got " + quoted(k));
     }
   }
-  if (const YAML::Node sh = m.optional("shape")) {
+  if (const YNode sh = m.optional("shape")) {
     ctx.note(sh, m.path("shape"));
     const std::string k = as_string(ctx, sh, m.path("shape"));
     if (k == "sphere") {
@@ -852,10 +889,10 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
       ctx.fail(sh, m.path("shape"), "expected sphere, cylinder, box or mesh, got " + quoted(k));
     }
   }
-  if (const YAML::Node rad = m.optional("radius")) r.radius = as_number(ctx, rad, m.path("radius"));
+  if (const YNode rad = m.optional("radius")) r.radius = as_number(ctx, rad, m.path("radius"));
   // Edge lengths x, y, z: three entries in either dimension (a box has a height in 2-D too).
-  if (const YAML::Node sz = m.optional("size")) r.size = as_vector(ctx, sz, m.path("size"), 3, 0.0);
-  if (const YAML::Node h = m.optional("heading")) {
+  if (const YNode sz = m.optional("size")) r.size = as_vector(ctx, sz, m.path("size"), 3, 0.0);
+  if (const YNode h = m.optional("heading")) {
     if (d == 2) {
       // [deg] the camera axis in the plane, counter-clockwise from +x.
       const double deg = as_number(ctx, h, m.path("heading"));
@@ -865,26 +902,26 @@ RobotSpec read_robot(const Context& ctx, const YAML::Node& n, std::size_t idx, i
       r.heading = as_vector(ctx, h, m.path("heading"), 3, 0.0);  // a direction; validate() normalises
     }
   }
-  if (const YAML::Node ms = m.optional("max_speed")) r.max_speed = as_number_or_inf(ctx, ms, m.path("max_speed"));
-  if (const YAML::Node me = m.optional("mesh")) {
+  if (const YNode ms = m.optional("max_speed")) r.max_speed = as_number_or_inf(ctx, ms, m.path("max_speed"));
+  if (const YNode me = m.optional("mesh")) {
     ctx.note(me, m.path("mesh"));
     r.mesh = resolve_mesh_path(ctx.file(), as_string(ctx, me, m.path("mesh")));
   }
-  if (const YAML::Node f = m.optional("max_force")) r.max_force = as_number(ctx, f, m.path("max_force"));
-  if (const YAML::Node t = m.optional("motor_tau")) r.motor_tau = as_number(ctx, t, m.path("motor_tau"));
-  if (const YAML::Node c = m.optional("color")) r.color = as_color(ctx, c, m.path("color"));
-  if (const YAML::Node mo = m.optional("motion")) r.motion = read_motion(ctx, mo, m.path("motion"), d);
-  if (const YAML::Node sv = m.optional("start_velocity")) {
+  if (const YNode f = m.optional("max_force")) r.max_force = as_number(ctx, f, m.path("max_force"));
+  if (const YNode t = m.optional("motor_tau")) r.motor_tau = as_number(ctx, t, m.path("motor_tau"));
+  if (const YNode c = m.optional("color")) r.color = as_color(ctx, c, m.path("color"));
+  if (const YNode mo = m.optional("motion")) r.motion = read_motion(ctx, mo, m.path("motion"), d);
+  if (const YNode sv = m.optional("start_velocity")) {
     r.start_velocity = as_vector(ctx, sv, m.path("start_velocity"), d, 0.0);
   }
   return r;
 }
 
-void read_graph(const Context& ctx, const YAML::Node& n, Scenario& sc) {
-  if (n.IsScalar()) {
+void read_graph(const Context& ctx, const YNode& n, Scenario& sc) {
+  if (n.is_scalar()) {
     ctx.note(n, "graph");
-    if (n.Scalar() != "complete") {
-      ctx.fail(n, "graph", "expected 'complete' or {edges: [[A, B], ...]}, got " + quoted(n.Scalar()));
+    if (n.str() != "complete") {
+      ctx.fail(n, "graph", "expected 'complete' or {edges: [[A, B], ...]}, got " + quoted(n.str()));
     }
     sc.complete_graph = true;
     const std::size_t nr = sc.robots.size();
@@ -903,16 +940,16 @@ void read_graph(const Context& ctx, const YAML::Node& n, Scenario& sc) {
     return;
   }
   const MapReader m(ctx, n, "graph", {"edges"});
-  const YAML::Node edges = m.required("edges");
+  const YNode edges = m.required("edges");
   ctx.note(edges, "graph.edges");
-  if (!edges.IsSequence()) {
+  if (!edges.is_sequence()) {
     ctx.fail(edges, "graph.edges", std::string("expected a list of [A, B] pairs, got ") +
                                        kind_name(edges));
   }
   check_length(ctx, edges, "graph.edges", limits::kMaxEdges, "edges");
   std::unordered_map<std::string, int> by_name;  // edges of large teams: no O(n) lookups
   for (int k = 0; k < sc.n(); ++k) by_name.emplace(sc.robots[k].name, k);
-  auto index_of = [&](const YAML::Node& e, const std::string& path) {
+  auto index_of = [&](const YNode& e, const std::string& path) {
     const std::string nm = as_string(ctx, e, path);
     const auto it = by_name.find(nm);
     if (it == by_name.end()) ctx.fail(e, path, "unknown robot " + quoted(nm));
@@ -921,9 +958,9 @@ void read_graph(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   sc.edges.reserve(edges.size());
   for (std::size_t k = 0; k < edges.size(); ++k) {
     const std::string path = "graph.edges[" + std::to_string(k) + "]";
-    const YAML::Node e = edges[k];
+    const YNode e = edges[k];
     ctx.note(e, path);
-    if (!e.IsSequence() || e.size() != 2) {
+    if (!e.is_sequence() || e.size() != 2) {
       ctx.fail(e, path, "an edge is a pair of robot names [A, B]");
     }
     const int i = index_of(e[0], path + "[0]");
@@ -932,24 +969,24 @@ void read_graph(const Context& ctx, const YAML::Node& n, Scenario& sc) {
   }
 }
 
-void read_expect(const Context& ctx, const YAML::Node& n, Scenario& sc) {
+void read_expect(const Context& ctx, const YNode& n, Scenario& sc) {
   std::vector<std::string> keys;
   for (const auto& f : Expectation::kNumbers) keys.emplace_back(f.key);
   for (const auto& f : Expectation::kCounts) keys.emplace_back(f.key);
   const MapReader m(ctx, n, "expect", keys);
   Expectation& e = sc.expect;
   for (const auto& f : Expectation::kNumbers) {
-    const YAML::Node v = m.optional(f.key);
+    const YNode v = m.optional(f.key);
     if (!v) continue;
     double x = 0;
-    if (f.field == &Expectation::convergence_time_max && v.IsScalar() && !YAML::convert<double>::decode(v, x)) {
+    if (f.field == &Expectation::convergence_time_max && v.is_scalar() && !yaml_doc::decode(v.scalar(), x)) {
       // A bound in terms of T (bound.hpp), e.g. "1.02*T".
       ctx.note(v, m.path(f.key));
       std::string problem;
-      const auto b = parse_relative_bound(v.Scalar(), problem);
-      if (!b) ctx.fail(v, m.path(f.key), "'" + v.Scalar() + "' " + problem);
+      const auto b = parse_relative_bound(v.str(), problem);
+      if (!b) ctx.fail(v, m.path(f.key), "'" + v.str() + "' " + problem);
       if (b->at(sc.controller.T) < 0) {
-        ctx.fail(v, m.path(f.key), "'" + v.Scalar() + "' is " + spec_text::fmt_num(b->at(sc.controller.T)) +
+        ctx.fail(v, m.path(f.key), "'" + v.str() + "' is " + spec_text::fmt_num(b->at(sc.controller.T)) +
                                        " s at T = " + spec_text::fmt_num(sc.controller.T) + " s; a time bound must be >= 0");
       }
       e.convergence_time_relative = *b;
@@ -959,13 +996,13 @@ void read_expect(const Context& ctx, const YAML::Node& n, Scenario& sc) {
     e.*f.field = as_number(ctx, v, m.path(f.key));
   }
   for (const auto& f : Expectation::kCounts) {
-    if (const YAML::Node v = m.optional(f.key)) e.*f.field = as_integer(ctx, v, m.path(f.key));
+    if (const YNode v = m.optional(f.key)) e.*f.field = as_integer(ctx, v, m.path(f.key));
   }
   if (e.empty()) ctx.fail(n, "expect", "an expect block needs at least one check");
 }
 
-void read_root(const Context& ctx, const YAML::Node& root, Scenario& sc) {
-  if (root.IsNull() || !root.IsDefined()) {
+void read_root(const Context& ctx, const YNode& root, Scenario& sc) {
+  if (root.is_null() || !root.defined()) {
     throw InputError({ctx.file(), 0, 0}, "", "the scenario file is empty");
   }
   const MapReader m(ctx, root, "",
@@ -974,19 +1011,19 @@ void read_root(const Context& ctx, const YAML::Node& root, Scenario& sc) {
                      "sensing", "disturbances", "maneuver"});
   sc.source = ctx.file();
   {
-    const YAML::Node nm = m.required("name");
+    const YNode nm = m.required("name");
     ctx.note(nm, "name");
     sc.name = as_string(ctx, nm, "name");
   }
-  if (const YAML::Node dsc = m.optional("description")) {
+  if (const YNode dsc = m.optional("description")) {
     sc.description = as_string(ctx, dsc, "description");
   }
-  if (const YAML::Node sd = m.optional("seed")) {
+  if (const YNode sd = m.optional("seed")) {
     // Any value of the 64-bit seed; a sign is an error (a seed is not a quantity).
     ctx.note(sd, "seed");
-    const bool negative = sd.IsScalar() && !sd.Scalar().empty() && sd.Scalar()[0] == '-';
+    const bool negative = sd.is_scalar() && !sd.str().empty() && sd.str()[0] == '-';
     std::uint64_t seed = 0;
-    if (!negative && sd.IsScalar() && YAML::convert<std::uint64_t>::decode(sd, seed)) {
+    if (!negative && sd.is_scalar() && yaml_doc::decode(sd.scalar(), seed)) {
       sc.seed = seed;
     } else {
       const long v = as_integer(ctx, sd, "seed");
@@ -995,7 +1032,7 @@ void read_root(const Context& ctx, const YAML::Node& root, Scenario& sc) {
     }
   }
   {
-    const YAML::Node dn = m.required("dimension");
+    const YNode dn = m.required("dimension");
     const long d = as_integer(ctx, dn, "dimension");
     if (d < std::numeric_limits<int>::min() || d > std::numeric_limits<int>::max()) {
       ctx.fail(dn, "dimension", "must be 2 or 3, got " + std::to_string(d));  // as validate() says
@@ -1006,30 +1043,30 @@ void read_root(const Context& ctx, const YAML::Node& root, Scenario& sc) {
   sc.duration = as_number(ctx, m.required("duration"), "duration");
   read_controller(ctx, m.required("controller"), sc);
   read_collision(ctx, m.required("collision"), sc);
-  if (const YAML::Node p = m.optional("physics")) read_physics(ctx, p, sc);
-  if (const YAML::Node r = m.optional("record")) {
+  if (const YNode p = m.optional("physics")) read_physics(ctx, p, sc);
+  if (const YNode r = m.optional("record")) {
     const MapReader rm(ctx, r, "record", {"every", "format"});
-    if (const YAML::Node fm = rm.optional("format")) {
+    if (const YNode fm = rm.optional("format")) {
       const std::string f = as_string(ctx, fm, "record.format");
       if (f != "csv" && f != "binary") {
         ctx.fail(fm, "record.format", "expected csv or binary, got " + quoted(f));
       }
       sc.record_binary = f == "binary";
     }
-    if (const YAML::Node ev = rm.optional("every")) {
+    if (const YNode ev = rm.optional("every")) {
       // Clamped into [0, 2^30]: 0 stands for every value < 1, which validate() refuses.
       const long every = as_integer(ctx, ev, "record.every");
       sc.record_every = static_cast<int>(std::clamp<long>(every, 0, limits::kMaxRecordEvery));
     }
   }
-  if (const YAML::Node mt = m.optional("metrics")) {
+  if (const YNode mt = m.optional("metrics")) {
     const MapReader mm(ctx, mt, "metrics", {"tolerance"});
     sc.tolerance = number_or(ctx, mm, "tolerance", sc.tolerance);
   }
 
-  const YAML::Node robots = m.required("robots");
+  const YNode robots = m.required("robots");
   ctx.note(robots, "robots");
-  if (!robots.IsSequence()) {
+  if (!robots.is_sequence()) {
     ctx.fail(robots, "robots", std::string("expected a list of robots, got ") + kind_name(robots));
   }
   check_length(ctx, robots, "robots", limits::kMaxRobots, "robots");
@@ -1038,10 +1075,10 @@ void read_root(const Context& ctx, const YAML::Node& root, Scenario& sc) {
     sc.robots.push_back(read_robot(ctx, robots[k], k, sc.dimension));
   }
   read_graph(ctx, m.required("graph"), sc);
-  if (const YAML::Node e = m.optional("expect")) read_expect(ctx, e, sc);
-  if (const YAML::Node sn = m.optional("sensing")) read_sensing(ctx, sn, sc);
-  if (const YAML::Node ds = m.optional("disturbances")) read_disturbances(ctx, ds, sc);
-  if (const YAML::Node mv = m.optional("maneuver")) read_maneuver(ctx, mv, sc);
+  if (const YNode e = m.optional("expect")) read_expect(ctx, e, sc);
+  if (const YNode sn = m.optional("sensing")) read_sensing(ctx, sn, sc);
+  if (const YNode ds = m.optional("disturbances")) read_disturbances(ctx, ds, sc);
+  if (const YNode mv = m.optional("maneuver")) read_maneuver(ctx, mv, sc);
 }
 
 // Old Mac files end lines with a lone CR, which YAML does not read as a line break.
@@ -1074,23 +1111,33 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                        "separators), more than the limit of " + std::to_string(limits::kMaxYamlValues));
     }
   }
-  YAML::Node root;
-  try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      const YAML::Mark at = docs[1].Mark();
-      throw InputError(at.is_null() ? Location{source, 0, 0} : Location{source, at.line + 1, at.column + 1},
-                       "", "a second YAML document ('---'): a scenario file holds one scenario");
+  // libyaml for input both readers read alike (nearly every file, and fast); yaml-cpp, the
+  // reference reader, for the rest, so its messages and its verdicts stay as they were.
+  std::optional<yaml_doc::Tree> fast = yaml_doc::read_fast(text);
+  yaml_doc::Tree tree;
+  if (fast) {
+    tree = std::move(*fast);
+  } else {
+    try {
+      std::vector<YAML::Node> docs = YAML::LoadAll(text);
+      if (docs.size() > 1) {
+        const YAML::Mark at = docs[1].Mark();
+        throw InputError(at.is_null() ? Location{source, 0, 0} : Location{source, at.line + 1, at.column + 1},
+                         "", "a second YAML document ('---'): a scenario file holds one scenario");
+      }
+      if (!docs.empty()) tree = yaml_doc::from_yaml_cpp(docs[0]);
+    } catch (const YAML::Exception& e) {
+      const Location at = e.mark.is_null() ? Location{source, 0, 0}
+                                           : Location{source, e.mark.line + 1, e.mark.column + 1};
+      throw InputError(at, "", "not valid YAML: " + yaml_problem(e));
     }
-    if (!docs.empty()) root = docs[0];
-  } catch (const YAML::Exception& e) {
-    const Location at = e.mark.is_null() ? Location{source, 0, 0}
-                                         : Location{source, e.mark.line + 1, e.mark.column + 1};
-    throw InputError(at, "", "not valid YAML: " + yaml_problem(e));
   }
+  // ~0.43 recorded fields per YAML node on generated lattices (a robot's vector and each of its
+  // numbers), ~21 bytes of path each: one allocation each, no rehash.
+  sc.locations.reserve(tree.node_count() / 2 + 64, 24 * (tree.node_count() / 2) + 1024);
   try {
-    for (const auto& ov : overrides) apply_override(ctx, root, ov);
-    read_root(ctx, root, sc);
+    for (const auto& ov : overrides) apply_override(ctx, tree, ov);
+    read_root(ctx, tree.root(), sc);
   } catch (const YAML::Exception& e) {
     // A shape the reader did not anticipate: still one line, never an exception dump.
     throw InputError({source, e.mark.is_null() ? 0 : e.mark.line + 1,

@@ -366,9 +366,10 @@ TEST_CASE("regression: SIGTERM during generate and check exits promptly with no 
   kill(pid, SIGTERM);
   CHECK(wait_exit_within(pid, 2) == 143);
   CHECK(fs::is_empty(dir.path()));  // no temporary file either
-  // check on a large team: interrupted during loading or model building.
+  // check on a large team: interrupted during loading or model building (30 000 robots: since
+  // the libyaml reader, 3 000 load in well under the 300 ms below).
   const fs::path scen = dir.path() / "team.yaml";
-  REQUIRE(test::run_bfsim({"generate", "--robots", "3000", "--out", scen.string()}).exit_code == 0);
+  REQUIRE(test::run_bfsim({"generate", "--robots", "30000", "--out", scen.string()}).exit_code == 0);
   pid = test::spawn_bfsim({"check", scen.string()});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGINT);

@@ -217,6 +217,19 @@ TEST_CASE("overrides with --set set fields, robots by name or index, and validat
   CHECK(sc.edges[1].j == 2);
 }
 
+TEST_CASE("regression: --set through a YAML alias changes only the field it names", "[scenario]") {
+  // F1 and F2 share S through an anchor. yaml-cpp's tree shares the node, so before the libyaml
+  // reader --set robots.F1.S changed F2's S as well; now the alias is a copy.
+  std::string y = edit(kBase, "target: [0, -4]}", "target: [0, -4], S: &s [1, 1]}");
+  y += "  - {name: F2, role: follower, start: [3.5, -3.5], target: [4, -4], S: *s}\n";
+  const Scenario plain = parse_scenario(y, "alias.yaml");
+  REQUIRE(plain.robots.size() == 4);
+  CHECK(plain.robots[3].S == Vec3(1, 1, 1));
+  const Scenario sc = parse_scenario(y, "alias.yaml", {{"robots.F1.S=[2, 0.5]"}});
+  CHECK(sc.robots[2].S == Vec3(2, 0.5, 1));
+  CHECK(sc.robots[3].S == Vec3(1, 1, 1));
+}
+
 TEST_CASE("a 3-D scenario reads three coordinates", "[scenario]") {
   std::string y = kBase;
   y = edit(y, "dimension: 2", "dimension: 3");

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string_view>
 #include <limits>
 #include <memory>
 #include <unordered_map>
@@ -168,11 +169,13 @@ class SourceMap {
   std::size_t size() const { return sites_.size(); }
   // Records where `path` was written; the first location recorded for a path wins.
   void note(const std::string& path, const Location& where);
+  // Room for `paths` paths of about `path_bytes` bytes in all, so that noting them never regrows.
+  void reserve(std::size_t paths, std::size_t path_bytes);
 
  private:
   // Compact on purpose: a 10 000-robot scenario records ~140 000 paths. One string holds every
   // path back to back and an open-addressing table indexes the sites (three allocations in
-  // all, ~6 MB; a node-based map took ~50 MB in ~280 000 small blocks, and the heap they
+  // all, ~10 MB; a node-based map took ~50 MB in ~280 000 small blocks, and the heap they
   // fragmented slowed the physics built after them by up to 30 %: tools/bench_sim.cpp).
   struct Site {
     std::uint32_t file;        // index in files_
@@ -182,10 +185,11 @@ class SourceMap {
     int column;
   };
   const Site* lookup(const std::string& path) const;
+  std::size_t probe(std::string_view path, std::uint64_t hash) const;
   std::vector<std::string> files_;  // the distinct file names: the scenario file, --set arguments
   std::string keys_;
   std::vector<Site> sites_;            // in recording order
-  std::vector<std::uint32_t> slots_;   // 1 + index in sites_, 0 = empty; a power of two in size
+  std::vector<std::uint64_t> slots_;   // hash tag | 1 + index in sites_, 0 = empty; a power of two in size
 };
 
 struct Scenario {

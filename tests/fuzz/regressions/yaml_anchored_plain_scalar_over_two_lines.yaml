@@ -1,0 +1,2 @@
+&ngun4NA4NAEx  7]! 
+F oN
