@@ -5,7 +5,10 @@
 // and FCL trees built, one control tick). Also the growth per 10x robots, to show which stages
 // are linear. Not a timed test: CI runs `--smoke`.
 //
-// Usage: build/bench_startup [--smoke] [--markdown] [--cpu] [--sizes 1000,10000,100000] [--repeat N]
+// --solves adds a line per size with each eigen-solve timed alone and the method that gave it.
+//
+// Usage: build/bench_startup [--smoke] [--markdown] [--cpu] [--solves] [--sizes 1000,10000,100000]
+//                            [--repeat N]
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,7 +18,6 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
-#include <future>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -37,7 +39,13 @@ const char* const kStageNames[kStages] = {"read",    "parse",     "validate", "f
 
 struct Times {
   double s[kStages] = {};
+  double solve[3] = {};  // --solves: lambda_min(B_ff), lambda_max(B_ff), lambda_max(L) alone
+  EigenMethod solve_method[3] = {};
 };
+const char* const kSolveNames[3] = {"lmin_Bff", "lmax_Bff", "lmax_L"};
+
+// --solves: also time each of the three eigen-solves alone (after the stages, one thread).
+bool g_solves = false;
 
 // --cpu: process CPU time (all threads) instead of wall time; steadier on a loaded machine, but
 // it counts the second eigen-solve thread's work instead of hiding it.
@@ -75,17 +83,23 @@ Times measure(const std::string& file) {
   t0 = now_s();
   const Formation f = build_formation(sc);
   const double whole = since(t0);
-  // The three solves as build_formation runs them: lambda_min(B_ff) on a second thread beside
-  // lambda_max(B_ff) and lambda_max(L) (L, the graph Laplacian, assembled outside the clock).
+  // The three solves as build_formation runs them (formation_spectrum: two threads), with L, the
+  // graph Laplacian, assembled outside the clock.
   const Eigen::SparseMatrix<double> L = graph_laplacian(f);
   t0 = now_s();
-  {
-    auto lmin = std::async(std::launch::async, [&f] { return lambda_min_psd_verified(f.B_ff, 400); });
-    (void)lambda_max_psd_verified(f.B_ff, 400);
-    (void)lambda_max_psd_verified(L, 400);
-    (void)lmin.get();
-  }
+  (void)formation_spectrum(f.B_ff, L, 400);
   t.s[4] = since(t0);
+  if (g_solves) {  // each solve alone on this thread
+    t0 = now_s();
+    t.solve_method[0] = lambda_min_psd_verified(f.B_ff, 400).method;
+    t.solve[0] = since(t0);
+    t0 = now_s();
+    t.solve_method[1] = lambda_max_psd_verified(f.B_ff, 400).method;
+    t.solve[1] = since(t0);
+    t0 = now_s();
+    t.solve_method[2] = lambda_max_psd_verified(L, 400).method;
+    t.solve[2] = since(t0);
+  }
   t.s[3] = std::max(0.0, whole - t.s[4]);
   // make_model = validate + build_formation + sensor + law: the rest is its remainder.
   t0 = now_s();
@@ -111,6 +125,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[k], "--smoke")) smoke = true;
     if (!std::strcmp(argv[k], "--markdown")) markdown = true;
     if (!std::strcmp(argv[k], "--cpu")) g_cpu = true;
+    if (!std::strcmp(argv[k], "--solves")) g_solves = true;
     if (!std::strcmp(argv[k], "--repeat") && k + 1 < argc) repeat = std::max(1, std::atoi(argv[++k]));
     if (!std::strcmp(argv[k], "--sizes") && k + 1 < argc) {
       sizes.clear();
@@ -165,11 +180,20 @@ int main(int argc, char** argv) {
         return 1;
       }
       for (int k = 0; k < kStages; ++k) best.s[k] = std::min(best.s[k], t.s[k]);
+      for (int k = 0; k < 3; ++k) {
+        if (r == 0 || t.solve[k] < best.solve[k]) best.solve[k] = t.solve[k];
+        best.solve_method[k] = t.solve_method[k];
+      }
     }
     rows.push_back(best);
     std::printf(markdown ? "| %d |" : "%8d", n);
     for (double v : best.s) std::printf(markdown ? " %.3f |" : " %10.3f", v);
     std::printf("\n");
+    if (g_solves) {
+      std::printf("%8s solves alone:", "");
+      for (int k = 0; k < 3; ++k) std::printf(" %s %.3f s (%s)", kSolveNames[k], best.solve[k], to_string(best.solve_method[k]));
+      std::printf("\n");
+    }
     std::remove(file.c_str());
   }
   rmdir(dir);

@@ -9,6 +9,8 @@
 #include <Spectra/SymEigsShiftSolver.h>
 #include <Spectra/SymEigsSolver.h>
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <cmath>
 #include <cstdint>
 #include <future>
@@ -150,6 +152,125 @@ std::optional<std::pair<double, Eigen::VectorXd>> run_spectra(Solver& eigs, Spec
     why = std::string("threw: ") + e.what();
     return std::nullopt;
   }
+}
+
+// lambda_max (and its eigenvector) of the symmetric tridiagonal T_j = tridiag(beta, alpha, beta)
+// of the first j Lanczos steps. The value by bisection on Sturm counts (O(j) per halving, to a
+// few ulps), the vector by inverse iteration with the shift just above it: T - sigma I is then
+// negative definite and the pivots of its LDL^T, without pivoting, all negative (stable).
+double tridiagonal_top(const std::vector<double>& alpha, const std::vector<double>& beta, int j,
+                       Eigen::VectorXd& s) {
+  double lo = alpha[0], hi = alpha[0];
+  for (int i = 0; i < j; ++i) {
+    const double r = (i > 0 ? std::abs(beta[i - 1]) : 0.0) + (i + 1 < j ? std::abs(beta[i]) : 0.0);
+    lo = std::min(lo, alpha[i] - r);
+    hi = std::max(hi, alpha[i] + r);
+  }
+  // Number of eigenvalues of T_j below x (Sturm: the negative pivots of T - x I).
+  auto below = [&](double x) {
+    int count = 0;
+    double q = 1;
+    for (int i = 0; i < j; ++i) {
+      const double b2 = i > 0 ? beta[i - 1] * beta[i - 1] : 0.0;
+      q = alpha[i] - x - (i > 0 ? b2 / q : 0.0);
+      if (q == 0) q = -std::numeric_limits<double>::epsilon() * (std::abs(x) + 1e-300);
+      if (q < 0) ++count;
+    }
+    return count;
+  };
+  // The top eigenvalue: the smallest x with j eigenvalues below it.
+  for (int it = 0; it < 200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(lo), std::abs(hi)); ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    (below(mid) == j ? hi : lo) = mid;
+  }
+  const double theta = hi;
+  const double sigma = theta + 1e-13 * std::max({std::abs(theta), hi - lo, 1e-300});
+  s = Eigen::VectorXd::Ones(j);
+  Eigen::VectorXd piv(j), x(j);
+  for (int pass = 0; pass < 3; ++pass) {
+    piv[0] = alpha[0] - sigma;
+    x[0] = s[0];
+    for (int i = 1; i < j; ++i) {
+      const double m = beta[i - 1] / piv[i - 1];
+      piv[i] = alpha[i] - sigma - m * beta[i - 1];
+      x[i] = s[i] - m * x[i - 1];
+    }
+    x[j - 1] /= piv[j - 1];
+    for (int i = j - 2; i >= 0; --i) x[i] = (x[i] - beta[i] * x[i + 1]) / piv[i];
+    const double nx = x.norm();
+    if (!(nx > 0) || !std::isfinite(nx)) break;
+    s = x / nx;
+  }
+  return theta;
+}
+
+// lambda_max by plain (unrestarted) Lanczos: the three-term recurrence from a random unit vector,
+// the largest eigenvalue of the tridiagonal T_j every 8 steps and the residual estimate
+// beta_j |s_j| of its Ritz pair; stops once that estimate is <= tol |theta| (Spectra's
+// criterion). Unlike Spectra's restarted Lanczos (ncv 20), the Krylov space keeps growing: on a
+// lattice, whose top spectrum is clustered, the 10 000-robot B_ff needs ~680 products either way,
+// but a step costs one product and a few vector operations instead of the restarts' n ncv^2
+// work. No reorthogonalisation: it is stopped at a residual of ~1e-7 |theta|, where the loss of
+// orthogonality against the converging Ritz vector is ~ eps ||A|| / residual ~ 1e-9 (Paige), so
+// no ghost copy has formed; the caller's `verify` recomputes the true residual ||A x - theta x||
+// of the Ritz vector x = V_j s. x from the kept basis V_j, or, when it would exceed
+// kLanczosBasisBytes, from a second, identical run of the recurrence.
+std::optional<std::pair<double, Eigen::VectorXd>> lanczos_max(const SpMat& A, const Bounds& bounds,
+                                                             double tol, std::string& why) {
+  const Eigen::Index n = A.rows();
+  const double nnz = static_cast<double>(A.nonZeros() + n);
+  // Steps: at most n (the Krylov space is then all of R^n) and ~2e10 multiply-adds.
+  const int max_steps = static_cast<int>(std::min<double>(static_cast<double>(n), std::max(200.0, 2e10 / nnz)));
+  // The products by a row-major copy: each row a gather and a dot product (no scatter).
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> R(A);
+  const Eigen::VectorXd v0 = start_vector(n, 2468).normalized();
+  std::vector<double> alpha, beta;
+  Eigen::VectorXd v_prev = Eigen::VectorXd::Zero(n), v = v0, w(n), s;
+  double theta = 0, est = 0;
+  bool converged = false;
+  int j = 0;
+  for (j = 1; j <= max_steps; ++j) {
+    w.noalias() = R * v;
+    const double a = v.dot(w);
+    w -= a * v;
+    if (j > 1) w -= beta.back() * v_prev;
+    alpha.push_back(a);
+    const double b = w.norm();
+    if (!std::isfinite(b)) break;
+    // An invariant subspace (b ~ 0): T_j's eigenvalues are eigenvalues of A.
+    const bool exhausted = b <= 1e-13 * bounds.radius || j == n;
+    if (j % 8 == 0 || exhausted || j == max_steps) {
+      theta = tridiagonal_top(alpha, beta, j, s);
+      est = b * std::abs(s[j - 1]);
+      if (est <= tol * std::abs(theta) || exhausted) {
+        converged = true;
+        break;
+      }
+    }
+    beta.push_back(b);
+    v_prev.swap(v);
+    v = w / b;
+  }
+  if (!converged) {
+    std::ostringstream o;
+    o << "no convergence in " << std::min(j, max_steps) << " steps (residual estimate " << est << ")";
+    why = o.str();
+    return std::nullopt;
+  }
+  // The Ritz vector x = V_j s by the same recurrence again (same operations, same vectors).
+  Eigen::VectorXd x = s[0] * v0;
+  v_prev.setZero();
+  v = v0;
+  for (int i = 1; i < j; ++i) {
+    w.noalias() = R * v;
+    w -= alpha[i - 1] * v;
+    if (i > 1) w -= beta[i - 2] * v_prev;
+    v_prev.swap(v);
+    v = w / beta[i - 1];
+    x += s[i] * v;
+  }
+  return std::make_pair(theta, std::move(x));
 }
 
 int krylov_size(Eigen::Index n) { return static_cast<int>(std::min<Eigen::Index>(n, 20)); }
@@ -303,6 +424,7 @@ const char* to_string(EigenMethod m) {
     case EigenMethod::lanczos: return "lanczos";
     case EigenMethod::lanczos_wide: return "lanczos_wide";
     case EigenMethod::lanczos_plain: return "lanczos_plain";
+    case EigenMethod::lanczos_unrestarted: return "lanczos_unrestarted";
     case EigenMethod::power: return "power";
     case EigenMethod::dense_fallback: return "dense_fallback";
     case EigenMethod::gershgorin_bound: return "gershgorin_bound";
@@ -320,6 +442,12 @@ EigenEstimate lambda_max_impl(const SpMat& A, int dense_limit, std::vector<std::
   const Bounds b = bounds_of(A);
   if (b.radius == 0) return {0, 0, EigenMethod::trivial};
   std::string why;
+  if (auto got = lanczos_max(A, b, kMaxTol, why)) {
+    if (auto r = verify(A, b, got->first, got->second, false, why, kMaxResidualTol)) {
+      return {got->first, *r, EigenMethod::lanczos_unrestarted};
+    }
+  }
+  trail.push_back("unrestarted Lanczos: " + why);
   {
     Spectra::SparseSymMatProd<double> op(A);
     Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, krylov_size(n));
@@ -386,10 +514,18 @@ EigenEstimate lambda_min_psd_verified(const SpMat& A, int dense_limit) {
   // The simplicial LDL^T pays on sparse rows (a lattice's 12-30 per row); on dense ones (complete
   // graphs) the supernodal SparseLU below is the faster factorisation.
   const bool sparse_rows = static_cast<double>(A.nonZeros()) <= 64.0 * static_cast<double>(n);
+  // The LDL^T path shifts by -1e-8 radius instead: shift-invert separates lambda_1 < lambda_2 by
+  // the ratio (lambda_2 - sigma) / (lambda_1 - sigma), and a large team's lambda_min is tiny
+  // (a lattice's ~ 1/n: 5.4e-5 at 10 000 robots, radius ~12), so sigma = -1e-3 radius left a
+  // ratio of ~1.001 and Spectra's restarts grew with the team (57 s at 100 000 robots). With
+  // -1e-8 radius the ratio is ~ lambda_2 / lambda_1. A - sigma I stays positive definite for a
+  // singular A (its smallest eigenvalue 1e-8 radius, far above the rounding of A's entries,
+  // ~1e-16 radius), and the answer is verified on A itself as before.
+  const double ldlt_sigma = -1e-8 * b.radius;
   if (sparse_rows) {
     try {
       LdltShiftSolve op(A);
-      Spectra::SymEigsShiftSolver<LdltShiftSolve> eigs(op, 1, krylov_size(n), sigma);
+      Spectra::SymEigsShiftSolver<LdltShiftSolve> eigs(op, 1, krylov_size(n), ldlt_sigma);
       if (auto got = run_spectra(eigs, Spectra::SortRule::LargestMagn, 2000, 1e-12, nullptr, why)) {
         if (auto r = verify(A, b, got->first, got->second, true, why)) {
           return {got->first, *r, EigenMethod::lanczos};
@@ -508,6 +644,39 @@ Eigen::SparseMatrix<double> graph_laplacian(const Formation& f) {
   return L;
 }
 
+FormationSpectrum formation_spectrum(const SpMat& B_ff, const SpMat& L, int dense_limit) {
+  FormationSpectrum out;
+  // The three solves, longest first (at 10 000 robots: lambda_min(B_ff) 0.16 s, lambda_max(B_ff)
+  // 0.1 s, lambda_max(L) 0.05 s): on the sparse path two workers (this thread and one more)
+  // take the next unstarted solve, so each thread is busy until the last one is done. Each
+  // solve is single-threaded and deterministic: the results do not depend on which thread ran
+  // it. Dense sizes run here in turn.
+  const auto solve = [&](int k) {
+    if (k == 0) out.bff_min = lambda_min_psd_verified(B_ff, dense_limit);
+    if (k == 1) out.bff_max = lambda_max_psd_verified(B_ff, dense_limit);
+    if (k == 2) out.l_max = lambda_max_psd_verified(L, dense_limit);
+  };
+  const bool concurrent = B_ff.rows() > dense_limit && B_ff.rows() >= 3;
+  if (!concurrent) {
+    for (int k = 0; k < 3; ++k) solve(k);
+    return out;
+  }
+  std::atomic<int> next{0};
+  const auto worker = [&] {
+    for (int k = next++; k < 3; k = next++) solve(k);
+  };
+  auto other = std::async(std::launch::async, worker);
+  std::exception_ptr error;
+  try {
+    worker();
+  } catch (...) {
+    error = std::current_exception();
+  }
+  other.get();  // rethrows the other thread's exception, if any
+  if (error) std::rethrow_exception(error);
+  return out;
+}
+
 Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   Formation f;
   f.n = sc.n();
@@ -569,30 +738,15 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   // Lemma 1. B depends on bearings only, so it is invariant to the formation's scale; the
   // singularity threshold is relative to ||B_ff|| (= lambda_max), i.e. to the graph's degree.
   Uniqueness& u = f.uniqueness;
-  // The sparse solves are independent: lambda_min(B_ff) on a second thread while this one finds
-  // lambda_max(B_ff) and lambda_max(L) below (each result is the same as computed alone).
-  const bool concurrent = f.B_ff.rows() > opt.dense_limit && f.B_ff.rows() >= 3;
-  std::future<EigenEstimate> bff_min_async;
-  if (concurrent) {
-    bff_min_async = std::async(std::launch::async, [&f, &opt] {
-      return lambda_min_psd_verified(f.B_ff, opt.dense_limit);
-    });
-  }
-  const EigenEstimate bff_max = lambda_max_psd_verified(f.B_ff, opt.dense_limit);
-  u.lambda_max_Bff = bff_max.value;
-  u.lambda_max_method = bff_max.method;
-
-  // ||H_bar|| = ||H||: sqrt of the largest eigenvalue of the graph Laplacian L = H^T H.
   const SpMat L = graph_laplacian(f);
-  const EigenEstimate l_max = lambda_max_psd_verified(L, opt.dense_limit);
-  f.H_norm = std::sqrt(std::max(0.0, l_max.value));
-  f.H_norm_method = l_max.method;
-
-  // get() rethrows the solver's exception, if any.
-  const EigenEstimate bff_min =
-      concurrent ? bff_min_async.get() : lambda_min_psd_verified(f.B_ff, opt.dense_limit);
-  u.lambda_min_Bff = bff_min.value;
-  u.lambda_min_method = bff_min.method;
+  const FormationSpectrum spec = formation_spectrum(f.B_ff, L, opt.dense_limit);
+  u.lambda_max_Bff = spec.bff_max.value;
+  u.lambda_max_method = spec.bff_max.method;
+  // ||H_bar|| = ||H||: sqrt of the largest eigenvalue of the graph Laplacian L = H^T H.
+  f.H_norm = std::sqrt(std::max(0.0, spec.l_max.value));
+  f.H_norm_method = spec.l_max.method;
+  u.lambda_min_Bff = spec.bff_min.value;
+  u.lambda_min_method = spec.bff_min.method;
   u.threshold = 1e-9 * std::max(u.lambda_max_Bff, 1.0);
   u.holds = u.lambda_min_Bff > u.threshold;
 

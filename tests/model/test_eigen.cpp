@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "bfsim/app/generate.hpp"
 #include "bfsim/model/formation.hpp"
 
 using namespace bfsim;
@@ -209,4 +210,79 @@ TEST_CASE("lambda_min(B_ff) of a follower chain between two leaders, pinned side
       CHECK(f.uniqueness.holds);
     }
   }
+}
+
+namespace {
+
+Formation generated_lattice(int robots, int d, int dense_limit) {
+  GenerateOptions g;
+  g.robots = robots;
+  g.dimension = d;
+  return build_formation(parse_scenario(generate_scenario(g), "lattice.yaml"), {dense_limit});
+}
+
+double max_diagonal(const SpMat& A) { return A.diagonal().cwiseAbs().maxCoeff(); }
+
+}  // namespace
+
+TEST_CASE("unrestarted Lanczos: lambda_max of a generated lattice's B_ff and L against the dense solver",
+          "[formation][eigen]") {
+  // The lattices' top spectrum is clustered (the case unrestarted Lanczos is there for): the
+  // value to 1e-9 of the dense solver's, the method named, and the residual it reports is the
+  // true ||A v - lambda v|| bound (<= 1e-6 max|a_ii|, kMaxResidualTol).
+  for (int d : {2, 3}) {
+    const Formation f = generated_lattice(d == 2 ? 700 : 600, d, 100000);
+    const SpMat L = graph_laplacian(f);
+    for (const SpMat* A : {&f.B_ff, &L}) {
+      INFO("d = " << d << " rows = " << A->rows());
+      REQUIRE(A->rows() > 400);
+      const EigenEstimate sparse = lambda_max_psd_verified(*A, 10);
+      const EigenEstimate dense = lambda_max_psd_verified(*A, 100000);
+      CHECK(sparse.method == EigenMethod::lanczos_unrestarted);
+      CHECK(std::string(to_string(sparse.method)) == "lanczos_unrestarted");
+      CHECK(dense.method == EigenMethod::dense);
+      CHECK(rel_err(sparse.value, dense.value) <= 1e-9);
+      // A Rayleigh quotient: never above the largest eigenvalue (up to rounding).
+      CHECK(sparse.value <= dense.value * (1 + 1e-14));
+      CHECK(sparse.residual > 0);
+      CHECK(sparse.residual <= 1e-6 * max_diagonal(*A));
+      CHECK(std::abs(sparse.value - dense.value) <= sparse.residual);
+    }
+  }
+}
+
+TEST_CASE("formation_spectrum on two threads gives each solve's own result, bit for bit",
+          "[formation][eigen]") {
+  const Formation f = generated_lattice(1500, 2, 400);
+  const SpMat L = graph_laplacian(f);
+  REQUIRE(f.B_ff.rows() > 400);
+  const EigenEstimate bff_min = lambda_min_psd_verified(f.B_ff, 400);
+  const EigenEstimate bff_max = lambda_max_psd_verified(f.B_ff, 400);
+  const EigenEstimate l_max = lambda_max_psd_verified(L, 400);
+  for (int run = 0; run < 3; ++run) {
+    const FormationSpectrum s = formation_spectrum(f.B_ff, L, 400);
+    CHECK(s.bff_min.value == bff_min.value);
+    CHECK(s.bff_max.value == bff_max.value);
+    CHECK(s.l_max.value == l_max.value);
+    CHECK(s.bff_max.method == EigenMethod::lanczos_unrestarted);
+    CHECK(s.l_max.method == EigenMethod::lanczos_unrestarted);
+    CHECK(s.bff_min.method == EigenMethod::lanczos);
+  }
+  // And build_formation reports the same figures.
+  CHECK(f.uniqueness.lambda_min_Bff == bff_min.value);
+  CHECK(f.uniqueness.lambda_max_Bff == bff_max.value);
+  CHECK(f.H_norm == std::sqrt(l_max.value));
+}
+
+TEST_CASE("unrestarted Lanczos stops on an invariant subspace: two distinct eigenvalues",
+          "[formation][eigen]") {
+  // diag(1, ..., 1, 5, 1, ...): the Krylov space of any start vector is 2-dimensional, so the
+  // recurrence ends (beta = 0) at step 2 with the exact lambda_max.
+  const int n = 900;
+  SpMat A(n, n);
+  A.setIdentity();
+  A.coeffRef(417, 417) = 5;
+  const EigenEstimate e = lambda_max_psd_verified(A, 10);
+  CHECK(e.method == EigenMethod::lanczos_unrestarted);
+  CHECK(rel_err(e.value, 5.0) <= 1e-12);
 }

@@ -273,7 +273,7 @@ Scenario lattice(int robots, int d) {
 
 TEST_CASE("sparse eigenvalues of a generated lattice agree with the dense solver to 1e-9",
           "[formation][eigen]") {
-  // lambda_min(B_ff) by the LDL^T shift-invert, lambda_max(B_ff) and lambda_max(L) by Lanczos
+  // lambda_min(B_ff) by the LDL^T shift-invert, lambda_max(B_ff) and lambda_max(L) by unrestarted Lanczos
   // to their looser tolerance, lambda_min on its own thread: against the dense solver.
   for (int d : {2, 3}) {
     const Scenario sc = lattice(d == 2 ? 300 : 200, d);
@@ -281,8 +281,8 @@ TEST_CASE("sparse eigenvalues of a generated lattice agree with the dense solver
     const Formation sparse = build_formation(sc, {10});
     REQUIRE(sparse.B_ff.rows() > 400);
     CHECK(sparse.uniqueness.lambda_min_method == EigenMethod::lanczos);
-    CHECK(sparse.uniqueness.lambda_max_method == EigenMethod::lanczos);
-    CHECK(sparse.H_norm_method == EigenMethod::lanczos);
+    CHECK(sparse.uniqueness.lambda_max_method == EigenMethod::lanczos_unrestarted);
+    CHECK(sparse.H_norm_method == EigenMethod::lanczos_unrestarted);
     CHECK(dense.uniqueness.lambda_min_method == EigenMethod::dense);
     const auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
     CHECK(rel(sparse.uniqueness.lambda_min_Bff, dense.uniqueness.lambda_min_Bff) <= 1e-9);
@@ -334,8 +334,8 @@ TEST_CASE("a 5 000-robot generated lattice goes through the sparse path: verifie
   const Formation f = build_formation(sc);
   REQUIRE(f.B_ff.rows() == 2 * 4997);
   CHECK(f.uniqueness.lambda_min_method == EigenMethod::lanczos);
-  CHECK(f.uniqueness.lambda_max_method == EigenMethod::lanczos);
-  CHECK(f.H_norm_method == EigenMethod::lanczos);
+  CHECK(f.uniqueness.lambda_max_method == EigenMethod::lanczos_unrestarted);
+  CHECK(f.H_norm_method == EigenMethod::lanczos_unrestarted);
   CHECK(f.uniqueness.holds);
   // lambda_min(B_ff) is a minimum of Rayleigh quotients and lambda_max a maximum: a random
   // vector's quotient lies between them.

@@ -21,6 +21,7 @@ enum class EigenMethod {
   lanczos,           // Spectra, default Krylov size
   lanczos_wide,      // Spectra again: wider Krylov space, more restarts, another start vector
   lanczos_plain,     // lambda_min only: Spectra on A itself (no shift-invert), smallest algebraic
+  lanczos_unrestarted,  // lambda_max only: plain Lanczos, no restarts (the first sparse method)
   power,             // lambda_max only: power iteration with Rayleigh quotient
   dense_fallback,    // dense solver beyond dense_limit because every sparse method failed
   gershgorin_bound,  // lambda_max only: an upper bound, NOT an eigenvalue
@@ -131,6 +132,14 @@ EigenEstimate lambda_min_psd_verified(const Eigen::SparseMatrix<double>& A, int 
 EigenEstimate lambda_max_psd_verified(const Eigen::SparseMatrix<double>& A, int dense_limit);
 double lambda_min_psd(const Eigen::SparseMatrix<double>& A, int dense_limit);
 double lambda_max_sym(const Eigen::SparseMatrix<double>& A, int dense_limit);  // throws on bound
+
+// The eigen-checks of build_formation: lambda_min(B_ff), lambda_max(B_ff) and lambda_max(L) for
+// the graph Laplacian L, as lambda_*_psd_verified give them; beyond dense_limit on two threads.
+struct FormationSpectrum {
+  EigenEstimate bff_min, bff_max, l_max;
+};
+FormationSpectrum formation_spectrum(const Eigen::SparseMatrix<double>& B_ff,
+                                     const Eigen::SparseMatrix<double>& L, int dense_limit);
 
 // Condition (13) for a given gamma (used for the scenario's gamma and by tools).
 Condition13 condition13_for(const Formation& f, double gamma);
