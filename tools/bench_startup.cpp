@@ -23,6 +23,8 @@
 #include <vector>
 
 #include "bfsim/app/generate.hpp"
+#include "bfsim/control/registry.hpp"
+#include "bfsim/sensing/sensor.hpp"
 #include "bfsim/model/model.hpp"
 #include "bfsim/sim/state.hpp"
 #include "bfsim/sim/step.hpp"
@@ -101,10 +103,24 @@ Times measure(const std::string& file) {
     t.solve[2] = since(t0);
   }
   t.s[3] = std::max(0.0, whole - t.s[4]);
-  // make_model = validate + build_formation + sensor + law: the rest is its remainder.
+  // make_model = validate + build_formation + the rest (the scenario's copy, sensor, law, the
+  // per-robot plant tables). The rest timed on its own with the formation above: as the
+  // difference make_model - validate - build_formation it carried the run-to-run spread of the
+  // eigen-solves (seconds at 100 000 robots), not its own cost.
   t0 = now_s();
+  {
+    const Scenario copy = sc;  // make_model takes the scenario by value
+    auto sensor = make_sensor(copy, f);
+    auto law = make_law(copy.controller.law, law_design(copy, f));
+    std::vector<MotorSpec> motors;
+    std::vector<int> driven;
+    for (int i = 0; i < copy.n(); ++i) {
+      motors.push_back({copy.robots[i].mass, copy.motor_tau_of(i), copy.max_force_of(i)});
+      if (copy.body_of(i) == BodyKind::dynamic) driven.push_back(i);
+    }
+  }
+  t.s[5] = since(t0);
   Model m = make_model(sc, true);
-  t.s[5] = std::max(0.0, since(t0) - whole - t.s[2]);
   t0 = now_s();
   State s(m);
   control_tick(m, s);
