@@ -208,14 +208,18 @@ double tridiagonal_top(const std::vector<double>& alpha, const std::vector<doubl
 // lambda_max by plain (unrestarted) Lanczos: the three-term recurrence from a random unit vector,
 // the largest eigenvalue of the tridiagonal T_j every 8 steps and the residual estimate
 // beta_j |s_j| of its Ritz pair; stops once that estimate is <= tol |theta| (Spectra's
-// criterion). Unlike Spectra's restarted Lanczos (ncv 20), the Krylov space keeps growing: on a
-// lattice, whose top spectrum is clustered, the 10 000-robot B_ff needs ~680 products either way,
-// but a step costs one product and a few vector operations instead of the restarts' n ncv^2
-// work. No reorthogonalisation: it is stopped at a residual of ~1e-7 |theta|, where the loss of
+// criterion, kMaxTol). Unlike Spectra's restarted Lanczos (ncv 20), the Krylov space keeps
+// growing: on a lattice, whose top spectrum is clustered, the 10 000-robot B_ff needs ~680
+// products either way, but a step costs one product and a few vector operations instead of the
+// restarts' n ncv^2 work (and restarts that grow with the team: 42 s at 100 000 robots).
+// No reorthogonalisation: it stops at a residual of ~1e-7 |theta|, where the loss of
 // orthogonality against the converging Ritz vector is ~ eps ||A|| / residual ~ 1e-9 (Paige), so
-// no ghost copy has formed; the caller's `verify` recomputes the true residual ||A x - theta x||
-// of the Ritz vector x = V_j s. x from the kept basis V_j, or, when it would exceed
-// kLanczosBasisBytes, from a second, identical run of the recurrence.
+// no ghost copy has formed. The Ritz vector x = V_j s comes from a second, identical run of the
+// recurrence (keeping V_j, 109 MB at 10 000 robots, was slower: page faults and copies), and the
+// caller's `verify` recomputes its true residual ||A x - theta x||: the accepted bound, as
+// before, is that an eigenvalue lies within that residual (<= 1e-6 max|a_ii|) of theta, and
+// theta, a Rayleigh quotient, is <= lambda_max. On a lattice the steps grow as the square root
+// of the team (the top gap shrinks as 1/n), so the cost grows as n^1.5.
 std::optional<std::pair<double, Eigen::VectorXd>> lanczos_max(const SpMat& A, const Bounds& bounds,
                                                              double tol, std::string& why) {
   const Eigen::Index n = A.rows();
@@ -646,14 +650,14 @@ Eigen::SparseMatrix<double> graph_laplacian(const Formation& f) {
 
 FormationSpectrum formation_spectrum(const SpMat& B_ff, const SpMat& L, int dense_limit) {
   FormationSpectrum out;
-  // The three solves, longest first (at 10 000 robots: lambda_min(B_ff) 0.16 s, lambda_max(B_ff)
-  // 0.1 s, lambda_max(L) 0.05 s): on the sparse path two workers (this thread and one more)
-  // take the next unstarted solve, so each thread is busy until the last one is done. Each
+  // The three solves, longest first (alone, at 10 000 robots: lambda_max(B_ff) 0.17 s,
+  // lambda_min(B_ff) 0.08 s, lambda_max(L) 0.06 s): on the sparse path two workers (this thread
+  // and one more) each take the next unstarted solve, so neither idles while one is left. Each
   // solve is single-threaded and deterministic: the results do not depend on which thread ran
   // it. Dense sizes run here in turn.
   const auto solve = [&](int k) {
-    if (k == 0) out.bff_min = lambda_min_psd_verified(B_ff, dense_limit);
-    if (k == 1) out.bff_max = lambda_max_psd_verified(B_ff, dense_limit);
+    if (k == 0) out.bff_max = lambda_max_psd_verified(B_ff, dense_limit);
+    if (k == 1) out.bff_min = lambda_min_psd_verified(B_ff, dense_limit);
     if (k == 2) out.l_max = lambda_max_psd_verified(L, dense_limit);
   };
   const bool concurrent = B_ff.rows() > dense_limit && B_ff.rows() >= 3;
