@@ -44,6 +44,7 @@ add_executable(bfsim_tests
   cli/test_bodies_cli.cpp
   cli/test_motion_cli.cpp
   cli/test_diag_cli.cpp
+  cli/test_startup_cli.cpp
 )
 target_link_libraries(bfsim_tests PRIVATE bfsim::core bfsim::render Catch2::Catch2 nlohmann_json::nlohmann_json
                                           fcl)  # FCL: mesh distances computed independently
@@ -63,6 +64,7 @@ add_test(NAME shipped_scenarios_meet_expectations
 # Benchmarks are not timed tests: CI only proves they run (tiny smoke mode).
 add_test(NAME bench_render_smoke COMMAND bench_render --smoke)
 add_test(NAME bench_sim_smoke COMMAND bench_sim --smoke)
+add_test(NAME bench_startup_smoke COMMAND bench_startup --smoke --solves)
 
 # The installed package from outside: find_package(bfsim), a consumer with its own law. (Not in
 # sanitizer builds: the consumer would have to link the sanitizer runtimes too.)

@@ -1,0 +1,32 @@
+// End to end through build/bfsim: a generated lattice beyond the dense limit is checked by the
+// sparse eigen-solvers of issue #16 (lambda_max by unrestarted Lanczos, lambda_min by the LDL^T
+// shift-invert, on two threads), and `check --json` names them.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support.hpp"
+
+TEST_CASE("check --json on a 1 000-robot lattice: the sparse eigen-methods, verified and named",
+          "[cli][check][eigen]") {
+  test::TempDir dir;
+  const std::string file = (dir.path() / "lattice.yaml").string();
+  REQUIRE(test::run_bfsim({"generate", "--robots", "1000", "--out", file}).exit_code == 0);
+  const auto r = test::run_bfsim({"check", file, "--json"});
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["eigen_methods"]["lambda_max_Bff"] == "lanczos_unrestarted");
+  CHECK(j["eigen_methods"]["H_norm"] == "lanczos_unrestarted");
+  CHECK(j["eigen_methods"]["lambda_min_Bff"] == "lanczos");
+  // The triangulated lattice: lambda_max(B_ff) <= max degree (6), ||H||^2 = lambda_max(L) in
+  // (8, 12], and B_ff non-singular.
+  const double lmax = j["assumption1"]["lambda_max_Bff"].get<double>();
+  const double h = j["H_norm"].get<double>();
+  CHECK(lmax > 5);
+  CHECK(lmax <= 6 + 1e-9);
+  CHECK(h * h > 8);
+  CHECK(h * h <= 12);
+  CHECK(j["assumption1"]["holds"] == true);
+  CHECK(j["assumption1"]["lambda_min_Bff"].get<double>() > 0);
+}
