@@ -218,8 +218,10 @@ double tridiagonal_top(const std::vector<double>& alpha, const std::vector<doubl
 // recurrence (keeping V_j, 109 MB at 10 000 robots, was slower: page faults and copies), and the
 // caller's `verify` recomputes its true residual ||A x - theta x||: the accepted bound, as
 // before, is that an eigenvalue lies within that residual (<= 1e-6 max|a_ii|) of theta, and
-// theta, a Rayleigh quotient, is <= lambda_max. On a lattice the steps grow as the square root
-// of the team (the top gap shrinks as 1/n), so the cost grows as n^1.5.
+// theta, a Rayleigh quotient, is <= lambda_max (it need not be the top of a tight cluster: at
+// 100 000 robots two start vectors gave values 1.6e-9 relative apart). On the generated lattices
+// the steps grow with the team as the top gap shrinks: B_ff 680 at 10 000 robots, 1 248 at
+// 100 000.
 std::optional<std::pair<double, Eigen::VectorXd>> lanczos_max(const SpMat& A, const Bounds& bounds,
                                                              double tol, std::string& why) {
   const Eigen::Index n = A.rows();
