@@ -39,8 +39,9 @@ constexpr double kResidualTol = 1e-10;
 // Spectra's tolerance on the retries: looser than the first attempt's 1e-12 (clustered spectra,
 // e.g. long paths and cycles, converge far faster) but still 10x inside kResidualTol.
 constexpr double kWideTol = 1e-11;
-// lambda_max on the sparse path: Spectra's relative tolerance and the accepted residual, relative
-// to max|a_ii| as above. lambda_max only scales the singularity threshold (1e-9 lambda_max) and is
+// lambda_max on the sparse path: the Lanczos stopping tolerance (relative to |theta|; the
+// unrestarted Lanczos and Spectra's first attempt) and the accepted residual, relative to
+// max|a_ii| as above. lambda_max only scales the singularity threshold (1e-9 lambda_max) and is
 // printed; Lanczos' Ritz value is a Rayleigh quotient, <= lambda_max, and its error is of order
 // residual^2 / gap: on the generated lattices the value agrees with the 1e-12 solve to ~1e-11
 // relative at a third of the restarts (the top of the spectrum is clustered). Residual <= 1e-6
@@ -522,11 +523,11 @@ EigenEstimate lambda_min_psd_verified(const SpMat& A, int dense_limit) {
   const bool sparse_rows = static_cast<double>(A.nonZeros()) <= 64.0 * static_cast<double>(n);
   // The LDL^T path shifts by -1e-8 radius instead: shift-invert separates lambda_1 < lambda_2 by
   // the ratio (lambda_2 - sigma) / (lambda_1 - sigma), and a large team's lambda_min is tiny
-  // (a lattice's ~ 1/n: 5.4e-5 at 10 000 robots, radius ~12), so sigma = -1e-3 radius left a
-  // ratio of ~1.001 and Spectra's restarts grew with the team (57 s at 100 000 robots). With
-  // -1e-8 radius the ratio is ~ lambda_2 / lambda_1. A - sigma I stays positive definite for a
-  // singular A (its smallest eigenvalue 1e-8 radius, far above the rounding of A's entries,
-  // ~1e-16 radius), and the answer is verified on A itself as before.
+  // (5.4e-5 at 10 000 robots, radius ~12), so sigma = -1e-3 radius left a ratio of ~1.001 and
+  // Spectra's restarts grew with the team (57 s at 100 000 robots on a loaded VM; 4-6 s with
+  // this shift). With -1e-8 radius the ratio is ~ lambda_2 / lambda_1. A - sigma I stays
+  // positive definite for a singular A (its smallest eigenvalue 1e-8 radius, far above the
+  // rounding of A's entries, ~1e-16 radius), and the answer is verified on A itself as before.
   const double ldlt_sigma = -1e-8 * b.radius;
   if (sparse_rows) {
     try {
