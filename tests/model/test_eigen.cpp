@@ -5,6 +5,7 @@
 // returned garbage for them.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -285,4 +286,27 @@ TEST_CASE("unrestarted Lanczos stops on an invariant subspace: two distinct eige
   const EigenEstimate e = lambda_max_psd_verified(A, 10);
   CHECK(e.method == EigenMethod::lanczos_unrestarted);
   CHECK(rel_err(e.value, 5.0) <= 1e-12);
+}
+
+TEST_CASE("a non-finite entry: unrestarted Lanczos fails first, every fallback runs, a bound is reported",
+          "[formation][eigen]") {
+  const int n = 500;
+  SpMat A(n, n);
+  A.setIdentity();
+  A.coeffRef(7, 7) = std::nan("");
+  const EigenEstimate e = lambda_max_psd_verified(A, 10);
+  CHECK(e.is_bound());
+  std::string what;
+  try {
+    (void)lambda_max_sym(A, 10);
+  } catch (const std::runtime_error& x) {
+    what = x.what();
+  }
+  // The trail names each method in the order tried: the new one first, Spectra's after it.
+  const auto at = [&](const char* s) { return what.find(s); };
+  REQUIRE(at("unrestarted Lanczos: ") != std::string::npos);
+  REQUIRE(at("Spectra (ncv 20)") != std::string::npos);
+  CHECK(at("unrestarted Lanczos: ") < at("Spectra (ncv 20)"));
+  CHECK(at("power iteration") != std::string::npos);
+  CHECK(at("Gershgorin's upper bound") != std::string::npos);
 }
