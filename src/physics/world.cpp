@@ -52,6 +52,12 @@ std::vector<Vec3> starts(const Scenario& sc) {
 // that there are about as many cells as bodies (and never fewer than one body diameter).
 class RayGrid {
  public:
+  // Which bodies one query has visited: one per thread that queries at once.
+  struct Stamps {
+    std::vector<unsigned> stamp;
+    unsigned visit = 0;
+  };
+
   void build(const std::vector<btRigidBody*>& bodies, const std::vector<double>& reach) {
     const std::size_t n = bodies.size();
     centre_.resize(n);
@@ -119,10 +125,6 @@ class RayGrid {
         }
       }
     }
-    if (stamp_.size() != n) {  // stamps of earlier builds stay below visit_
-      stamp_.assign(n, 0);
-      visit_ = 0;
-    }
     if (inner_.size() != n) {
       inner_.resize(n);
       inner_planar_.resize(n);
@@ -143,12 +145,19 @@ class RayGrid {
   // Calls f(body, distance²) once for every body whose bounding sphere the segment from -> to may
   // touch (distance² [m²]: from the body's centre to the segment), in the order the segment meets
   // their cells, until f returns true.
+  // `st`: the calling thread's stamps.
   template <class F>
-  void candidates(const Vec3& from, const Vec3& to, F&& f) {
-    if (++visit_ == 0) {  // wrapped: clear the stamps
-      std::fill(stamp_.begin(), stamp_.end(), 0u);
-      visit_ = 1;
+  void candidates(const Vec3& from, const Vec3& to, Stamps& st, F&& f) const {
+    std::vector<unsigned>& stamp = st.stamp;
+    if (stamp.size() != centre_.size()) {  // stamps of earlier builds stay below visit
+      stamp.assign(centre_.size(), 0);
+      st.visit = 0;
     }
+    if (++st.visit == 0) {  // wrapped: clear the stamps
+      std::fill(stamp.begin(), stamp.end(), 0u);
+      st.visit = 1;
+    }
+    const unsigned visit = st.visit;
     const Vec3 ab = to - from;
     const double len2 = ab.squaredNorm();
     const double inv_len2 = len2 > 0 ? 1 / len2 : 0.0;  // a point segment: t = 0
@@ -177,8 +186,8 @@ class RayGrid {
       const std::size_t cell = index(c[0], c[1], c[2]);
       for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
         const int i = items_[k];
-        if (stamp_[i] == visit_) continue;
-        stamp_[i] = visit_;
+        if (stamp[i] == visit) continue;
+        stamp[i] = visit;
         // Squared distance from the centre to the segment (the segment's terms computed once).
         const Vec3 ap = centre_[i] - from;
         const double t = std::clamp(ap.dot(ab) * inv_len2, 0.0, 1.0);
@@ -235,8 +244,6 @@ class RayGrid {
   std::vector<Vec3> centre_;
   std::vector<double> reach_;  // [m] per body: a ball about its centre holding all of it
   std::vector<int> start_, items_, fill_;
-  std::vector<unsigned> stamp_;
-  unsigned visit_ = 0;
   std::vector<double> inner_, inner_planar_;  // [m] per body, see inner()
 };
 }  // namespace
@@ -486,6 +493,7 @@ struct World::Impl {
   std::vector<double> ray_reach;
   RayGrid ray_grid;
   bool ray_grid_fresh = false;  // built from the current positions
+  RayGrid::Stamps ray_stamps[2];  // per lane (WorldQuery::lanes)
 
   ~Impl() {
     for (btRigidBody* b : bodies) {
@@ -622,7 +630,7 @@ std::optional<int> World::first_hit(const Vec3& from_W, const Vec3& to_W, int ig
   fresh_ray_grid(w);
   // Bullet's exact ray test on each candidate body, keeping the closest hit.
   btCollisionWorld::ClosestRayResultCallback cb(bt(from_W), bt(to_W));
-  w.ray_grid.candidates(from_W, to_W, [&](int i, double) {
+  w.ray_grid.candidates(from_W, to_W, w.ray_stamps[0], [&](int i, double) {
     if (i != ignore_a && i != ignore_b) ray_test(*w.bodies[i], from_W, to_W, cb);
     return false;
   });
@@ -630,7 +638,14 @@ std::optional<int> World::first_hit(const Vec3& from_W, const Vec3& to_W, int ig
   return cb.m_collisionObject->getUserIndex();
 }
 
-bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric) const {
+int World::lanes(int wanted) const {
+  // The grid built here, so that queries only read it; each lane visits with its own stamps.
+  fresh_ray_grid(*impl_);
+  return std::clamp(wanted, 1, 2);
+}
+
+bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric,
+                    int lane) const {
   Impl& w = *impl_;
   fresh_ray_grid(w);
   // Any hit, not the closest: stop at the first body on the segment. Whether Bullet's ray test
@@ -641,7 +656,7 @@ bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int igno
   bool asked_bullet = false, hit = false, deep = false;
   const RayGrid& grid = w.ray_grid;
   const bool planar_line = from_W.z() == to_W.z();
-  w.ray_grid.candidates(from_W, to_W, [&](int i, double dist2) {
+  w.ray_grid.candidates(from_W, to_W, w.ray_stamps[lane == 1 ? 1 : 0], [&](int i, double dist2) {
     if (i == ignore_a || i == ignore_b) return false;
     const Vec3& c = grid.centre(i);
     const double reach = grid.reach(i);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "bfsim/sensing/noise.hpp"
@@ -26,6 +27,10 @@ const char* to_string(SenseReason r) {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
+
+// Followers from which sense() splits its classification over a second thread (with occlusion):
+// below it, handing the work over costs more than the halved line-of-sight queries win.
+constexpr std::size_t kSplitSlots = 256;
 
 bool seen(SenseReason r) { return r == SenseReason::visible || r == SenseReason::switched_in; }
 
@@ -63,8 +68,7 @@ SensorState CameraSensor::initial_state(const Formation& f) const {
   return st;
 }
 
-SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world,
-                                   std::uint8_t* los) const {
+SenseReason CameraSensor::in_view(int i, int j, const std::vector<Vec3>& p) const {
   const Vec3 e = p[j] - p[i];
   const double dist = e.norm();
   if (dist < spec_.range_min || dist > spec_.range_max) return SenseReason::range;
@@ -73,16 +77,67 @@ SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, con
     // of a few ulps so that an edge exactly on the boundary is seen.
     if (heading_[i].dot(e) / dist < cos_half_fov_ - 1e-15) return SenseReason::fov;
   }
-  if (spec_.occlusion && world) {
-    // `los`: this tick's line of sight of the pair, when the opposite robot's query already
-    // settled it for both directions (0: not yet, 1: clear, 2: blocked).
-    if (los && *los) return *los == 2 ? SenseReason::occluded : SenseReason::visible;
-    bool symmetric = false;
-    const bool hidden = world->blocked(p[i], p[j], i, j, los ? &symmetric : nullptr);
-    if (los && symmetric) *los = hidden ? 2 : 1;
-    if (hidden) return SenseReason::occluded;
-  }
   return SenseReason::visible;
+}
+
+SenseReason CameraSensor::line_of_sight(int i, int j, const std::vector<Vec3>& p, const WorldQuery& world,
+                                        std::uint8_t* los, int lane) const {
+  // `los`: this tick's line of sight of the pair, when the opposite robot's query already
+  // settled it for both directions (0: not yet, 1: clear, 2: blocked).
+  if (los && *los) return *los == 2 ? SenseReason::occluded : SenseReason::visible;
+  bool symmetric = false;
+  const bool hidden = world.blocked(p[i], p[j], i, j, los ? &symmetric : nullptr, lane);
+  if (los && symmetric) *los = hidden ? 2 : 1;
+  return hidden ? SenseReason::occluded : SenseReason::visible;
+}
+
+SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world,
+                                   std::uint8_t* los, int lane) const {
+  const SenseReason why = in_view(i, j, p);
+  if (why != SenseReason::visible || !spec_.occlusion || !world) return why;
+  return line_of_sight(i, j, p, *world, los, lane);
+}
+
+void CameraSensor::classify_slots(const Formation& f, const SenseInput& in, SensorState& st, SenseOutput& out,
+                                  std::size_t s0, std::size_t s1, int lane,
+                                  std::vector<std::size_t>& deferred) const {
+  const std::vector<Vec3>& p = *in.p_W;
+  const bool exact = spec_.noise == NoiseModel::none && spec_.bias_deg == 0;
+  const bool occlusion = spec_.occlusion && in.world;
+  for (std::size_t s = s0; s < s1; ++s) {
+    const int i = f.followers[s];
+    const auto& nbs = f.neighbors[i];
+    EdgeSense* items = out.edge_scratch.data() + out.offset_scratch[s];
+    for (std::size_t k = 0; k < nbs.size(); ++k) {
+      const int j = nbs[k].j;
+      EdgeSense& it = items[k];
+      it.why = in_view(i, j, p);
+      it.pending = false;
+      if (it.why == SenseReason::visible && occlusion) {
+        const int sj = f.follower_slot[j];
+        if (sj >= 0 && static_cast<std::size_t>(sj) < s0) {
+          it.pending = true;  // robot j's own query (another thread's) comes first
+          deferred.push_back(out.offset_scratch[s] + k);
+        } else {
+          it.why = line_of_sight(i, j, p, *in.world, &out.los_scratch[nbs[k].edge], lane);
+        }
+      }
+      it.truth = Bearing::between(p[i], p[j]);
+      it.undefined = !it.truth;
+      if (it.truth) {
+        st.held[s][k] = it.truth->g();
+      } else {
+        it.truth = Bearing::from_unit(st.held[s][k]);
+      }
+      if (exact && seen(it.why) && it.truth) {
+        // Without noise and bias, perturb() draws nothing and returns the true bearing
+        // renormalised: the same value, computed here without its branches.
+        it.g = *Bearing::from_unit(it.truth->g().normalized());
+        const double c = it.g->g().dot(it.truth->g());
+        it.err2 = !(c >= 1.0) ? std::pow(std::acos(std::clamp(c, -1.0, 1.0)), 2) : 0.0;  // acos(1) = 0
+      }
+    }
+  }
 }
 
 Bearing CameraSensor::perturb(const Bearing& g, RandomStreams& rng) const {
@@ -138,6 +193,50 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
   if (spec_.occlusion) los.assign(f.edges.size(), 0);
   std::vector<std::pair<int, int>>& raw = out.raw_scratch;  // directed readings, in order
   raw.clear();
+
+  // Classification (range, field of view, line of sight, true bearings, exact readings) of every
+  // graph edge into out.edge_scratch; then, below, one pass in slot order for what depends on
+  // the order (random draws, sums, rows, changes). Large teams split the first part over two
+  // threads when there is a second one: slots 0 .. mid - 1 here, mid .. on the side thread.
+  std::vector<std::size_t>& offset = out.offset_scratch;
+  offset.resize(slots + 1);
+  offset[0] = 0;
+  for (std::size_t s = 0; s < slots; ++s) offset[s + 1] = offset[s] + f.neighbors[f.followers[s]].size();
+  out.edge_scratch.resize(offset[slots]);
+  std::vector<std::size_t>& deferred = out.deferred_scratch;
+  deferred.clear();
+  const bool split = in.side && spec_.occlusion && in.world && slots >= kSplitSlots && in.world->lanes(2) == 2;
+  if (split) {
+    // Balanced by edges: the first slot past half of them.
+    const std::size_t mid =
+        static_cast<std::size_t>(std::lower_bound(offset.begin(), offset.end(), offset[slots] / 2) - offset.begin());
+    const std::function<void()> side_job = [&] { classify_slots(f, in, st, out, mid, slots, 1, deferred); };
+    std::vector<std::size_t> none;  // slot 0 on: nothing waits for another thread
+    in.side->fork(side_job);
+    try {
+      classify_slots(f, in, st, out, 0, mid, 0, none);
+    } catch (...) {
+      try {
+        in.side->join();
+      } catch (...) {
+      }
+      throw;
+    }
+    in.side->join();
+    // The side thread's edges to robots of the first half, in its order: their line of sight
+    // after the first half's queries (which may have settled it for both directions).
+    for (const std::size_t e : deferred) {
+      EdgeSense& it = out.edge_scratch[e];
+      const std::size_t s = static_cast<std::size_t>(std::upper_bound(offset.begin(), offset.end(), e) - offset.begin()) - 1;
+      const int i = f.followers[s];
+      const Neighbor& nb = f.neighbors[i][e - offset[s]];
+      it.why = line_of_sight(i, nb.j, p, *in.world, &los[nb.edge], 0);
+      it.pending = false;
+    }
+  } else {
+    classify_slots(f, in, st, out, 0, slots, 0, deferred);
+  }
+
   double err2 = 0;
   int min_visible = n;
   std::vector<EdgeStatus>& now = out.now_scratch;
@@ -148,7 +247,9 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
     auto& row = (*fresh)[s];
     row.clear();
     int visible = 0;
-    auto deliver = [&](int j, const std::optional<Bearing>& truth, const Bearing& g_star, SenseReason why) {
+    // `reading`: the exact reading of `truth` already taken (no noise, no bias), or nullptr.
+    auto deliver = [&](int j, const std::optional<Bearing>& truth, const Bearing& g_star, SenseReason why,
+                       const EdgeSense* reading) {
       if (!seen(why) || !truth) {
         row.push_back({j, std::nullopt, g_star});
         return;
@@ -158,29 +259,30 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
         row.push_back({j, std::nullopt, g_star});
         return;
       }
-      const Bearing g = exact ? *Bearing::from_unit(truth->g().normalized()) : perturb(*truth, rng);
-      const double c = g.g().dot(truth->g());
-      if (!(c >= 1.0)) err2 += std::pow(std::acos(std::clamp(c, -1.0, 1.0)), 2);  // acos(1) = 0
+      if (reading) {
+        err2 += reading->err2;
+        row.push_back({j, reading->g, g_star});
+      } else {
+        const Bearing g = exact ? *Bearing::from_unit(truth->g().normalized()) : perturb(*truth, rng);
+        const double c = g.g().dot(truth->g());
+        if (!(c >= 1.0)) err2 += std::pow(std::acos(std::clamp(c, -1.0, 1.0)), 2);  // acos(1) = 0
+        row.push_back({j, g, g_star});
+      }
       ++out.readings;
-      row.push_back({j, g, g_star});
       raw.emplace_back(std::min(i, j), std::max(i, j));
     };
+    const EdgeSense* items = out.edge_scratch.data() + offset[s];
     for (std::size_t k = 0; k < nbs.size(); ++k) {
       const int j = nbs[k].j;
-      const SenseReason why = classify(i, j, p, in.world, spec_.occlusion ? &los[nbs[k].edge] : nullptr);
+      const EdgeSense& it = items[k];
+      const SenseReason why = it.why;
       now.push_back({j, why});
-      std::optional<Bearing> truth = Bearing::between(p[i], p[j]);
-      if (truth) {
-        st.held[s][k] = truth->g();
-      } else {
-        out.undefined.push_back({i, j});
-        truth = Bearing::from_unit(st.held[s][k]);
-      }
+      if (it.undefined) out.undefined.push_back({i, j});
       if (seen(why)) ++visible;
       if (why == SenseReason::range) ++out.missing_range;
       if (why == SenseReason::fov) ++out.missing_fov;
       if (why == SenseReason::occluded) ++out.missing_occluded;
-      deliver(j, truth, f.g_star_from(i, nbs[k]), why);
+      deliver(j, it.truth, f.g_star_from(i, nbs[k]), why, exact ? &it : nullptr);
     }
     if (spec_.switching == Switching::nearest && visible < spec_.min_neighbours) {
       // Remark 3: gain the nearest visible robots that are not graph neighbours, with g* from the
@@ -201,7 +303,7 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
         if (!g_star || !truth) continue;
         now.push_back({j, SenseReason::switched_in});
         ++visible;
-        deliver(j, truth, *g_star, SenseReason::switched_in);
+        deliver(j, truth, *g_star, SenseReason::switched_in, nullptr);
       }
     }
     min_visible = std::min(min_visible, visible);

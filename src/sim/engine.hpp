@@ -31,6 +31,8 @@ struct Engine {
 // two-thread schedule (src/sim/simulate.cpp), which runs the physics steps from tick k to k + 1 on
 // a second thread while the monitor stage, the summary and the observers of tick k run on the first:
 //   command(k)  ->  [ physics(k .. k+1)  ||  monitor(k), summary, on_tick(k) ]  ->  commit
+// and, with occlusion on a large team, the sensing part of command(k) on both threads (the camera
+// splits its per-edge classification over them, then keeps the order-dependent part on one).
 // The two sides touch disjoint parts of the State: physics writes only the Bullet world, the motor
 // scratch, the disturbance stream and the PhysicsFrame it is given; the other side reads the
 // positions of tick k and writes the clearance, events and error. Same arithmetic in both orders,
@@ -43,8 +45,9 @@ struct PhysicsFrame {
 
 struct Stages {
   // Sensing -> law -> v_cmd = S_i u_i; motor-saturation events of the period just ended. Starts
-  // the tick's events.
-  static void command(const Model& m, State& s);
+  // the tick's events. `side`: a second thread the sensors may share their work with (idle
+  // between commit and the next command stage), or none.
+  static void command(const Model& m, State& s, SideThread* side = nullptr);
   // FCL clearance -> gamma / contact events; the formation error; ends the tick (++tick).
   static void monitor(const Model& m, State& s);
   // One physics step from step index `step`: motors track s.v_cmd_W from v_W, disturbances, moving

@@ -39,13 +39,13 @@ Eigen::VectorXd stacked_u(const Model& m, const State& s) {
   return u;
 }
 
-// A second thread that runs one fixed job each time it is started; wait() returns when it is done
-// and rethrows what the job threw. The destructor waits for a running job, so nothing the job
-// uses is freed under it.
-class Worker {
+// A second thread that runs the job it is given each time it is started; wait() returns when it
+// is done and rethrows what the job threw. The destructor waits for a running job, so nothing the
+// job uses is freed under it. As a SideThread it lends itself to the sensors.
+class Worker final : public SideThread {
  public:
-  explicit Worker(std::function<void()> job) : job_(std::move(job)), thread_([this] { loop(); }) {}
-  ~Worker() {
+  Worker() : thread_([this] { loop(); }) {}
+  ~Worker() override {
     {
       std::unique_lock<std::mutex> lock(mu_);
       done_cv_.wait(lock, [this] { return !busy_; });
@@ -57,9 +57,11 @@ class Worker {
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;
 
-  void start() {
+  // `job` must live until wait() returns.
+  void start(const std::function<void()>& job) {
     {
       std::lock_guard<std::mutex> lock(mu_);
+      job_ = &job;
       busy_ = true;
     }
     start_cv_.notify_one();
@@ -69,6 +71,8 @@ class Worker {
     done_cv_.wait(lock, [this] { return !busy_; });
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
   }
+  void fork(const std::function<void()>& job) override { start(job); }
+  void join() override { wait(); }
 
  private:
   void loop() {
@@ -79,7 +83,7 @@ class Worker {
       lock.unlock();
       std::exception_ptr error;
       try {
-        job_();
+        (*job_)();
       } catch (...) {
         error = std::current_exception();
       }
@@ -90,7 +94,7 @@ class Worker {
     }
   }
 
-  std::function<void()> job_;
+  const std::function<void()>* job_ = nullptr;
   std::mutex mu_;
   std::condition_variable start_cv_, done_cv_;
   bool busy_ = false, quit_ = false;
@@ -130,19 +134,18 @@ Summary simulate(const Model& m, const RunControl& ctl) {
   // Two threads (detail::Stages): the physics steps of the next control period run on `worker`
   // into `next` while this thread finishes tick k; `next` becomes the State's once both are done.
   detail::PhysicsFrame next;
+  const std::function<void()> physics_job = [&] {
+    for (long p = 0; p < m.steps_per_tick; ++p) detail::Stages::physics(m, s, next);
+  };
   std::unique_ptr<Worker> worker;
-  if (resolve_threads(m, ctl.threads) == 2) {
-    worker = std::make_unique<Worker>([&] {
-      for (long p = 0; p < m.steps_per_tick; ++p) detail::Stages::physics(m, s, next);
-    });
-  }
+  if (resolve_threads(m, ctl.threads) == 2) worker = std::make_unique<Worker>();
   for (long k = 0; k <= m.ticks; ++k) {
-    detail::Stages::command(m, s);  // tick k at t_k = k * tick
+    detail::Stages::command(m, s, worker.get());  // tick k at t_k = k * tick
     bool sane = motion_is_sane(m, s);
     const bool overlap = worker && k < m.ticks && sane;
     if (overlap) {
       detail::Stages::begin(s, next);
-      worker->start();
+      worker->start(physics_job);
     }
     detail::Stages::monitor(m, s);
     sane = sane && clearance_is_sane(s);

@@ -33,7 +33,7 @@ void control_tick(const Model& m, State& s) {
   detail::Stages::monitor(m, s);
 }
 
-void detail::Stages::command(const Model& m, State& s) {
+void detail::Stages::command(const Model& m, State& s, SideThread* side) {
   const Formation& f = m.formation;
   const double t = m.tick_time(s.tick);
   detail::Engine& eng = engine(m, s);
@@ -44,6 +44,7 @@ void detail::Stages::command(const Model& m, State& s) {
   in.t = t;
   in.p_W = &s.p_W;
   in.world = &eng.world;
+  in.side = side;
   m.sensor->sense(f, in, s.sensor, s.rng, s.sensed_);
   for (const auto& [i, j] : s.sensed_.undefined) s.events.push_back({t, EventKind::bearing_undefined, i, j, 0});
   if (m.moving) m.moving->targets_at(m.scenario, t, s.p_star_W);  // p*(t)

@@ -47,8 +47,11 @@ class World final : public WorldQuery {
                                int ignore_b) const override;
   // Line of sight for occlusion: first_hit(...).has_value(), stopping at the first body found and
   // deciding bodies the segment passes deep inside without Bullet (sensing/sensor.hpp).
-  bool blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b,
-               bool* symmetric = nullptr) const override;
+  // `lane` 0 or 1: two threads may query at once, each with its own lane, after lanes(2).
+  bool blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric = nullptr,
+               int lane = 0) const override;
+  // Up to two lanes; builds the line-of-sight grid from the current positions.
+  int lanes(int wanted) const override;
 
  private:
   struct Impl;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -29,17 +30,37 @@ class WorldQuery {
   // value. When `symmetric` is given it is set true if the answer is known to hold for the
   // reversed segment too (decided by geometry alone, far from every body's surface), so a
   // caller may reuse it for the opposite line of sight.
+  // `lane`: which of the threads that lanes() allowed is asking (0 on a single thread).
   virtual bool blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b,
-                       bool* symmetric = nullptr) const {
+                       bool* symmetric = nullptr, int lane = 0) const {
+    (void)lane;
     if (symmetric) *symmetric = false;
     return first_hit(from_W, to_W, ignore_a, ignore_b).has_value();
   }
+  // How many threads (1 .. wanted) may call blocked() at once, each with its own lane, until
+  // the world next changes; prepares what their queries share. 1 unless the world says more.
+  virtual int lanes(int wanted) const {
+    (void)wanted;
+    return 1;
+  }
+};
+
+// A second thread a sensor may hand part of a tick's work to (simulate()'s worker with two
+// threads, idle while the sensors run).
+class SideThread {
+ public:
+  virtual ~SideThread() = default;
+  // Starts `job` on the second thread; `job` must live until join().
+  virtual void fork(const std::function<void()>& job) = 0;
+  // Waits for the job and rethrows what it threw.
+  virtual void join() = 0;
 };
 
 struct SenseInput {
   double t = 0;                          // [s] time of the tick
   const std::vector<Vec3>* p_W = nullptr;  // [m] every robot's position, scenario order
   const WorldQuery* world = nullptr;     // line-of-sight queries
+  SideThread* side = nullptr;            // a second thread, or none
 };
 
 // Why an edge has (or has no) reading at a tick. Dropout is counted, not logged per tick.
@@ -51,6 +72,16 @@ struct EdgeStatus {
   int neighbour = -1;
   SenseReason reason = SenseReason::visible;
   bool operator==(const EdgeStatus&) const = default;
+};
+
+// The camera's classification of one graph edge of one follower at a tick (scratch of sense()).
+struct EdgeSense {
+  SenseReason why = SenseReason::visible;
+  bool pending = false;    // in view and in range; line of sight still to be decided
+  bool undefined = false;  // no bearing (the robots coincide): `truth` is the held one
+  std::optional<Bearing> truth;  // true bearing g_ij
+  std::optional<Bearing> g;      // exact reading of `truth` (no noise, no bias), when seen
+  double err2 = 0;               // [rad^2] squared angle between g and truth
 };
 
 // A change of an edge's visibility (sensing.csv).
@@ -95,6 +126,8 @@ struct SenseOutput {
   std::vector<EdgeStatus> now_scratch;
   std::vector<std::pair<int, int>> raw_scratch, graph_scratch;
   std::vector<std::uint8_t> los_scratch;
+  std::vector<EdgeSense> edge_scratch;             // per (slot, k), slot by slot
+  std::vector<std::size_t> offset_scratch, deferred_scratch;
 };
 
 class SensorModel {
@@ -129,7 +162,17 @@ class CameraSensor final : public SensorModel {
   // `los`: the pair's line of sight this tick, shared with the opposite robot's query (0 unknown,
   // 1 clear, 2 blocked), or nullptr.
   SenseReason classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world,
-                       std::uint8_t* los) const;
+                       std::uint8_t* los, int lane = 0) const;
+  // Range and field of view only (visible: in both).
+  SenseReason in_view(int i, int j, const std::vector<Vec3>& p) const;
+  // Line of sight of an edge in view (visible or occluded), as classify() decides it.
+  SenseReason line_of_sight(int i, int j, const std::vector<Vec3>& p, const WorldQuery& world,
+                            std::uint8_t* los, int lane) const;
+  // Classifies the graph edges of slots s0 .. s1 - 1 into out.edge_scratch (thread `lane`); an
+  // edge in view whose other end is a follower of a slot below s0 is left pending (its line of
+  // sight is decided after that follower's, as on one thread), its index in `deferred`.
+  void classify_slots(const Formation& f, const SenseInput& in, SensorState& st, SenseOutput& out,
+                      std::size_t s0, std::size_t s1, int lane, std::vector<std::size_t>& deferred) const;
   Bearing perturb(const Bearing& g, RandomStreams& rng) const;
 
   SensingSpec spec_;
