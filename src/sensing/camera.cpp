@@ -28,10 +28,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-// Followers from which sense() splits its classification over a second thread (with occlusion):
-// below it, handing the work over costs more than the halved line-of-sight queries win.
-constexpr std::size_t kSplitSlots = 256;
-
 bool seen(SenseReason r) { return r == SenseReason::visible || r == SenseReason::switched_in; }
 
 Vec3 rotate_z(const Vec3& v, double angle) {
@@ -205,7 +201,7 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
   out.edge_scratch.resize(offset[slots]);
   std::vector<std::size_t>& deferred = out.deferred_scratch;
   deferred.clear();
-  const bool split = in.side && spec_.occlusion && in.world && slots >= kSplitSlots && in.world->lanes(2) == 2;
+  const bool split = in.side && spec_.occlusion && in.world && slots >= kCameraSplitFollowers && in.world->lanes(2) == 2;
   if (split) {
     // Balanced by edges: the first slot past half of them.
     const std::size_t mid =

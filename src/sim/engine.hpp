@@ -59,6 +59,10 @@ struct Stages {
     physics(m, s, f.step, f.p_W, f.v_W, f.impulse);
     ++f.step;
   }
+  // After a period's physics steps on the worker, with occlusion: the line-of-sight grid of the
+  // positions they reached, which the next command stage would otherwise build first (the same
+  // grid: it depends on the bodies' positions only).
+  static void prepare_sensing(const Model& m, State& s);
   // The frame a worker starts from: the State's own values.
   static void begin(const State& s, PhysicsFrame& f) {
     f.step = s.step;

@@ -136,6 +136,7 @@ Summary simulate(const Model& m, const RunControl& ctl) {
   detail::PhysicsFrame next;
   const std::function<void()> physics_job = [&] {
     for (long p = 0; p < m.steps_per_tick; ++p) detail::Stages::physics(m, s, next);
+    detail::Stages::prepare_sensing(m, s);
   };
   std::unique_ptr<Worker> worker;
   if (resolve_threads(m, ctl.threads) == 2) worker = std::make_unique<Worker>();

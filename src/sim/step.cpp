@@ -179,6 +179,10 @@ void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Ve
   }
 }
 
+void detail::Stages::prepare_sensing(const Model& m, State& s) {
+  if (m.scenario.sensing.present && m.scenario.sensing.occlusion) engine(m, s).world.lanes(2);
+}
+
 void physics_step(const Model& m, State& s) {
   detail::Stages::physics(m, s, s.step, s.p_W, s.v_W, s.disturbance_impulse);
   ++s.step;

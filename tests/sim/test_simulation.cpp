@@ -1,8 +1,10 @@
 // The simulation loop end to end: agreement with an ideal kinematic integration of the same law,
 // finite-time against asymptotic, heterogeneous plants, collisions, events and determinism.
 #include <catch2/catch.hpp>
+#include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "bfsim/app/generate.hpp"
@@ -273,6 +275,91 @@ TEST_CASE("two threads give every tick bit-identical to one thread", "[simulatio
     CHECK(a.summary.disturbance_impulse_total == b.summary.disturbance_impulse_total);
     CHECK(a.summary.error_final == b.summary.error_final);
     CHECK(a.summary.readings == b.summary.readings);
+  }
+}
+
+namespace {
+// A generated triangular lattice plus, for every graph edge a -> b, the edge a -> c to the robot
+// c beyond b on the same line (when there is one): its line of sight passes through b's body, so
+// most are occluded and a few, with the start offsets, are not.
+Scenario occluded_lattice(int robots, int dimension) {
+  GenerateOptions g;
+  g.robots = robots;
+  g.dimension = dimension;
+  g.leaders = robots / 100;
+  Scenario sc = parse_scenario(generate_scenario(g), "lattice.yaml");
+  std::map<std::array<long, 3>, int> at;
+  const auto key = [](const Vec3& p) {
+    return std::array<long, 3>{std::lround(p.x() * 100), std::lround(p.y() * 100), std::lround(p.z() * 100)};
+  };
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) at[key(sc.robots[i].target_W)] = static_cast<int>(i);
+  std::set<std::pair<int, int>> have;
+  for (const Edge& e : sc.edges) have.insert({std::min(e.i, e.j), std::max(e.i, e.j)});
+  const std::vector<Edge> lattice = sc.edges;
+  for (const Edge& e : lattice) {
+    for (const auto& [a, b] : {std::pair{e.i, e.j}, std::pair{e.j, e.i}}) {
+      const auto c = at.find(key(2 * sc.robots[b].target_W - sc.robots[a].target_W));
+      if (c == at.end() || !have.insert({std::min(a, c->second), std::max(a, c->second)}).second) continue;
+      sc.edges.push_back({a, c->second});
+    }
+  }
+  sc.sensing.present = true;
+  sc.sensing.occlusion = true;
+  sc.sensing.fov_deg = 300;  // some edges out of view: their line of sight is never asked
+  sc.duration = 0.5;
+  return sc;
+}
+}  // namespace
+
+TEST_CASE("two threads give every tick of a large occluded team bit-identical to one thread",
+          "[simulation][threads]") {
+  // Large enough that the camera splits its classification over both threads (its edges across
+  // the split decided after the first half's, as on one thread), in 2-D and 3-D.
+  for (const int dimension : {2, 3}) {
+    INFO("d = " << dimension);
+    const Model m = make_model(occluded_lattice(dimension == 2 ? 600 : 700, dimension));
+    REQUIRE(m.formation.followers.size() >= kCameraSplitFollowers);
+    struct Sensed {
+      std::vector<std::vector<std::vector<Measurement>>> measured;
+      std::vector<long> occluded, fov, readings, changes;
+    };
+    const auto run = [&m](int threads, Observed& o, Sensed& se) {
+      RunControl ctl;
+      ctl.threads = threads;
+      ctl.on_tick = [&](const Model&, const State& s) {
+        o.p.push_back(s.p_W);
+        o.u.push_back(s.u);
+        o.events.insert(o.events.end(), s.events.begin(), s.events.end());
+        se.measured.push_back(s.measured());
+        se.occluded.push_back(s.sensed().missing_occluded);
+        se.fov.push_back(s.sensed().missing_fov);
+        se.readings.push_back(s.sensed().readings);
+        se.changes.push_back(static_cast<long>(s.sensed().changes.size()));
+      };
+      o.summary = simulate(m, ctl);
+    };
+    Observed a, b;
+    Sensed sa, sb;
+    run(1, a, sa);
+    run(2, b, sb);
+    REQUIRE(a.p.size() == static_cast<std::size_t>(m.ticks + 1));
+    REQUIRE(b.p.size() == a.p.size());
+    // Occlusion really decides edges: hidden and seen ones at every tick, and some change.
+    CHECK(sa.occluded.front() > static_cast<long>(m.formation.followers.size()));
+    CHECK(sa.fov.front() > 0);
+    CHECK(sa.readings.front() > sa.occluded.front());
+    CHECK(a.summary.edge_changes > 0);
+    std::size_t differing = 0;
+    for (std::size_t k = 0; k < a.p.size(); ++k) {
+      differing += a.p[k] != b.p[k] || a.u[k] != b.u[k] || sa.measured[k] != sb.measured[k] ||
+                   sa.occluded[k] != sb.occluded[k] || sa.fov[k] != sb.fov[k] || sa.readings[k] != sb.readings[k] ||
+                   sa.changes[k] != sb.changes[k];
+    }
+    CHECK(differing == 0);
+    CHECK(a.events.size() == b.events.size());
+    CHECK(a.summary.missing_occluded == b.summary.missing_occluded);
+    CHECK(a.summary.edge_changes == b.summary.edge_changes);
+    CHECK(a.summary.error_final == b.summary.error_final);
   }
 }
 

@@ -148,6 +148,10 @@ class IdealBearingSensor final : public SensorModel {
              SenseOutput& out) const override;
 };
 
+// Followers from which the camera, given a SideThread and occlusion, splits its per-edge
+// classification over both threads: below it, handing the work over costs more than it wins.
+inline constexpr std::size_t kCameraSplitFollowers = 256;
+
 // A camera: bearing noise (von Mises-Fisher or Gaussian angle), bias, dropout, latency, range,
 // field of view about each robot's heading, occlusion by other bodies, and topology switching
 // (the paper's Remark 3), as configured by the scenario's sensing block (spec/sensing.hpp).
