@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <numbers>
+#include <thread>
 
 #include "bfsim/physics/world.hpp"
 #include "bfsim/sim/simulate.hpp"
@@ -283,4 +286,103 @@ TEST_CASE("the sensed graph is recomputed when the readings change and kept when
   sense_at(Vec3(2, 1, 0));
   CHECK(out.graph_changed);
   CHECK(out.lambda_min_sensed == lambda_all);
+}
+
+namespace {
+// simulate()'s second thread as the camera sees it: a std::thread per fork.
+class TestSideThread final : public SideThread {
+ public:
+  void fork(const std::function<void()>& job) override {
+    ++forks;
+    thread_ = std::thread(job);
+  }
+  void join() override { thread_.join(); }
+  int forks = 0;
+
+ private:
+  std::thread thread_;
+};
+}  // namespace
+
+TEST_CASE("a large occluded team senses the same on two threads as on one", "[camera][threads]") {
+  // A 24 x 24 grid (3 leaders) with edges to the next and the next but one robot along each
+  // axis and one diagonal: the far edges pass through the middle robot's body, most hidden, some
+  // (with the start offsets) clear. Noise and dropout draw in the ordered pass.
+  const int side = 24;
+  Scenario sc;
+  sc.name = "grid";
+  sc.dimension = 2;
+  sc.duration = 1;
+  sc.controller = {kFiniteTimeLaw, 1, 1, 1, 10, 0.01};
+  sc.collision = {0.0, 0.2};
+  for (int y = 0; y < side; ++y) {
+    for (int x = 0; x < side; ++x) {
+      RobotSpec r;
+      r.name = "R" + std::to_string(y * side + x);
+      const bool leader = (x == 0 && y == 0) || (x == side - 1 && y == 0) || (x == 0 && y == side - 1);
+      r.role = leader ? Role::leader : Role::follower;
+      r.target_W = Vec3(x, y, 0);
+      // Deterministic offsets up to 0.15 m.
+      r.start_W = leader ? r.target_W : r.target_W + 0.15 * Vec3(std::sin(1.7 * (x + 3 * y)), std::cos(2.3 * (y + 5 * x)), 0);
+      sc.robots.push_back(r);
+    }
+  }
+  const auto id = [side](int x, int y) { return y * side + x; };
+  for (int y = 0; y < side; ++y) {
+    for (int x = 0; x < side; ++x) {
+      for (const auto& [dx, dy] : {std::pair{1, 0}, std::pair{0, 1}, std::pair{2, 0}, std::pair{0, 2}, std::pair{1, 1}}) {
+        if (x + dx < side && y + dy < side) sc.edges.push_back({id(x, y), id(x + dx, y + dy)});
+      }
+    }
+  }
+  sc.sensing.present = true;
+  sc.sensing.occlusion = true;
+  sc.sensing.fov_deg = 300;
+  sc.sensing.noise = NoiseModel::vmf;
+  sc.sensing.kappa = 2000;
+  sc.sensing.dropout = 0.05;
+  const Model m = make_model(sc, true);
+  const Formation& f = m.formation;
+  REQUIRE(f.followers.size() >= kCameraSplitFollowers);
+  std::vector<Vec3> p;
+  for (const RobotSpec& rb : sc.robots) p.push_back(rb.start_W);
+  const World w(sc, p, std::vector<Vec3>(p.size(), Vec3::Zero()));
+  TestSideThread worker;
+  for (const bool exact : {false, true}) {
+    INFO("exact: " << exact);
+    const std::unique_ptr<SensorModel> camera = [&] {
+      Scenario s2 = sc;
+      if (exact) s2.sensing.noise = NoiseModel::none, s2.sensing.dropout = 0;
+      return make_sensor(s2, f);
+    }();
+    SensorState st1 = camera->initial_state(f), st2 = camera->initial_state(f);
+    RandomStreams rng1(7), rng2(7);
+    SenseOutput o1, o2;
+    for (int tick = 0; tick < 3; ++tick) {  // the first tick reports every edge, later ones the changes
+      SenseInput in;
+      in.p_W = &p;
+      in.world = &w;
+      camera->sense(f, in, st1, rng1, o1);
+      in.side = &worker;
+      camera->sense(f, in, st2, rng2, o2);
+      CHECK(o1.missing_occluded > 100);
+      CHECK(o1.readings > 1000);
+      CHECK(o2.measured == o1.measured);
+      CHECK(o2.readings == o1.readings);
+      CHECK(o2.missing_occluded == o1.missing_occluded);
+      CHECK(o2.missing_fov == o1.missing_fov);
+      CHECK(o2.missing_dropout == o1.missing_dropout);
+      CHECK(o2.bearing_error_rms == o1.bearing_error_rms);
+      REQUIRE(o2.changes.size() == o1.changes.size());
+      std::size_t differing = 0;
+      for (std::size_t c = 0; c < o1.changes.size(); ++c) {
+        const EdgeChange &a = o1.changes[c], &b = o2.changes[c];
+        differing += a.robot != b.robot || a.neighbour != b.neighbour || a.visible != b.visible || a.reason != b.reason;
+      }
+      CHECK(differing == 0);
+      CHECK(o2.lambda_min_sensed == o1.lambda_min_sensed);
+      CHECK(st2 == st1);
+    }
+  }
+  CHECK(worker.forks == 6);  // every sensing given the side thread split its work
 }
