@@ -8,6 +8,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bfsim/physics/world.hpp"
@@ -371,4 +372,57 @@ TEST_CASE("line of sight: a segment through the rim of an upright cylinder in 3-
   // 0.1 m further up it passes above the top face.
   const Vec3 up(0, 0, 0.1);
   CHECK(w.first_hit(w.position(0) + up, w.position(2) + up, 0, 2) == std::nullopt);
+}
+
+TEST_CASE("line of sight: two lanes queried at once answer as one thread does", "[world][threads]") {
+  // 600 spheres, cylinders and boxes scattered in a box, 4 000 random segments: the answers (and
+  // whether each holds both ways) of two threads querying at once, each on its own lane, are
+  // those of one thread on lane 0.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-15, 15);
+  Scenario sc;
+  sc.dimension = 3;
+  sc.collision = {0.1, 0.3};
+  for (int i = 0; i < 600; ++i) {
+    RobotSpec r;
+    r.name = "R" + std::to_string(i);
+    r.role = i < 3 ? Role::leader : Role::follower;
+    r.start_W = Vec3(u(rng), u(rng), 0.3 * u(rng));
+    r.shape = i % 3 == 0 ? Shape::sphere : i % 3 == 1 ? Shape::cylinder : Shape::box;
+    if (r.shape == Shape::box) {
+      r.size = Vec3(0.6, 0.4, 0.5);
+    } else {
+      r.radius = 0.35;
+    }
+    sc.robots.push_back(r);
+  }
+  const World w(sc);
+  REQUIRE(w.lanes(2) == 2);
+  REQUIRE(w.lanes(1) == 1);
+  struct Query {
+    Vec3 a, b;
+    int i, j;
+  };
+  std::vector<Query> q;
+  std::uniform_int_distribution<int> pick(0, 599);
+  for (int k = 0; k < 4000; ++k) {
+    const int i = pick(rng), j = pick(rng);
+    if (i != j) q.push_back({w.position(i), w.position(j), i, j});
+  }
+  const auto answer = [&](std::size_t k, int lane) {
+    bool symmetric = false;
+    const bool hit = w.blocked(q[k].a, q[k].b, q[k].i, q[k].j, &symmetric, lane);
+    return 2 * hit + symmetric;
+  };
+  std::vector<int> one(q.size()), two(q.size());
+  for (std::size_t k = 0; k < q.size(); ++k) one[k] = answer(k, 0);
+  std::thread other([&] {
+    for (std::size_t k = 1; k < q.size(); k += 2) two[k] = answer(k, 1);
+  });
+  for (std::size_t k = 0; k < q.size(); k += 2) two[k] = answer(k, 0);
+  other.join();
+  CHECK(two == one);
+  const long hits = std::count_if(one.begin(), one.end(), [](int a) { return a >= 2; });
+  CHECK(hits > 200);                               // many segments blocked
+  CHECK(hits < static_cast<long>(q.size()) - 200);  // and many clear
 }
