@@ -177,7 +177,7 @@ void SourceMap::reserve(std::size_t paths, std::size_t path_bytes) {
   sites_.reserve(paths);
   keys_.reserve(path_bytes);
   std::size_t cap = 64;
-  while (cap < 4 * paths) cap *= 2;
+  while (cap < 4 * paths) cap *= 2;  // a quarter full with `paths` (a power of two: masks)
   if (cap <= slots_.size()) return;
   slots_.assign(cap, 0);  // and the sites already noted, again
   const std::size_t mask = slots_.size() - 1;
@@ -209,8 +209,8 @@ void SourceMap::note(const std::string& path, const Location& where) {
   sites_.push_back({static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(keys_.size()),
                     static_cast<std::uint32_t>(path.size()), where.line, where.column});
   keys_ += path;
-  if (2 * sites_.size() > slots_.size()) {  // keep the table at most half full: a new table
-    reserve(sites_.size(), keys_.size());    // a quarter full (a power of two in size)
+  if (2 * sites_.size() > slots_.size()) {  // at most half full: a new table, a quarter full
+    reserve(sites_.size(), 2 * keys_.size());
     return;
   }
   slots_[at] = slot_of(hash, sites_.size() - 1);
