@@ -118,25 +118,22 @@ struct Event {
   }
 };
 
-// An anchor (&a) or an alias (*a): yaml-cpp reads them in its own way (an anchored plain scalar
-// over two lines starts a second document), so yaml-cpp reads them.
-const char* anchor_of(const yaml_event_t& e) {
-  switch (e.type) {
-    case YAML_SCALAR_EVENT: return reinterpret_cast<const char*>(e.data.scalar.anchor);
-    case YAML_SEQUENCE_START_EVENT: return reinterpret_cast<const char*>(e.data.sequence_start.anchor);
-    case YAML_MAPPING_START_EVENT: return reinterpret_cast<const char*>(e.data.mapping_start.anchor);
-    default: return nullptr;
-  }
-}
+// A node's properties: its anchor (&a) and its explicit tag ("!", "!!str", "!local"), null when
+// absent. yaml-cpp reads both in its own way (an anchored plain scalar over two lines starts a
+// second document; an empty tagged value is null; "!: 8" splits a document), and no scenario
+// needs them: yaml-cpp reads input that has them (as it does aliases).
+struct Properties {
+  const yaml_char_t* anchor = nullptr;
+  const yaml_char_t* tag = nullptr;
+  bool any() const { return anchor || tag; }
+};
 
-// An explicit tag ("!", "!!str", "!local"): no scenario needs one, and yaml-cpp reads tags in
-// its own way (an empty tagged value is null; "!: 8" splits a document), so yaml-cpp reads them.
-const char* tag_of(const yaml_event_t& e) {
+Properties properties_of(const yaml_event_t& e) {
   switch (e.type) {
-    case YAML_SCALAR_EVENT: return reinterpret_cast<const char*>(e.data.scalar.tag);
-    case YAML_SEQUENCE_START_EVENT: return reinterpret_cast<const char*>(e.data.sequence_start.tag);
-    case YAML_MAPPING_START_EVENT: return reinterpret_cast<const char*>(e.data.mapping_start.tag);
-    default: return nullptr;
+    case YAML_SCALAR_EVENT: return {e.data.scalar.anchor, e.data.scalar.tag};
+    case YAML_SEQUENCE_START_EVENT: return {e.data.sequence_start.anchor, e.data.sequence_start.tag};
+    case YAML_MAPPING_START_EVENT: return {e.data.mapping_start.anchor, e.data.mapping_start.tag};
+    default: return {};
   }
 }
 
@@ -281,11 +278,11 @@ std::optional<Tree> read_fast(std::string_view text) {
         }
         break;
       case YAML_ALIAS_EVENT:
-        return std::nullopt;  // anchors and aliases: see anchor_of()
+        return std::nullopt;  // aliases: see properties_of()
       case YAML_SCALAR_EVENT: {
         const auto* s = reinterpret_cast<const char*>(e.data.scalar.value);
         const std::size_t n = e.data.scalar.length;
-        if (tag_of(e) || anchor_of(e)) return std::nullopt;
+        if (properties_of(e).any()) return std::nullopt;
         const bool plain = e.data.scalar.style == YAML_PLAIN_SCALAR_STYLE;
         // A value left out ("key:" or "- "): yaml-cpp places that null at the next token, libyaml
         // right after the indicator. Rare in a scenario, and always an error there: yaml-cpp reads it.
@@ -299,7 +296,7 @@ std::optional<Tree> read_fast(std::string_view text) {
       }
       case YAML_SEQUENCE_START_EVENT:
       case YAML_MAPPING_START_EVENT: {
-        if (open.size() >= kMaxFastDepth || tag_of(e) || anchor_of(e)) return std::nullopt;
+        if (open.size() >= kMaxFastDepth || properties_of(e).any()) return std::nullopt;
         open.push_back(tree.add(e.type == YAML_SEQUENCE_START_EVENT ? Type::sequence : Type::map,
                                 columns.mark(e.start_mark)));
         first.push_back(pending.size());

@@ -31,6 +31,26 @@ Scenario two(int d) {
   sc.robots = {l, f};
   return sc;
 }
+
+// `count` bodies scattered in a 3-D box [-half, half]^2 x [-z half, z half] (the first three
+// leaders), for the line-of-sight tests; `shape(i, r)` gives body i its shape and size.
+template <class SetShape>
+Scenario scattered(std::mt19937_64& rng, int count, double half, double z, SetShape&& shape) {
+  std::uniform_real_distribution<double> u(-half, half);
+  Scenario sc;
+  sc.dimension = 3;
+  sc.collision = {0.1, 0.3};
+  for (int i = 0; i < count; ++i) {
+    RobotSpec r;
+    r.name = "R" + std::to_string(i);
+    r.role = i < 3 ? Role::leader : Role::follower;
+    r.start_W = Vec3(u(rng), u(rng), z * u(rng));
+    shape(i, r);
+    sc.robots.push_back(r);
+  }
+  return sc;
+}
+
 }  // namespace
 
 TEST_CASE("a free follower integrates F = m a with semi-implicit Euler", "[world]") {
@@ -138,18 +158,10 @@ TEST_CASE("line of sight: the grid query agrees with every body tested, for rand
   // the nearest sphere the segment truly enters (analytic), and none when none does.
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-20, 20);
-  Scenario sc;
-  sc.dimension = 3;
-  sc.collision = {0.1, 0.3};
-  for (int i = 0; i < 400; ++i) {
-    RobotSpec r;
-    r.name = "R" + std::to_string(i);
-    r.role = i < 3 ? Role::leader : Role::follower;
-    r.start_W = Vec3(u(rng), u(rng), 0.25 * u(rng));
+  const Scenario sc = scattered(rng, 400, 20, 0.25, [](int i, RobotSpec& r) {
     r.shape = Shape::sphere;
     r.radius = i % 2 ? 0.3 : 0.8;
-    sc.robots.push_back(r);
-  }
+  });
   World w(sc);
   auto entry = [&](const Vec3& a, const Vec3& b, int i) -> std::optional<double> {
     // The segment parameter where it enters sphere i, if it does (by more than 1e-6 m).
@@ -379,23 +391,14 @@ TEST_CASE("line of sight: two lanes queried at once answer as one thread does", 
   // whether each holds both ways) of two threads querying at once, each on its own lane, are
   // those of one thread on lane 0.
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-15, 15);
-  Scenario sc;
-  sc.dimension = 3;
-  sc.collision = {0.1, 0.3};
-  for (int i = 0; i < 600; ++i) {
-    RobotSpec r;
-    r.name = "R" + std::to_string(i);
-    r.role = i < 3 ? Role::leader : Role::follower;
-    r.start_W = Vec3(u(rng), u(rng), 0.3 * u(rng));
+  const Scenario sc = scattered(rng, 600, 15, 0.3, [](int i, RobotSpec& r) {
     r.shape = i % 3 == 0 ? Shape::sphere : i % 3 == 1 ? Shape::cylinder : Shape::box;
     if (r.shape == Shape::box) {
       r.size = Vec3(0.6, 0.4, 0.5);
     } else {
       r.radius = 0.35;
     }
-    sc.robots.push_back(r);
-  }
+  });
   const World w(sc);
   REQUIRE(w.lanes(2) == 2);
   REQUIRE(w.lanes(1) == 1);
