@@ -2,9 +2,12 @@
 // yaml-cpp's tree for the rest (see yaml_doc.hpp).
 #include "yaml_doc.hpp"
 
+#include "bfsim/spec/limits.hpp"
+
 #include <yaml-cpp/yaml.h>
 #include <yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -252,8 +255,9 @@ std::optional<Tree> read_fast(std::string_view text) {
   Parser parser(text);
   if (!parser.ok) return std::nullopt;
   Tree tree;
-  // ~5.4 bytes of a generated scenario per node; scalars' text is at most about the file's size.
-  tree.reserve(text.size() / 5 + 16, text.size() + 16);
+  // ~5.4 bytes of a generated scenario per node (and never more nodes than parse_scenario's
+  // bound on values); scalars' text is at most about the file's size.
+  tree.reserve(std::min(text.size() / 5, limits::kMaxYamlValues) + 16, text.size() + 16);
   std::vector<int> open;      // containers being filled, innermost last
   std::vector<std::size_t> first;  // where each open container's children start in `pending`
   std::vector<int> pending;   // children of the open containers, back to back
