@@ -347,7 +347,7 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
       b->setHitFraction(1.f);
       if (!b->isActive() || !dynamic) continue;
       // For an upright body the predicted origin is the one just written.
-      if (!up || (ccd && b->getCcdSquareMotionThreshold() &&
+      if (!up || (ccd && b->getCcdSquareMotionThreshold() != 0 &&
                   b->getCcdSquareMotionThreshold() < (interp.getOrigin() - b->getWorldTransform().getOrigin()).length2())) {
         createPredictiveContactsInternal(&b, 1, dt);
       }
@@ -403,7 +403,7 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
         continue;
       }
       const btTransform moved(identity(), b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
-      if (ccd && b->getCcdSquareMotionThreshold() &&
+      if (ccd && b->getCcdSquareMotionThreshold() != 0 &&
           b->getCcdSquareMotionThreshold() < (moved.getOrigin() - b->getWorldTransform().getOrigin()).length2()) {
         integrateTransformsInternal(&b, 1, dt);
         continue;
