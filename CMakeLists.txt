@@ -103,6 +103,7 @@ add_library(bfsim_core STATIC
   src/sim/events.cpp
   src/sim/clearance.cpp
   src/sim/state.cpp
+  src/sim/prepare.cpp
   src/sim/step.cpp
   src/sim/simulate.cpp
   src/io/files.cpp

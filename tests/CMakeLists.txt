@@ -24,6 +24,7 @@ add_executable(bfsim_tests
   sim/test_clearance.cpp
   sim/test_simulation.cpp
   sim/test_state.cpp
+  sim/test_prepare.cpp
   sim/test_random.cpp
   sim/test_moving_leaders.cpp
   io/test_formats.cpp

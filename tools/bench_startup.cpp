@@ -2,8 +2,11 @@
 // stage, for generated lattices of growing size (each size in its own process, best of
 // --repeat): read the file, parse the YAML, validate, build the formation (graph, g*, B_ff)
 // and its eigenvalue checks, the rest of the model (sensor, law), the first tick (Bullet world
-// and FCL trees built, one control tick). Also the growth per 10x robots, to show which stages
-// are linear. Not a timed test: CI runs `--smoke`.
+// and FCL trees built, one control tick), one after the other; `stages` is their sum. `total` is
+// what a user waits for, timed end to end in a process of its own on `bfsim run`'s path: read,
+// parse, prepare() (the model, with the first State's world built beside its eigen-checks) and
+// the first tick. Also the growth per 10x robots, to show which stages are linear. Not a timed
+// test: CI runs `--smoke`.
 //
 // --solves adds a line per size with each eigen-solve timed alone and the method that gave it.
 //
@@ -26,6 +29,7 @@
 #include "bfsim/control/registry.hpp"
 #include "bfsim/sensing/sensor.hpp"
 #include "bfsim/model/model.hpp"
+#include "bfsim/sim/prepare.hpp"
 #include "bfsim/sim/state.hpp"
 #include "bfsim/sim/step.hpp"
 #include "bfsim/spec/validate.hpp"
@@ -35,9 +39,10 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-constexpr int kStages = 8;
-const char* const kStageNames[kStages] = {"read",    "parse",     "validate", "formation",
-                                          "eigen",   "model",     "first_tick", "total"};
+constexpr int kStages = 9;
+const char* const kStageNames[kStages] = {"read",  "parse",      "validate", "formation", "eigen",
+                                          "model", "first_tick", "stages",   "total"};
+constexpr int kTotal = 8;  // measured on its own (measure_path), not a sum
 
 struct Times {
   double s[kStages] = {};
@@ -64,14 +69,28 @@ double now_s() {
 
 double since(double t0) { return now_s() - t0; }
 
-Times measure(const std::string& file) {
-  Times t;
-  auto t0 = now_s();
-  const auto start = t0;
+std::string read_file(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
   std::stringstream buf;
   buf << in.rdbuf();
-  const std::string text = buf.str();
+  return buf.str();
+}
+
+// `bfsim run`'s path to its first tick, end to end: the stages overlap there.
+double measure_path(const std::string& file) {
+  const double t0 = now_s();
+  Scenario sc = parse_scenario(read_file(file), file);
+  ModelOptions opt;
+  opt.allow_nonunique = true;
+  Prepared p = prepare(std::move(sc), opt);
+  control_tick(p.model, p.state);
+  return since(t0);
+}
+
+Times measure(const std::string& file) {
+  Times t;
+  auto t0 = now_s();
+  const std::string text = read_file(file);
   t.s[0] = since(t0);
   t0 = now_s();
   Scenario sc = parse_scenario(text, file);  // includes one validate()
@@ -125,9 +144,8 @@ Times measure(const std::string& file) {
   State s(m);
   control_tick(m, s);
   t.s[6] = since(t0);
-  // What a user waits for: read + parse/validate + model + first tick (no repeated stages).
+  // The stages one after the other: read + parse/validate + model + first tick (no repeated stages).
   t.s[7] = t.s[0] + t.s[1] + t.s[2] + whole + t.s[5] + t.s[6];
-  (void)start;
   return t;
 }
 
@@ -181,7 +199,22 @@ int main(int argc, char** argv) {
       const pid_t pid = fork();
       if (pid == 0) {  // each measurement in a fresh process: a cold heap, as `bfsim run` has
         close(fds[0]);
-        const Times t = measure(file);
+        Times t = measure(file);
+        // The path end to end in a fresh process of its own (this one's heap is warm).
+        int inner[2];
+        if (pipe(inner) != 0) _exit(1);
+        const pid_t path_pid = fork();
+        if (path_pid == 0) {
+          close(inner[0]);
+          const double total = measure_path(file);
+          (void)!write(inner[1], &total, sizeof total);
+          _exit(0);
+        }
+        close(inner[1]);
+        if (read(inner[0], &t.s[kTotal], sizeof(double)) != static_cast<ssize_t>(sizeof(double))) _exit(1);
+        close(inner[0]);
+        int path_status = 0;
+        waitpid(path_pid, &path_status, 0);
         (void)!write(fds[1], &t, sizeof t);
         _exit(0);
       }

@@ -101,20 +101,23 @@ ScenarioOutcome test_scenario(const std::string& path, const BatchOptions& opt) 
       o.interrupted = o.not_run = true;
       return o;
     }
-    const Model m = make_model(std::move(sc), opt.allow_nonunique);
+    RunOptions ro;
+    ro.stop = opt.stop;
+    if (opt.jobs > 1) ro.threads = 1;  // the cores already run other scenarios
+    ModelOptions mo;
+    mo.allow_nonunique = opt.allow_nonunique;
+    Prepared prep = prepare(std::move(sc), mo, ro.threads);  // the world built beside the checks
+    const Model& m = prep.model;
     if (stopped()) {
       o.interrupted = o.not_run = true;
       return o;
     }
-    RunOptions ro;
-    ro.stop = opt.stop;
-    if (opt.jobs > 1) ro.threads = 1;  // the cores already run other scenarios
     if (!opt.out.empty()) {
       check_run_size(m, opt.force_size);
       ro.out = opt.out / m.scenario.name;
       ro.force = opt.force;
     }
-    const Summary s = run_scenario(m, ro);
+    const Summary s = run_scenario(m, prep.state, ro);
     o.interrupted = s.status == RunStatus::interrupted;
     o.checks = evaluate(m, s);
   } catch (const InputError& e) {

@@ -34,6 +34,11 @@ void refuse_overwriting_source(const Model& m, const std::filesystem::path& out)
 // exits 130/143); an interrupted first run keeps its consistent, shorter outputs with status
 // "interrupted" in summary.json. Any error removes everything the run wrote.
 Summary run_scenario(const Model& m, const RunOptions& opt, const TickObserver& observer) {
+  State s(m);
+  return run_scenario(m, s, opt, observer);
+}
+
+Summary run_scenario(const Model& m, State& s0, const RunOptions& opt, const TickObserver& observer) {
   std::optional<OutputDir> out;
   std::unique_ptr<Recorder> rec;
   if (!opt.out.empty()) {
@@ -51,7 +56,7 @@ Summary run_scenario(const Model& m, const RunOptions& opt, const TickObserver& 
       if (observer) observer(mm, st);
     };
   }
-  const Summary s = simulate(m, ctl);
+  const Summary s = simulate(m, s0, ctl);
   if (rec) {
     rec->finish(m, s);
     rec.reset();

@@ -644,17 +644,18 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
   try {
     const Scenario sc = sweep_scenario(spec, run);
     sha = sha256_hex(scenario_yaml(sc));
-    const Model m = make_model(sc);
     RunOptions ro;
     ro.stop = opt.stop;
     if (opt.jobs > 1) ro.threads = 1;  // the cores already run other runs
+    Prepared prep = prepare(sc, {}, ro.threads);  // the world built beside the checks
+    const Model& m = prep.model;
     if (spec.keep_full) {
       char id[16];
       std::snprintf(id, sizeof id, "%05d", run.id);
       ro.out = opt.out / "runs" / id;
       ro.force = true;
     }
-    const Summary s = run_scenario(m, ro);
+    const Summary s = run_scenario(m, prep.state, ro);
     if (s.status == RunStatus::interrupted) return std::nullopt;
     status = std::string(to_string(s.status));
     const double gamma = m.scenario.collision.gamma;

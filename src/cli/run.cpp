@@ -48,7 +48,10 @@ std::string human_summary(const Model& m, const Summary& s, const std::string& d
 int cmd_run(const RunArgs& a) {
   Scenario sc = load_scenario(a.scenario, to_overrides(a.sets));
   if (a.seed) sc.seed = *a.seed;
-  const Model m = make_model(std::move(sc), a.allow_nonunique);
+  ModelOptions mo;
+  mo.allow_nonunique = a.allow_nonunique;
+  Prepared prep = prepare(std::move(sc), mo, a.threads);  // the world built beside the eigen-checks
+  const Model& m = prep.model;
   const std::string dir = a.out.empty() ? "runs/" + m.scenario.name : a.out;
   check_run_size(m, a.force_size);
   StopScope scope;  // from here on a signal stops the run cleanly
@@ -58,7 +61,7 @@ int cmd_run(const RunArgs& a) {
   ro.stop = &g_stop;
   ro.threads = a.threads;
   if (!a.quiet) ro.on_progress = progress_printer(m.scenario.name);
-  const Summary s = run_scenario(m, ro);
+  const Summary s = run_scenario(m, prep.state, ro);
   if (ro.on_progress) std::fprintf(stderr, "\r\033[K");
   if (!a.quiet) std::cout << human_summary(m, s, dir);
   if (a.plots && s.status == RunStatus::completed && !g_stop.load()) {

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <algorithm>
+#include <future>
 #include <sstream>
 #include <stdexcept>
 
 #include "bfsim/control/registry.hpp"
+#include "model_alongside.hpp"
 #include "bfsim/spec/error.hpp"
 #include "bfsim/spec/validate.hpp"
 
@@ -24,8 +26,14 @@ LawDesign law_design(const Scenario& sc, const Formation& f) {
   return d;
 }
 
-Model make_model(Scenario sc, const ModelOptions& opt) {
+namespace detail {
+
+Model make_model_alongside(Scenario sc, const ModelOptions& opt, const std::function<void(const Scenario&)>& alongside) {
   validate(sc);
+  // `side` reads sc until it is joined: nothing below modifies sc before m.scenario takes it. A
+  // throw below joins it too (the destructor of std::async's future waits).
+  std::future<void> side;
+  if (alongside) side = std::async(std::launch::async, [&] { alongside(sc); });
   Model m;
   m.formation = build_formation(sc);
   if (!m.formation.uniqueness.holds && !opt.allow_nonunique) {
@@ -66,9 +74,14 @@ Model make_model(Scenario sc, const ModelOptions& opt) {
   m.ticks = static_cast<long>(std::floor(sc.duration / tick + 1e-9));
   const long kT = static_cast<long>(std::ceil(sc.controller.T / tick - 1e-9));
   m.tick_at_T = kT <= m.ticks ? kT : -1;
+  if (side.valid()) side.get();
   m.scenario = std::move(sc);
   return m;
 }
+
+}  // namespace detail
+
+Model make_model(Scenario sc, const ModelOptions& opt) { return detail::make_model_alongside(std::move(sc), opt, {}); }
 
 Model make_model(Scenario sc, bool allow_nonunique) {
   ModelOptions opt;

@@ -10,6 +10,10 @@
 
 namespace bfsim::detail {
 
+// The robots' positions and velocities at t = 0 (State(m)'s): their starts, their start
+// velocities, and a moving leader's path velocity over the first step (leaders_move).
+void initial_motion(const Scenario& sc, bool leaders_move, std::vector<Vec3>& p_W, std::vector<Vec3>& v_W);
+
 struct Engine {
   Engine(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W)
       : world(sc, p_W, v_W), monitor(sc, p_W) {

@@ -8,6 +8,8 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <sched.h>
@@ -117,12 +119,20 @@ int resolve_threads(const Model& m, int threads) {
 }
 
 Summary simulate(const Model& m, const RunControl& ctl) {
+  State s(m);
+  return simulate(m, s, ctl);
+}
+
+Summary simulate(const Model& m, State& s, const RunControl& ctl) {
+  if (s.step != 0 || s.tick != 0) {
+    throw std::invalid_argument("simulate: the State has already run (tick " + std::to_string(s.tick) +
+                                "); a run starts from a State at t = 0");
+  }
   using clock = std::chrono::steady_clock;
   const auto wall0 = clock::now();
   auto last_progress = wall0;
   Summary sum;
   sum.min_separation = std::numeric_limits<double>::infinity();  // the first tick replaces it
-  State s(m);
   const ControllerSpec& c = m.scenario.controller;
   const double tol = m.scenario.tolerance;
   const bool finite_time = m.scenario.finite_time();

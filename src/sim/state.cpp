@@ -4,22 +4,34 @@
 
 namespace bfsim {
 
-State::State(const Model& m) : rng(m.scenario.seed) {
-  const int n = m.formation.n;
-  for (const RobotSpec& r : m.scenario.robots) p_W.push_back(r.start_W);
+namespace detail {
+
+void initial_motion(const Scenario& sc, bool leaders_move, std::vector<Vec3>& p_W, std::vector<Vec3>& v_W) {
+  const int n = sc.n();
+  p_W.clear();
+  for (const RobotSpec& r : sc.robots) p_W.push_back(r.start_W);
   v_W.assign(n, Vec3::Zero());
   for (int i = 0; i < n; ++i) {
-    const RobotSpec& r = m.scenario.robots[i];
+    const RobotSpec& r = sc.robots[i];
     if (r.start_velocity) v_W[i] = *r.start_velocity;
   }
-  if (m.moving) {
+  if (leaders_move) {
     // A moving leader's velocity at t = 0 as the physics reports it after a step: the path's
     // difference over one step.
-    const double dt = m.scenario.physics.step;
-    for (int i : m.formation.leaders) {
-      v_W[i] = (leader_position(m.scenario, i, dt) - leader_position(m.scenario, i, 0)) / dt;
+    const double dt = sc.physics.step;
+    for (int i = 0; i < n; ++i) {
+      if (sc.robots[i].role == Role::leader) v_W[i] = (leader_position(sc, i, dt) - leader_position(sc, i, 0)) / dt;
     }
   }
+}
+
+void adopt_engine(State& s, std::shared_ptr<Engine> e) { s.engine_.ptr = std::move(e); }
+
+}  // namespace detail
+
+State::State(const Model& m) : rng(m.scenario.seed) {
+  const int n = m.formation.n;
+  detail::initial_motion(m.scenario, m.moving != nullptr, p_W, v_W);
   p_star_W = m.formation.p_star_W;
   law_memory.assign(m.formation.followers.size() * static_cast<std::size_t>(m.law->memory_size()), 0.0);
   u.assign(n, Vec3::Zero());

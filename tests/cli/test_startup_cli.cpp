@@ -30,3 +30,23 @@ TEST_CASE("check --json on a 1 000-robot lattice: the sparse eigen-methods, veri
   CHECK(j["assumption1"]["holds"] == true);
   CHECK(j["assumption1"]["lambda_min_Bff"].get<double>() > 0);
 }
+
+TEST_CASE("run of a 1 000-robot lattice: its world built beside the checks (--threads 2) gives the bytes of --threads 1",
+          "[cli][run][prepare]") {
+  // --threads 2 builds the first State's world on a second thread while the eigen-checks run
+  // (prepare()); --threads 1 builds it at the first tick. Same run, same files.
+  test::TempDir dir;
+  const std::string file = (dir.path() / "lattice.yaml").string();
+  REQUIRE(test::run_bfsim({"generate", "--robots", "1000", "--out", file}).exit_code == 0);
+  for (const char* threads : {"1", "2"}) {
+    const auto r = test::run_bfsim({"run", file, "--set", "duration=0.3", "--threads", threads, "-q", "--out",
+                                    (dir.path() / (std::string("t") + threads)).string()});
+    REQUIRE(r.exit_code == 0);
+  }
+  for (const char* name : {"trajectory.csv", "metrics.csv", "events.csv"}) {
+    INFO(name);
+    const std::string one = test::read_text(dir.path() / "t1" / name);
+    CHECK(one.size() > 1000);
+    CHECK(test::read_text(dir.path() / "t2" / name) == one);
+  }
+}

@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "bfsim/model/model.hpp"
+#include "bfsim/sim/prepare.hpp"
 #include "bfsim/sim/simulate.hpp"
 
 namespace bfsim {
@@ -25,5 +26,7 @@ using TickObserver = std::function<void(const Model&, const State&)>;
 // Runs `m` to its duration (or until stopped), writing `opt.out` when given. Throws InputError
 // for an output folder it may not use.
 Summary run_scenario(const Model& m, const RunOptions& opt = {}, const TickObserver& observer = {});
+// The same from `s`, a State at t = 0 made from `m` (prepare()'s, whose world is already built).
+Summary run_scenario(const Model& m, State& s, const RunOptions& opt = {}, const TickObserver& observer = {});
 
 }  // namespace bfsim

@@ -33,5 +33,8 @@ int resolve_threads(const Model& m, int threads);
 int usable_cores();
 
 Summary simulate(const Model& m, const RunControl& ctl = {});
+// The same run from `s`, a State at t = 0 made from `m` (State(m), or prepare()'s): throws
+// std::invalid_argument if it has already stepped. `s` is left at the run's last tick.
+Summary simulate(const Model& m, State& s, const RunControl& ctl = {});
 
 }  // namespace bfsim

@@ -16,6 +16,8 @@
 
 namespace bfsim {
 
+class State;
+
 namespace detail {
 struct Engine;   // the physics world and clearance monitor of a State (src/sim/engine.hpp)
 struct Stages;   // the stages of a tick and of a physics step (src/sim/engine.hpp)
@@ -32,6 +34,9 @@ class EngineSlot {
   EngineSlot& operator=(EngineSlot&&) noexcept = default;
   std::shared_ptr<Engine> ptr;
 };
+// Gives a fresh State (tick 0, no world yet) the physics world built for it beside make_model
+// (sim/prepare.hpp): the Engine that engine(m, s) would build from the same scenario and starts.
+void adopt_engine(State& s, std::shared_ptr<Engine> e);
 }  // namespace detail
 
 class State {
@@ -61,10 +66,14 @@ class State {
   const std::vector<std::vector<Measurement>>& measured() const { return sensed_.measured; }
   // Everything the sensing stage reported at the last tick (edge changes, counts, sensed graph).
   const SenseOutput& sensed() const { return sensed_; }
+  // Whether this State's physics world exists yet: built at its first tick or step, or already by
+  // prepare() (sim/prepare.hpp); a copy has none (values only) and builds its own.
+  bool world_built() const { return engine_.ptr != nullptr; }
 
  private:
   friend struct detail::Stages;
   friend detail::Engine& engine(const Model& m, State& s);
+  friend void detail::adopt_engine(State& s, std::shared_ptr<detail::Engine> e);
 
   // The loop's bookkeeping.
   std::vector<bool> saturated_now_;
