@@ -24,7 +24,10 @@
 #include <fstream>
 #include <limits>
 #include <numeric>
+#include <atomic>
+#include <exception>
 #include <set>
+#include <thread>
 #include <unordered_map>
 #include <sstream>
 
@@ -190,7 +193,7 @@ void SourceMap::reserve(std::size_t paths, std::size_t path_bytes) {
   }
 }
 
-void SourceMap::note(const std::string& path, const Location& where) {
+void SourceMap::note(std::string_view path, std::string_view file, int line, int column) {
   const std::uint64_t hash = path_hash(path);
   std::size_t at = 0;  // the empty slot for path
   if (!slots_.empty()) {
@@ -200,14 +203,14 @@ void SourceMap::note(const std::string& path, const Location& where) {
   std::size_t f = files_.size();
   // Few distinct files (the scenario and each --set argument); the latest is the likeliest.
   for (std::size_t k = files_.size(); k-- > 0;) {
-    if (files_[k] == where.file) {
+    if (files_[k] == file) {
       f = k;
       break;
     }
   }
-  if (f == files_.size()) files_.push_back(where.file);
+  if (f == files_.size()) files_.emplace_back(file);
   sites_.push_back({static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(keys_.size()),
-                    static_cast<std::uint32_t>(path.size()), where.line, where.column});
+                    static_cast<std::uint32_t>(path.size()), line, column});
   keys_ += path;
   if (2 * sites_.size() > slots_.size()) {  // at most half full: a new table, a quarter full
     reserve(sites_.size(), 2 * keys_.size());
@@ -232,7 +235,7 @@ using spec_text::valid_identifier;
 using YNode = yaml_doc::Node;
 
 // Levenshtein distance, for "did you mean" hints on misspelt field names.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
+std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
   std::iota(row.begin(), row.end(), 0);
   for (std::size_t i = 1; i <= a.size(); ++i) {
@@ -280,9 +283,38 @@ std::string set_site(const std::string& arg) { return "--set '" + printable(arg,
 
 // Everything the reader needs to say *where* a bad value is, and the record of where each field
 // was read (Scenario::locations) so validate() can say it too.
+// The fields a Context on another thread read, in order, for the SourceMap they belong to.
+struct PendingNotes {
+  struct Entry {
+    std::uint32_t key_offset, key_size;
+    int file;  // -1: the Context's file, else an index in `files`
+    int line, column;
+  };
+  std::string keys;
+  std::vector<Entry> entries;
+  std::vector<std::string> files;  // the --set arguments some fields came from
+
+  void note(std::string_view path, int file, int line, int column) {
+    entries.push_back({static_cast<std::uint32_t>(keys.size()), static_cast<std::uint32_t>(path.size()), file, line,
+                       column});
+    keys += path;
+  }
+  // Into `map`, in the order they were read (the first location of a path still wins).
+  void replay(SourceMap& map, const std::string& file) const {
+    for (const Entry& e : entries) {
+      map.note(std::string_view(keys).substr(e.key_offset, e.key_size),
+               e.file < 0 ? std::string_view(file) : std::string_view(files[static_cast<std::size_t>(e.file)]), e.line,
+               e.column);
+    }
+  }
+};
+
 class Context {
  public:
   Context(std::string file, SourceMap& map) : file_(std::move(file)), map_(map) {}
+  // The same context for another thread: its notes go to `pending` instead of the map.
+  Context(const Context& base, PendingNotes& pending)
+      : file_(base.file_), map_(base.map_), overrides_(base.overrides_), pending_(&pending) {}
 
   void add_override(OverrideSite site) { overrides_.push_back(std::move(site)); }
 
@@ -293,12 +325,32 @@ class Context {
         return {set_site(o.arg), 1, o.value_column + col};
       }
     }
-    if (!n.defined() || n.mark().is_null()) return {file_, 0, 0};
-    return {file_, n.mark().line + 1, n.mark().column + 1};
+    const auto [line, column] = line_column(n);
+    return {file_, line, column};
   }
 
-  // Records where the field at `path` was read.
-  void note(const YNode& n, const std::string& path) const { map_.note(path, where(n, path)); }
+  // Records where the field at `path` was read (without a Location's copy of the file name
+  // unless a --set argument supplied it: ~140 000 fields at 10 000 robots).
+  void note(const YNode& n, const std::string& path) const {
+    if (!overrides_.empty()) {
+      const Location at = where(n, path);
+      if (!pending_) {
+        map_.note(path, at);
+      } else if (at.file == file_) {
+        pending_->note(path, -1, at.line, at.column);
+      } else {
+        pending_->files.push_back(at.file);
+        pending_->note(path, static_cast<int>(pending_->files.size()) - 1, at.line, at.column);
+      }
+      return;
+    }
+    const auto [line, column] = line_column(n);
+    if (pending_) {
+      pending_->note(path, -1, line, column);
+    } else {
+      map_.note(path, file_, line, column);
+    }
+  }
 
   [[noreturn]] void fail(const YNode& n, const std::string& path,
                          const std::string& problem) const {
@@ -308,9 +360,16 @@ class Context {
   const std::string& file() const { return file_; }
 
  private:
+  // 1-based line and column of n in the file; 0, 0 for a node without a mark.
+  static std::pair<int, int> line_column(const YNode& n) {
+    if (!n.defined() || n.mark().is_null()) return {0, 0};
+    return {n.mark().line + 1, n.mark().column + 1};
+  }
+
   std::string file_;
   SourceMap& map_;
   std::vector<OverrideSite> overrides_;
+  PendingNotes* pending_ = nullptr;
 };
 
 std::string join(const std::string& path, const std::string& key) {
@@ -321,24 +380,25 @@ std::string join(const std::string& path, const std::string& key) {
 class MapReader {
  public:
   MapReader(const Context& ctx, const YNode& node, std::string path,
-            std::vector<std::string> allowed)
+            const std::vector<std::string_view>& allowed)
       : ctx_(ctx), node_(node), path_(std::move(path)) {
     if (!node_.is_map()) {
       ctx_.fail(node_, path_, std::string("expected a map of fields, got ") + kind_name(node_));
     }
     if (!path_.empty()) ctx_.note(node_, path_);
-    std::set<std::string> seen;
     for (std::size_t k = 0; k < node_.size(); ++k) {
       const YNode name = node_.key(k);
       if (!name.is_scalar()) ctx_.fail(name, path_, "field names must be plain words");
-      const std::string key = name.str();
-      if (!seen.insert(key).second) {
-        ctx_.fail(name, join(path_, printable(key)), "field given twice");
+      const std::string_view key = name.scalar();
+      // The keys before this one are all allowed and distinct (else the reader stopped there),
+      // so at most allowed.size() of them: a scan is cheaper than a set.
+      for (std::size_t j = 0; j < k; ++j) {
+        if (node_.key(j).scalar() == key) ctx_.fail(name, join(path_, printable(std::string(key))), "field given twice");
       }
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string hint;
         std::size_t best = 3;
-        for (const auto& a : allowed) {
+        for (const std::string_view a : allowed) {
           if (key.size() > a.size() + best) continue;  // too far (and a huge key stays cheap)
           const std::size_t dist = edit_distance(key, a);
           if (dist < best) {
@@ -349,9 +409,9 @@ class MapReader {
         std::string msg = "unknown field";
         if (!hint.empty()) msg += " (did you mean '" + hint + "'?)";
         std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        for (const std::string_view a : allowed) list.append(list.empty() ? "" : ", ").append(a);
         msg += "; allowed here: " + list;
-        ctx_.fail(name, join(path_, printable(key)), msg);
+        ctx_.fail(name, join(path_, printable(std::string(key))), msg);
       }
     }
   }
@@ -442,7 +502,11 @@ Vec3 as_vector(const Context& ctx, const YNode& n, const std::string& path, int 
                  "), got " + std::to_string(n.size()));
   }
   Vec3 v = Vec3::Constant(fill);
-  for (int k = 0; k < d; ++k) v[k] = as_number(ctx, n[k], path + "[" + std::to_string(k) + "]");
+  std::string item = path + "[0]";  // path[k], k < d <= 3: one digit
+  for (int k = 0; k < d; ++k) {
+    item[item.size() - 2] = static_cast<char>('0' + k);
+    v[k] = as_number(ctx, n[k], item);
+  }
   return v;
 }
 
@@ -970,7 +1034,7 @@ void read_graph(const Context& ctx, const YNode& n, Scenario& sc) {
 }
 
 void read_expect(const Context& ctx, const YNode& n, Scenario& sc) {
-  std::vector<std::string> keys;
+  std::vector<std::string_view> keys;
   for (const auto& f : Expectation::kNumbers) keys.emplace_back(f.key);
   for (const auto& f : Expectation::kCounts) keys.emplace_back(f.key);
   const MapReader m(ctx, n, "expect", keys);
@@ -999,6 +1063,53 @@ void read_expect(const Context& ctx, const YNode& n, Scenario& sc) {
     if (const YNode v = m.optional(f.key)) e.*f.field = as_integer(ctx, v, m.path(f.key));
   }
   if (e.empty()) ctx.fail(n, "expect", "an expect block needs at least one check");
+}
+
+// Lists from this many robots are read on two threads, the second half on its own thread with
+// its notes kept aside and recorded after the first half's: the same robots, the same map in the
+// same order, the first error in the file's order (a 10 000-robot file: bench_startup).
+constexpr std::size_t kTwoThreadRobots = 2000;
+
+void read_robots(const Context& ctx, const YNode& robots, Scenario& sc) {
+  const std::size_t n = robots.size();
+  const int d = sc.dimension;
+  sc.robots.reserve(n);
+  const std::size_t mid = n >= kTwoThreadRobots ? n / 2 : n;
+  PendingNotes pending;
+  const Context second(ctx, pending);
+  std::vector<RobotSpec> tail;
+  std::exception_ptr tail_error;
+  std::atomic<bool> stop{false};
+  std::thread other;
+  if (mid < n) {
+    tail.reserve(n - mid);
+    try {
+      other = std::thread([&] {
+        try {
+          for (std::size_t k = mid; k < n && !stop.load(std::memory_order_relaxed); ++k) {
+            tail.push_back(read_robot(second, robots[k], k, d));
+          }
+        } catch (...) {
+          tail_error = std::current_exception();
+        }
+      });
+    } catch (const std::system_error&) {
+      // No second thread: this one reads them all, in turn.
+    }
+  }
+  const std::size_t here = other.joinable() ? mid : n;
+  try {
+    for (std::size_t k = 0; k < here; ++k) sc.robots.push_back(read_robot(ctx, robots[k], k, d));
+  } catch (...) {
+    stop = true;  // an error in the first half comes first
+    if (other.joinable()) other.join();
+    throw;
+  }
+  if (!other.joinable()) return;
+  other.join();
+  if (tail_error) std::rethrow_exception(tail_error);
+  pending.replay(sc.locations, ctx.file());
+  for (RobotSpec& r : tail) sc.robots.push_back(std::move(r));
 }
 
 void read_root(const Context& ctx, const YNode& root, Scenario& sc) {
@@ -1070,10 +1181,7 @@ void read_root(const Context& ctx, const YNode& root, Scenario& sc) {
     ctx.fail(robots, "robots", std::string("expected a list of robots, got ") + kind_name(robots));
   }
   check_length(ctx, robots, "robots", limits::kMaxRobots, "robots");
-  sc.robots.reserve(robots.size());
-  for (std::size_t k = 0; k < robots.size(); ++k) {
-    sc.robots.push_back(read_robot(ctx, robots[k], k, sc.dimension));
-  }
+  read_robots(ctx, robots, sc);
   read_graph(ctx, m.required("graph"), sc);
   if (const YNode e = m.optional("expect")) read_expect(ctx, e, sc);
   if (const YNode sn = m.optional("sensing")) read_sensing(ctx, sn, sc);

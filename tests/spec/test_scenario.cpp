@@ -1,7 +1,9 @@
 // Scenario reader: good files parse to the right values; every bad input is exit 2 with one line
 // "FILE:LINE:COL: FIELD: problem".
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <regex>
+#include <sstream>
 
 #include "bfsim/spec/scenario.hpp"
 #include "support.hpp"
@@ -278,4 +280,107 @@ TEST_CASE("regression: --set with a 60-digit robot index is an error, not a cras
   const auto r = test::run_bfsim({"check", test::source_path("scenarios/paper_square.yaml"), "--set",
                                   "robots." + huge + ".S=[2,2]"});
   CHECK(r.exit_code == 2);
+}
+
+namespace {
+
+// The generated 3 000-robot lattice: one robot per line, "  - {name: F1, role: ..., start: [x, y], ...}".
+struct LongList {
+  std::string text;
+  std::vector<std::string> lines;
+  std::size_t first_robot_line = 0;  // 0-based index in `lines`
+};
+
+LongList long_list() {
+  test::TempDir dir;
+  const std::string file = (dir.path() / "lattice.yaml").string();
+  REQUIRE(test::run_bfsim({"generate", "--robots", "3000", "--out", file}).exit_code == 0);
+  LongList l;
+  l.text = test::read_text(file);
+  std::stringstream in(l.text);
+  for (std::string line; std::getline(in, line);) l.lines.push_back(line);
+  while (l.first_robot_line < l.lines.size() && l.lines[l.first_robot_line] != "robots:") ++l.first_robot_line;
+  ++l.first_robot_line;
+  REQUIRE(l.first_robot_line + 3000 <= l.lines.size());
+  return l;
+}
+
+}  // namespace
+
+TEST_CASE("a 3 000-robot list read on two threads: every robot and every location as the file has them",
+          "[scenario][threads]") {
+  // From 2 000 robots the reader reads the second half of the list on another thread and records
+  // its fields after the first half's. Every robot's name, start and the place of its start and
+  // of start[1] must be those of its own line of the file, in both halves.
+  const LongList l = long_list();
+  const Scenario sc = parse_scenario(l.text, "lattice.yaml");
+  REQUIRE(sc.n() == 3000);
+  for (int k = 0; k < sc.n(); ++k) {
+    const std::string& line = l.lines[l.first_robot_line + static_cast<std::size_t>(k)];
+    const RobotSpec& r = sc.robots[k];
+    INFO("robot " << k << ": " << line);
+    const std::size_t name_at = line.find("name: ") + 6;
+    REQUIRE(line.compare(name_at, r.name.size() + 1, r.name + ",") == 0);
+    const std::size_t start_at = line.find("start: [") + 7;  // the '['
+    const std::size_t second = line.find(", ", start_at) + 2;
+    CHECK(r.start_W.y() == std::strtod(line.c_str() + second, nullptr));
+    const int line_no = static_cast<int>(l.first_robot_line) + k + 1;
+    const Location at = sc.location_of("robots." + r.name + ".start");
+    CHECK(at.line == line_no);
+    CHECK(at.column == static_cast<int>(start_at) + 1);
+    const Location y = sc.location_of("robots." + r.name + ".start[1]");
+    CHECK(y.line == line_no);
+    CHECK(y.column == static_cast<int>(second) + 1);
+  }
+}
+
+TEST_CASE("a long robot list with errors in both halves reports the first in the file",
+          "[scenario][threads]") {
+  const LongList l = long_list();
+  auto with_bad_start = [&](std::vector<int> robots) {
+    std::string text;
+    for (std::size_t k = 0; k < l.lines.size(); ++k) {
+      std::string line = l.lines[k];
+      for (int r : robots) {
+        if (k == l.first_robot_line + static_cast<std::size_t>(r)) line = test::edit(line, "start: [", "start: [x");
+      }
+      text += line + "\n";
+    }
+    return text;
+  };
+  auto message = [](const std::string& text) -> std::string {
+    try {
+      (void)parse_scenario(text, "lattice.yaml");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const int line_100 = static_cast<int>(l.first_robot_line) + 101;
+  const int line_2500 = static_cast<int>(l.first_robot_line) + 2501;
+  // Only in the second half: named as reading in turn names it.
+  const std::string second = message(with_bad_start({2500}));
+  CHECK(second.rfind("lattice.yaml:" + std::to_string(line_2500) + ":", 0) == 0);
+  CHECK(second.find("robots.F2500.start[0]: expected a number, got 'x") != std::string::npos);
+  // In both halves: the first half's error, the first in the file.
+  const std::string both = message(with_bad_start({100, 2500}));
+  CHECK(both.rfind("lattice.yaml:" + std::to_string(line_100) + ":", 0) == 0);
+  CHECK(both.find("robots.F100.start[0]") != std::string::npos);
+  // A --set on a robot of the second half is still named by its argument.
+  try {
+    (void)parse_scenario(l.text, "lattice.yaml", {{"robots.F2600.start=[1, y]"}});
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).rfind("--set 'robots.F2600.start=[1, y]':1:", 0) == 0);
+    CHECK(std::string(e.what()).find("robots.F2600.start[1]") != std::string::npos);
+  }
+  // A value a --set gave a robot of the second half, refused by validate() from the map.
+  try {
+    (void)parse_scenario(l.text, "lattice.yaml", {{"robots.F2600.mass=-1"}});
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    INFO(e.what());
+    CHECK(std::string(e.what()).rfind("--set 'robots.F2600.mass=-1':1:", 0) == 0);
+    CHECK(std::string(e.what()).find("robots.F2600.mass") != std::string::npos);
+  }
 }

@@ -168,7 +168,8 @@ class SourceMap {
   bool empty() const { return sites_.empty(); }
   std::size_t size() const { return sites_.size(); }
   // Records where `path` was written; the first location recorded for a path wins.
-  void note(const std::string& path, const Location& where);
+  void note(const std::string& path, const Location& where) { note(path, where.file, where.line, where.column); }
+  void note(std::string_view path, std::string_view file, int line, int column);
   // Room for `paths` paths of about `path_bytes` bytes in all, so that noting them never regrows.
   void reserve(std::size_t paths, std::size_t path_bytes);
 
