@@ -55,6 +55,7 @@ class Checker {
   // d coordinates within +-kMaxCoordinate.
   void coordinates(const std::string& path, const Vec3& v) const {
     for (int k = 0; k < sc_.dimension; ++k) {
+      if (std::isfinite(v[k]) && std::abs(v[k]) <= kMaxCoordinate) continue;  // no path built for a good value
       const std::string at = path + "[" + std::to_string(k) + "]";
       finite(at, v[k]);
       if (std::abs(v[k]) > kMaxCoordinate) {
@@ -67,6 +68,7 @@ class Checker {
   // A diagonal (S, S_model): d entries within [1e-9, 1e9].
   void diagonal(const std::string& path, const Vec3& v) const {
     for (int k = 0; k < sc_.dimension; ++k) {
+      if (std::isfinite(v[k]) && v[k] >= kMinMagnitude && v[k] <= kMaxMagnitude) continue;  // (kMinMagnitude > 0)
       const std::string at = path + "[" + std::to_string(k) + "]";
       finite(at, v[k]);
       if (!(v[k] > 0)) fail(at, "diagonal entries must be > 0, got " + fmt_num(v[k]));
