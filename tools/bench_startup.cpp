@@ -12,9 +12,6 @@
 //
 // Usage: build/bench_startup [--smoke] [--markdown] [--cpu] [--solves] [--sizes 1000,10000,100000]
 //                            [--repeat N]
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -33,6 +30,7 @@
 #include "bfsim/sim/state.hpp"
 #include "bfsim/sim/step.hpp"
 #include "bfsim/spec/validate.hpp"
+#include "fresh_process.hpp"
 
 using namespace bfsim;
 using Clock = std::chrono::steady_clock;
@@ -193,37 +191,11 @@ int main(int argc, char** argv) {
     Times best;
     for (double& v : best.s) v = INFINITY;
     for (int r = 0; r < repeat; ++r) {
-      int fds[2];
-      if (pipe(fds) != 0) return 1;
-      std::fflush(stdout);
-      const pid_t pid = fork();
-      if (pid == 0) {  // each measurement in a fresh process: a cold heap, as `bfsim run` has
-        close(fds[0]);
-        Times t = measure(file);
-        // The path end to end in a fresh process of its own (this one's heap is warm).
-        int inner[2];
-        if (pipe(inner) != 0) _exit(1);
-        const pid_t path_pid = fork();
-        if (path_pid == 0) {
-          close(inner[0]);
-          const double total = measure_path(file);
-          (void)!write(inner[1], &total, sizeof total);
-          _exit(0);
-        }
-        close(inner[1]);
-        if (read(inner[0], &t.s[kTotal], sizeof(double)) != static_cast<ssize_t>(sizeof(double))) _exit(1);
-        close(inner[0]);
-        int path_status = 0;
-        waitpid(path_pid, &path_status, 0);
-        (void)!write(fds[1], &t, sizeof t);
-        _exit(0);
-      }
-      close(fds[1]);
+      // Each measurement in a fresh process (a cold heap, as `bfsim run` has), and the path end
+      // to end in a fresh process of its own (the stages' process has a warm heap by then).
       Times t;
-      const bool ok = read(fds[0], &t, sizeof t) == static_cast<ssize_t>(sizeof t);
-      close(fds[0]);
-      int st = 0;
-      waitpid(pid, &st, 0);
+      const bool ok = bench::in_fresh_process([&] { return measure(file); }, t) &&
+                      bench::in_fresh_process([&] { return measure_path(file); }, t.s[kTotal]);
       if (!ok) {
         std::printf("%8d failed\n", n);
         return 1;

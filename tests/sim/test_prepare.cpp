@@ -11,42 +11,21 @@
 #include "bfsim/sim/prepare.hpp"
 #include "bfsim/sim/simulate.hpp"
 #include "bfsim/spec/error.hpp"
+#include "observe.hpp"
 #include "support.hpp"
 
 using namespace bfsim;
 
 namespace {
 
-// Every tick's positions, velocities and commands, and the summary's figures, of one run.
-struct Trace {
-  std::vector<std::vector<Vec3>> p_W, v_W, u;
-  Summary summary;
-};
-
-RunControl tracing(Trace& tr, int threads) {
-  RunControl ctl;
-  ctl.threads = threads;
-  ctl.on_tick = [&tr](const Model&, const State& s) {
-    tr.p_W.push_back(s.p_W);
-    tr.v_W.push_back(s.v_W);
-    tr.u.push_back(s.u);
-  };
-  return ctl;
-}
-
-void require_same(const Trace& a, const Trace& b) {
-  REQUIRE(a.p_W.size() == b.p_W.size());
-  REQUIRE(a.p_W.size() > 2);
-  for (std::size_t k = 0; k < a.p_W.size(); ++k) {
-    INFO("tick " << k);
-    REQUIRE(a.p_W[k] == b.p_W[k]);
-    REQUIRE(a.v_W[k] == b.v_W[k]);
-    REQUIRE(a.u[k] == b.u[k]);
-  }
+void require_same(const test::Observed& a, const test::Observed& b) {
+  REQUIRE(a.p.size() == b.p.size());
+  REQUIRE(a.p.size() > 2);
+  CHECK(test::differing_ticks(a, b) == 0);
+  CHECK(a.events.size() == b.events.size());
   CHECK(a.summary.status == b.summary.status);
   CHECK(a.summary.error_final == b.summary.error_final);
   CHECK(a.summary.min_separation == b.summary.min_separation);
-  CHECK(a.summary.min_clearance == b.summary.min_clearance);
   CHECK(a.summary.contacts == b.summary.contacts);
   CHECK(a.summary.readings == b.summary.readings);
   CHECK(a.summary.edge_changes == b.summary.edge_changes);
@@ -59,16 +38,14 @@ void check_prepared_run(const Scenario& sc, int threads) {
   REQUIRE(p.state.world_built());  // built beside make_model, not at the first tick
   CHECK(p.state.tick == 0);
   CHECK(p.state.step == 0);
-  Trace prepared, plain;
-  prepared.summary = simulate(p.model, p.state, tracing(prepared, threads));
+  const test::Observed prepared = test::observe(p.model, threads, &p.state);
   const Model m = make_model(sc);
   {
     const State fresh(m);
     CHECK_FALSE(fresh.world_built());
     CHECK(fresh.p_W == State(p.model).p_W);
   }
-  plain.summary = simulate(m, tracing(plain, threads));
-  require_same(prepared, plain);
+  require_same(prepared, test::observe(m, threads));
 }
 
 Scenario shipped(const std::string& name, double duration) {

@@ -9,6 +9,7 @@
 
 #include "bfsim/app/generate.hpp"
 #include "bfsim/sim/simulate.hpp"
+#include "observe.hpp"
 #include "support.hpp"
 
 using namespace bfsim;
@@ -219,33 +220,8 @@ TEST_CASE("step(model, state) drives the same loop as simulate()", "[simulation]
   CHECK((s.u[2] - r.u.back()[2]).norm() == 0.0);
 }
 
-namespace {
-// Every value an observer can see at every tick, and the Summary, of one run.
-struct Observed {
-  std::vector<std::vector<Vec3>> p, v, u, p_star;
-  std::vector<ClearanceReading> clearance;
-  std::vector<double> error;
-  std::vector<Event> events;
-  Summary summary;
-};
-
-Observed observe(const Model& m, int threads) {
-  Observed o;
-  RunControl ctl;
-  ctl.threads = threads;
-  ctl.on_tick = [&o](const Model&, const State& s) {
-    o.p.push_back(s.p_W);
-    o.v.push_back(s.v_W);
-    o.u.push_back(s.u);
-    o.p_star.push_back(s.p_star_W);
-    o.clearance.push_back(s.clearance);
-    o.error.push_back(s.error);
-    o.events.insert(o.events.end(), s.events.begin(), s.events.end());
-  };
-  o.summary = simulate(m, ctl);
-  return o;
-}
-}  // namespace
+using test::Observed;
+using test::observe;
 
 TEST_CASE("two threads give every tick bit-identical to one thread", "[simulation][threads]") {
   // Disturbances with white noise and an impulse (wind), moving leaders (convoy), occlusion with
@@ -258,13 +234,7 @@ TEST_CASE("two threads give every tick bit-identical to one thread", "[simulatio
     const Observed a = observe(m, 1), b = observe(m, 2);
     REQUIRE(a.p.size() == static_cast<std::size_t>(m.ticks + 1));
     REQUIRE(b.p.size() == a.p.size());
-    std::size_t differing = 0;
-    for (std::size_t k = 0; k < a.p.size(); ++k) {
-      differing += a.p[k] != b.p[k] || a.v[k] != b.v[k] || a.u[k] != b.u[k] || a.p_star[k] != b.p_star[k] ||
-                   a.error[k] != b.error[k] || a.clearance[k].min_separation != b.clearance[k].min_separation ||
-                   a.clearance[k].min_clearance != b.clearance[k].min_clearance;
-    }
-    CHECK(differing == 0);
+    CHECK(test::differing_ticks(a, b) == 0);
     REQUIRE(a.events.size() == b.events.size());
     for (std::size_t e = 0; e < a.events.size(); ++e) {
       CHECK(a.events[e].kind == b.events[e].kind);
