@@ -114,6 +114,7 @@ add_library(bfsim_core STATIC
   src/app/report.cpp
   src/app/expect.cpp
   src/app/run.cpp
+  src/app/heap.cpp
   src/app/batch.cpp
   src/app/generate.cpp
   src/app/sweep.cpp

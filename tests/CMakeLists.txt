@@ -33,6 +33,7 @@ add_executable(bfsim_tests
   app/test_expect.cpp
   app/test_report.cpp
   app/test_run.cpp
+  app/test_heap.cpp
   app/test_generate.cpp
   app/test_sweep.cpp
   render/test_renderer.cpp

@@ -5,8 +5,8 @@
 // and FCL trees built, one control tick), one after the other; `stages` is their sum. `total` is
 // what a user waits for, timed end to end in a process of its own on `bfsim run`'s path: read,
 // parse, prepare() (the model, with the first State's world built beside its eigen-checks) and
-// the first tick. Also the growth per 10x robots, to show which stages are linear. Not a timed
-// test: CI runs `--smoke`.
+// the first tick, after warm_heap() as `bfsim run` calls it (app/heap.hpp). Also the growth per
+// 10x robots, to show which stages are linear. Not a timed test: CI runs `--smoke`.
 //
 // --solves adds a line per size with each eigen-solve timed alone and the method that gave it.
 //
@@ -17,12 +17,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "bfsim/app/generate.hpp"
+#include "bfsim/app/heap.hpp"
 #include "bfsim/control/registry.hpp"
 #include "bfsim/sensing/sensor.hpp"
 #include "bfsim/model/model.hpp"
@@ -77,6 +79,7 @@ std::string read_file(const std::string& file) {
 // `bfsim run`'s path to its first tick, end to end: the stages overlap there.
 double measure_path(const std::string& file) {
   const double t0 = now_s();
+  warm_heap(start_up_heap_bytes(std::filesystem::file_size(file)));  // as `bfsim run` does
   Scenario sc = parse_scenario(read_file(file), file);
   ModelOptions opt;
   opt.allow_nonunique = true;

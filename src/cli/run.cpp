@@ -1,7 +1,10 @@
 // bfsim run SCENARIO: simulate and write the run folder.
 #include <cstdio>
+#include <filesystem>
+#include <system_error>
 #include <iostream>
 
+#include "bfsim/app/heap.hpp"
 #include "bfsim/app/run.hpp"
 #include "bfsim/io/recorder.hpp"
 #include "bfsim/spec/error.hpp"
@@ -46,6 +49,12 @@ std::string human_summary(const Model& m, const Summary& s, const std::string& d
 }
 
 int cmd_run(const RunArgs& a) {
+  {
+    // A big team's start-up touches ~100 MB of fresh heap: populated in one call (app/heap.hpp).
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(a.scenario, ec);
+    if (!ec) warm_heap(start_up_heap_bytes(bytes));
+  }
   Scenario sc = load_scenario(a.scenario, to_overrides(a.sets));
   if (a.seed) sc.seed = *a.seed;
   ModelOptions mo;
