@@ -44,7 +44,7 @@ Summary run_scenario(const Model& m, State& s0, const RunOptions& opt, const Tic
   if (!opt.out.empty()) {
     refuse_overwriting_source(m, opt.out);
     out.emplace(opt.out, opt.force);
-    rec = std::make_unique<Recorder>(m, out->write_dir());
+    rec = std::make_unique<Recorder>(m, out->write_dir(), opt.threads);
   }
   RunControl ctl;
   ctl.stop = opt.stop;

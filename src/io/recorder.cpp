@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <future>
 #include <system_error>
 
 #include "bfsim/io/files.hpp"
@@ -53,7 +54,7 @@ void check_run_size(const Model& m, bool allow_large) {
                        "or pass --force-size");
 }
 
-Recorder::Recorder(const Model& m, fs::path dir) : dir_(std::move(dir)) {
+Recorder::Recorder(const Model& m, fs::path dir, int threads) : dir_(std::move(dir)) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec || !fs::is_directory(dir_)) {
@@ -75,7 +76,12 @@ Recorder::Recorder(const Model& m, fs::path dir) : dir_(std::move(dir)) {
     if (sensed_) sensing_ = open_csv("sensing.csv", std::string(kSensingHeader) + "\n");
     moving_ = static_cast<bool>(m.moving);
     if (moving_) targets_ = open_csv("targets.csv", std::string(kTargetsHeader) + "\n");
-    write_file_atomically(dir_ / "scenario.yaml", scenario_yaml(m.scenario), "--out");
+    if (threads == 2 || (threads == 0 && m.formation.n >= kAutoThreadsRobots && usable_cores() >= 2)) {
+      // Emitted beside the run (the Model outlives the Recorder), written by finish().
+      scenario_text_ = std::async(std::launch::async, [&sc = m.scenario] { return scenario_yaml(sc); });
+    } else {
+      write_file_atomically(dir_ / "scenario.yaml", scenario_yaml(m.scenario), "--out");
+    }
   } catch (...) {
     close_all(false);  // the destructor does not run for a constructor that throws
     throw;
@@ -220,6 +226,7 @@ void Recorder::finish(const Model& m, const Summary& s) {
     if (c->final_path.empty()) continue;  // a file this run does not write
     rename_into_place(c->final_path.string() + ".partial", c->final_path, "--out");
   }
+  if (scenario_text_.valid()) write_file_atomically(dir_ / "scenario.yaml", scenario_text_.get(), "--out");
   write_file_atomically(dir_ / "summary.json", summary_json(m, s), "--out");
 }
 

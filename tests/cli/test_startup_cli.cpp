@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "bfsim/spec/scenario.hpp"
 #include "support.hpp"
 
 TEST_CASE("check --json on a 1 000-robot lattice: the sparse eigen-methods, verified and named",
@@ -43,10 +44,15 @@ TEST_CASE("run of a 1 000-robot lattice: its world built beside the checks (--th
                                     (dir.path() / (std::string("t") + threads)).string()});
     REQUIRE(r.exit_code == 0);
   }
-  for (const char* name : {"trajectory.csv", "metrics.csv", "events.csv"}) {
+  for (const char* name : {"trajectory.csv", "metrics.csv", "events.csv", "scenario.yaml"}) {
     INFO(name);
     const std::string one = test::read_text(dir.path() / "t1" / name);
     CHECK(one.size() > 1000);
     CHECK(test::read_text(dir.path() / "t2" / name) == one);
   }
+  // --threads 2 emitted scenario.yaml beside the run (--threads 1 before it): both are the
+  // scenario as scenario_yaml() gives it, and it reads back to the same scenario.
+  const std::string yaml = test::read_text(dir.path() / "t2" / "scenario.yaml");
+  CHECK(yaml == bfsim::scenario_yaml(bfsim::load_scenario(file, {{"duration=0.3"}})));
+  CHECK(bfsim::scenario_yaml(bfsim::parse_scenario(yaml, "scenario.yaml")) == yaml);
 }

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,10 @@ std::string human_bytes(std::uint64_t bytes);
 
 class Recorder {
  public:
-  // Creates `dir` if needed. Throws InputError if it cannot be created or written.
-  Recorder(const Model& m, std::filesystem::path dir);
+  // Creates `dir` if needed. Throws InputError if it cannot be created or written. `threads`
+  // as RunControl::threads: with 2 (0: from kAutoThreadsRobots robots on two usable cores)
+  // scenario.yaml is emitted on a second thread while the run goes on, and written by finish().
+  Recorder(const Model& m, std::filesystem::path dir, int threads = 0);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -60,6 +63,9 @@ class Recorder {
   bool sensed_ = false;  // the run has a sensing block
   bool moving_ = false;  // some leader moves: targets.csv
   bool finished_ = false;
+  // scenario.yaml's text, emitted beside the run for big teams (yaml-cpp's emitter: ~0.25 s at
+  // 10 000 robots, which the first tick would otherwise wait for); written by finish().
+  std::future<std::string> scenario_text_;
 };
 
 }  // namespace bfsim
