@@ -67,13 +67,9 @@ class Columns {
 // Text both readers are known to read alike: no byte-order mark, no NUL, and none of the line
 // breaks that libyaml counts and yaml-cpp does not (a lone CR; NEL, LS, PS).
 bool fast_input(std::string_view text) {
-  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
-      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF) {
-    return false;
-  }
-  if (text.size() >= 2 && (static_cast<unsigned char>(text[0]) >= 0xFE || text[0] == '\0' || text[1] == '\0')) {
-    return false;  // UTF-16/32 (by mark or by zero bytes)
-  }
+  // UTF-16/32: by a byte-order mark 0xFE 0xFF / 0xFF 0xFE, or by zero bytes (below). A UTF-8 mark
+  // is found by the loop, at the start as anywhere else.
+  if (text.size() >= 2 && static_cast<unsigned char>(text[0]) >= 0xFE) return false;
   if (text.find('\0') != std::string_view::npos) return false;
   for (std::size_t k = 0; k < text.size(); ++k) {
     const auto c = static_cast<unsigned char>(text[k]);

@@ -11,25 +11,8 @@
 #include <vector>
 
 #include "spec/yaml_doc.hpp"
+#include "spec/tree_difference.hpp"
 
-namespace {
-
-using bfsim::yaml_doc::Node;
-
-bool same(const Node& a, const Node& b) {
-  if (a.type() != b.type() || a.mark().line != b.mark().line || a.mark().column != b.mark().column ||
-      a.scalar() != b.scalar() || a.size() != b.size()) {
-    return false;
-  }
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if (a.is_sequence() ? !same(a[k], b[k]) : !same(a.key(k), b.key(k)) || !same(a.value(k), b.value(k))) {
-      return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > 20000) return 0;
@@ -45,6 +28,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (docs.size() > 1) std::abort();
   const bfsim::yaml_doc::Tree reference =
       docs.empty() ? bfsim::yaml_doc::Tree{} : bfsim::yaml_doc::from_yaml_cpp(docs[0]);
-  if (!same(fast->root(), reference.root())) std::abort();
+  if (!test::tree_difference(fast->root(), reference.root()).empty()) std::abort();
   return 0;
 }

@@ -15,46 +15,14 @@
 #include <vector>
 
 #include "spec/yaml_doc.hpp"
+#include "support.hpp"
+#include "tree_difference.hpp"
 
 using bfsim::yaml_doc::Node;
 using bfsim::yaml_doc::Tree;
 using bfsim::yaml_doc::Type;
 
 namespace {
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// "" when the two trees are equal, else where they first differ.
-std::string differ(const Node& a, const Node& b, const std::string& path) {
-  std::ostringstream o;
-  if (a.type() != b.type()) {
-    o << path << ": type " << int(a.type()) << " vs " << int(b.type());
-    return o.str();
-  }
-  if (a.mark().line != b.mark().line || a.mark().column != b.mark().column) {
-    o << path << ": mark " << a.mark().line << ":" << a.mark().column << " vs " << b.mark().line << ":"
-      << b.mark().column;
-    return o.str();
-  }
-  if (a.scalar() != b.scalar()) return path + ": text '" + a.str() + "' vs '" + b.str() + "'";
-  if (a.size() != b.size()) return path + ": size " + std::to_string(a.size()) + " vs " + std::to_string(b.size());
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    std::string d;
-    if (a.is_sequence()) {
-      d = differ(a[k], b[k], path + "[" + std::to_string(k) + "]");
-    } else {
-      d = differ(a.key(k), b.key(k), path + ".key" + std::to_string(k));
-      if (d.empty()) d = differ(a.value(k), b.value(k), path + "." + a.key(k).str());
-    }
-    if (!d.empty()) return d;
-  }
-  return "";
-}
 
 struct Verdict {
   bool fast = false;           // libyaml read it
@@ -74,7 +42,7 @@ Verdict compare(const std::string& text) {
   } catch (const YAML::Exception&) {
     v.reference_ok = false;
   }
-  if (v.fast && v.reference_ok) v.difference = differ(fast->root(), reference.root(), "root");
+  if (v.fast && v.reference_ok) v.difference = test::tree_difference(fast->root(), reference.root());
   return v;
 }
 
@@ -140,7 +108,7 @@ TEST_CASE("libyaml and yaml-cpp read every YAML file of the repository to the sa
   REQUIRE(files.size() >= 20);
   int fast = 0;
   for (const auto& f : files) {
-    const std::string text = slurp(f);
+    const std::string text = test::read_text(f);
     const Verdict v = compare(text);
     INFO(f.string());
     CHECK(v.difference == "");
@@ -173,7 +141,7 @@ TEST_CASE("every prefix of a shipped scenario reads the same or is deferred to y
   // Cut anywhere, a scenario is a stream of half-written nodes: values gone missing (nulls
   // whose marks come from the next token), unclosed flow lists, keys without a colon.
   for (const char* name : {"paper_square.yaml", "occlusion_30.yaml", "convoy.yaml"}) {
-    const std::string text = slurp(std::filesystem::path(BFSIM_SOURCE_DIR) / "scenarios" / name);
+    const std::string text = test::read_text(std::filesystem::path(BFSIM_SOURCE_DIR) / "scenarios" / name);
     REQUIRE(text.size() > 200);
     int compared = 0;
     for (std::size_t cut = 0; cut <= text.size(); cut += 3) {
