@@ -1206,7 +1206,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   Scenario sc;
   sc.source = source;
   Context ctx(source, sc.locations);
-  const std::string text = normalise_line_ends(yaml_text);
+  // The text itself unless it has a lone CR to turn into LF (no 1.8 MB copy at 10 000 robots).
+  std::string normalised;
+  if (yaml_text.find('\r') != std::string::npos) normalised = normalise_line_ends(yaml_text);
+  const std::string& text = normalised.empty() ? yaml_text : normalised;
   {
     // An upper bound on the number of YAML values (each ends at one of these), before yaml-cpp
     // allocates them: "[0,0,0,...]" would otherwise cost ~500 bytes of memory per 2 file bytes.
@@ -1473,8 +1476,10 @@ Scenario load_scenario(const std::string& path, const std::vector<Override>& ove
   if (!ec && fs::exists(st) && !fs::is_regular_file(st)) {
     throw InputError({path, 0, 0}, "", "is not a regular file (a pipe, device or socket); give a scenario file");
   }
+  std::uintmax_t expected = 0;  // [B] the file's size, for one allocation of the text
   if (!ec && fs::exists(st)) {
     const auto size = fs::file_size(path, ec);
+    if (!ec) expected = size;
     if (!ec && size > limits::kMaxFileBytes) {
       throw InputError({path, 0, 0}, "",
                        "the file is " + std::to_string(size) + " bytes, more than the limit of " +
@@ -1487,6 +1492,7 @@ Scenario load_scenario(const std::string& path, const std::vector<Override>& ove
   }
   // Read at most one chunk past the limit, even if the file grew since it was measured.
   std::string text;
+  text.reserve(static_cast<std::size_t>(std::min<std::uintmax_t>(expected, limits::kMaxFileBytes)) + 1);
   std::vector<char> chunk(1 << 16);
   while (in && text.size() <= limits::kMaxFileBytes) {
     in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
