@@ -5,9 +5,11 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <mutex>
 #include <new>
 #include <tuple>
 
@@ -52,15 +54,19 @@ std::vector<Vec3> starts(const Scenario& sc) {
 // that there are about as many cells as bodies (and never fewer than one body diameter).
 class RayGrid {
  public:
-  // Which bodies one query has visited: one per thread that queries at once.
-  struct Stamps {
+  // Which bodies one query has visited: one per thread that queries at once, each in its own
+  // cache lines (two threads writing their counters into one line would take it from each other
+  // at every query).
+  struct alignas(64) Stamps {
     std::vector<unsigned> stamp;
     unsigned visit = 0;
+    long memo_hits = 0, memo_hits_blocked = 0, exact = 0, kept = 0;  // World::LineOfSightStats
   };
 
-  void build(const std::vector<btRigidBody*>& bodies, const std::vector<double>& reach) {
+  // From the bodies' centres `p` [m] (World::Impl::los_p).
+  void build(const std::vector<btRigidBody*>& bodies, const std::vector<double>& reach, const std::vector<Vec3>& p) {
     const std::size_t n = bodies.size();
-    centre_.resize(n);
+    centre_.assign(p.begin(), p.end());
     if (reach_.size() != n) {
       // The given reach (bounding radius + margins) is a disc's for upright cylinders, which in
       // 3-D reach further at their rims: there take the sphere through the rims, with the same
@@ -76,11 +82,11 @@ class RayGrid {
     Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
     double r_max = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      centre_[i] = eig(bodies[i]->getWorldTransform().getOrigin());
       lo = lo.cwiseMin(centre_[i] - Vec3::Constant(reach_[i]));
       hi = hi.cwiseMax(centre_[i] + Vec3::Constant(reach_[i]));
       r_max = std::max(r_max, reach_[i]);
     }
+    scale_ = std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff());
     lo_ = lo;
     const Vec3 ext = (hi - lo).cwiseMax(1e-9);
     int dims = 0;
@@ -134,6 +140,9 @@ class RayGrid {
 
   const Vec3& centre(int i) const { return centre_[i]; }
   double reach(int i) const { return reach_[i]; }
+  double cell() const { return cell_; }  // [m] edge of a cell
+  // [m] The largest coordinate magnitude of any body's reach (for floating-point slack).
+  double scale() const { return scale_; }
 
   // A radius [m] around body i's centre that the body surely fills, with a tolerance far above
   // Bullet's ray test's (its GJK stops within 0.01 m of the surface): a segment passing nearer
@@ -149,15 +158,7 @@ class RayGrid {
   template <class F>
   void candidates(const Vec3& from, const Vec3& to, Stamps& st, F&& f) const {
     std::vector<unsigned>& stamp = st.stamp;
-    if (stamp.size() != centre_.size()) {  // stamps of earlier builds stay below visit
-      stamp.assign(centre_.size(), 0);
-      st.visit = 0;
-    }
-    if (++st.visit == 0) {  // wrapped: clear the stamps
-      std::fill(stamp.begin(), stamp.end(), 0u);
-      st.visit = 1;
-    }
-    const unsigned visit = st.visit;
+    const unsigned visit = next_visit(st);
     const Vec3 ab = to - from;
     const double len2 = ab.squaredNorm();
     const double inv_len2 = len2 > 0 ? 1 / len2 : 0.0;  // a point segment: t = 0
@@ -188,10 +189,7 @@ class RayGrid {
         const int i = items_[k];
         if (stamp[i] == visit) continue;
         stamp[i] = visit;
-        // Squared distance from the centre to the segment (the segment's terms computed once).
-        const Vec3 ap = centre_[i] - from;
-        const double t = std::clamp(ap.dot(ab) * inv_len2, 0.0, 1.0);
-        const double dist2 = (ap - t * ab).squaredNorm();
+        const double dist2 = distance2(i, from, ab, inv_len2);
         const double reach = reach_[i];
         if (dist2 <= reach * reach && f(i, dist2)) return;
       }
@@ -203,7 +201,64 @@ class RayGrid {
     }
   }
 
+  // Calls f(body, distance²) once for every body listed in the cells that the segment's
+  // bounding box grown by `grow` [m] on every side overlaps, until f returns true: every body
+  // whose reach comes within `grow` of the segment is among them (its own box, which it is listed
+  // under, then overlaps that grown box). distance² as candidates() computes it, to the bit.
+  // Returns false, calling nothing, when that is more than `max_cells` cells.
+  template <class F>
+  bool around(const Vec3& from, const Vec3& to, double grow, std::size_t max_cells, Stamps& st, F&& f) const {
+    // Padded for the rounding of the cell bounds (both sides' are within ulps of the exact ones).
+    const double pad = grow * (1 + 1e-9) + 1e-9 * (1 + scale_);
+    int c0[3], c1[3];
+    std::size_t cells = 1;
+    for (int a = 0; a < 3; ++a) {
+      c0[a] = clamp_cell(a, std::floor((std::min(from[a], to[a]) - pad - lo_[a]) / cell_));
+      c1[a] = clamp_cell(a, std::floor((std::max(from[a], to[a]) + pad - lo_[a]) / cell_));
+      cells *= static_cast<std::size_t>(c1[a] - c0[a] + 1);
+    }
+    if (cells > max_cells) return false;
+    std::vector<unsigned>& stamp = st.stamp;
+    const unsigned visit = next_visit(st);
+    const Vec3 ab = to - from;
+    const double len2 = ab.squaredNorm();
+    const double inv_len2 = len2 > 0 ? 1 / len2 : 0.0;
+    for (int z = c0[2]; z <= c1[2]; ++z) {
+      for (int y = c0[1]; y <= c1[1]; ++y) {
+        for (int x = c0[0]; x <= c1[0]; ++x) {
+          const std::size_t cell = index(x, y, z);
+          for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
+            const int i = items_[k];
+            if (stamp[i] == visit) continue;
+            stamp[i] = visit;
+            if (f(i, distance2(i, from, ab, inv_len2))) return true;
+          }
+        }
+      }
+    }
+    return true;
+  }
+
  private:
+  // Squared distance [m²] from body i's centre to the segment from -> from + ab (ab's terms
+  // computed once per segment by the caller).
+  double distance2(int i, const Vec3& from, const Vec3& ab, double inv_len2) const {
+    const Vec3 ap = centre_[i] - from;
+    const double t = std::clamp(ap.dot(ab) * inv_len2, 0.0, 1.0);
+    return (ap - t * ab).squaredNorm();
+  }
+  unsigned next_visit(Stamps& st) const {
+    std::vector<unsigned>& stamp = st.stamp;
+    if (stamp.size() != centre_.size()) {  // stamps of earlier builds stay below visit
+      stamp.assign(centre_.size(), 0);
+      st.visit = 0;
+    }
+    if (++st.visit == 0) {  // wrapped: clear the stamps
+      std::fill(stamp.begin(), stamp.end(), 0u);
+      st.visit = 1;
+    }
+    return st.visit;
+  }
   int clamp_cell(int axis, double v) const {
     return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(size_[axis] - 1)));
   }
@@ -245,6 +300,19 @@ class RayGrid {
   std::vector<double> reach_;  // [m] per body: a ball about its centre holding all of it
   std::vector<int> start_, items_, fill_;
   std::vector<double> inner_, inner_planar_;  // [m] per body, see inner()
+  double scale_ = 0;
+};
+
+// What World::blocked keeps of an exact answer under a memo key.
+struct LosMemo {
+  Vec3 from = Vec3::Zero(), to = Vec3::Zero();  // [m] the segment then
+  double moved = 0;   // [m] World::Impl::moved then
+  double room = -1;   // [m] how far the ends and the bodies may move before the answer may change; <= 0: none kept
+  int ignore_a = -1, ignore_b = -1;
+  int body = -1;            // blocked: the body the segment passes deep inside
+  bool blocked = false;
+  bool planar = false;      // blocked: the segment in the plane of that body's centre (RayGrid::inner)
+  unsigned retry = 0;       // no new memo before this grid epoch (after an answer Bullet gave)
 };
 }  // namespace
 
@@ -491,8 +559,23 @@ struct World::Impl {
   // Line of sight: per body, a radius around its centre that holds everything Bullet's ray test
   // can hit (the bounding radius plus the collision margin, with slack); the grid over them.
   std::vector<double> ray_reach;
+  // The bodies' centres as of the last step (World::track_motion), and a bound on how far any
+  // body has moved since the first tracking: the sum over trackings of the farthest any body
+  // moved since the one before (triangle inequality: no body moved farther between two trackings
+  // than the difference of their `moved`), rounded up.
+  std::vector<Vec3> los_p;
+  double moved = 0;  // [m]
+  unsigned epoch = 0;   // trackings so far
+  bool tracked = false;  // los_p are the current positions
+  // The grid over los_p, built when a query first needs it (under grid_mutex: two lanes may ask
+  // at once); most queries under a memo key need none.
   RayGrid ray_grid;
-  bool ray_grid_fresh = false;  // built from the current positions
+  std::atomic<bool> ray_grid_fresh{false};
+  std::mutex grid_mutex;
+  // Per memo key (WorldQuery::blocked): the kept answers. Queries under different keys touch
+  // different entries, so the two lanes may query at once.
+  std::vector<LosMemo> memos;
+  bool memo_on = true;
   RayGrid::Stamps ray_stamps[2];  // per lane (WorldQuery::lanes)
 
   ~Impl() {
@@ -589,7 +672,8 @@ void World::step(const std::vector<Vec3>& force_W, double dt) {
   }
   // maxSubSteps = 0: one step of exactly dt (no interpolation, no accumulator drift).
   impl_->world.stepSimulation(dt, 0);
-  impl_->ray_grid_fresh = false;
+  impl_->tracked = false;
+  impl_->ray_grid_fresh.store(false, std::memory_order_relaxed);
 }
 
 void World::use_reference_stepping(bool on) { impl_->world.seal(!on); }
@@ -617,12 +701,35 @@ void ray_test(btRigidBody& b, const Vec3& from_W, const Vec3& to_W, btCollisionW
 }
 }  // namespace
 
-// The line-of-sight grid, rebuilt from the positions after a step.
-void World::fresh_ray_grid(Impl& w) {
-  if (!w.ray_grid_fresh) {
-    w.ray_grid.build(w.bodies, w.ray_reach);
-    w.ray_grid_fresh = true;
+// The bodies' centres after a step, and the motion bound (Impl::moved). One thread.
+void World::track_motion(Impl& w) {
+  if (w.tracked) return;
+  const std::size_t n = w.bodies.size();
+  const bool again = w.los_p.size() == n;  // los_p holds the last tracking's positions
+  if (!again) w.los_p.resize(n);
+  double moved2 = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 c = eig(w.bodies[i]->getWorldTransform().getOrigin());
+    if (again) moved2 = std::max(moved2, (c - w.los_p[i]).squaredNorm());
+    w.los_p[i] = c;
   }
+  // The computed norm of a difference is within a few ulps of the true one; the sum is scaled up
+  // so that each addition's rounding cannot leave it below the exact sum.
+  if (again) w.moved = (w.moved + std::sqrt(moved2) * (1 + 1e-12)) * (1 + 1e-15);
+  if (!std::isfinite(w.moved)) w.moved = INFINITY;  // a body lost to infinity: no memo holds again
+  ++w.epoch;
+  w.tracked = true;
+  w.ray_grid_fresh.store(false, std::memory_order_relaxed);
+}
+
+// The line-of-sight grid of the tracked positions (either lane may be first to need it).
+void World::fresh_ray_grid(Impl& w) {
+  track_motion(w);
+  if (w.ray_grid_fresh.load(std::memory_order_acquire)) return;
+  std::lock_guard<std::mutex> lock(w.grid_mutex);
+  if (w.ray_grid_fresh.load(std::memory_order_relaxed)) return;
+  w.ray_grid.build(w.bodies, w.ray_reach, w.los_p);
+  w.ray_grid_fresh.store(true, std::memory_order_release);
 }
 
 std::optional<int> World::first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b) const {
@@ -639,14 +746,103 @@ std::optional<int> World::first_hit(const Vec3& from_W, const Vec3& to_W, int ig
 }
 
 int World::lanes(int wanted) const {
-  // The grid built here, so that queries only read it; each lane visits with its own stamps.
-  fresh_ray_grid(*impl_);
+  // The positions and the motion bound taken here, so that queries only read them; the grid is
+  // built by the first query that needs it; each lane visits with its own stamps.
+  track_motion(*impl_);
   return std::clamp(wanted, 1, 2);
 }
 
+void World::memo_keys(std::size_t keys) const {
+  if (impl_->memos.size() != keys) impl_->memos.assign(keys, LosMemo{});
+}
+
+void World::use_line_of_sight_memo(bool on) {
+  impl_->memo_on = on;
+  impl_->memos.assign(impl_->memos.size(), LosMemo{});
+}
+
+World::LineOfSightStats World::line_of_sight_stats() const {
+  LineOfSightStats s;
+  for (const RayGrid::Stamps& st : impl_->ray_stamps) {
+    s.memo_hits += st.memo_hits;
+    s.memo_hits_blocked += st.memo_hits_blocked;
+    s.exact += st.exact;
+    s.kept += st.kept;
+  }
+  return s;
+}
+
+namespace {
+// Cells the memo's survey of a segment's surroundings may visit (beyond them the segment is
+// long for the grid, and its answer is left to the exact query every tick).
+constexpr std::size_t kMemoMaxCells = 64;
+// How far around the segment the survey looks, in cells: the room a clear answer can have.
+constexpr double kMemoGrowCells = 0.9;
+// How many grid builds (ticks) an edge whose answer involved Bullet waits before a new survey.
+constexpr unsigned kMemoRetryEpochs = 8;
+}  // namespace
+
 bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric,
-                    int lane) const {
+                    int lane, int memo) const {
   Impl& w = *impl_;
+  track_motion(w);
+  const RayGrid& grid = w.ray_grid;
+  RayGrid::Stamps& stamps = w.ray_stamps[lane == 1 ? 1 : 0];
+  const bool planar_line = from_W.z() == to_W.z();
+  LosMemo* mm = nullptr;
+  if (memo >= 0 && w.memo_on && static_cast<std::size_t>(memo) < w.memos.size() && from_W.allFinite() &&
+      to_W.allFinite()) {
+    mm = &w.memos[static_cast<std::size_t>(memo)];
+    // The kept answer holds while every body and both ends moved less than its room: a body's
+    // distance to the segment changes by at most its own motion plus the farther end's (the
+    // segment's points are convex combinations of its ends), and so do the ends' distances to a
+    // body's centre. The room was shrunk by a floating-point slack when it was kept.
+    if (mm->room > 0 && mm->ignore_a == ignore_a && mm->ignore_b == ignore_b) {
+      const double left = mm->room - (w.moved - mm->moved) - 1e-15 * w.moved;
+      if (left > 0) {
+        const double left2 = left * left;
+        bool holds = ((from_W - mm->from).squaredNorm() < left2 && (to_W - mm->to).squaredNorm() < left2) ||
+                     ((from_W - mm->to).squaredNorm() < left2 && (to_W - mm->from).squaredNorm() < left2);
+        if (holds && mm->blocked) {
+          const Vec3& c = w.los_p[static_cast<std::size_t>(mm->body)];
+          holds = (planar_line && c.z() == from_W.z()) == mm->planar;  // the same inner()
+        }
+        if (holds) {
+          ++stamps.memo_hits;
+          stamps.memo_hits_blocked += mm->blocked;
+          if (symmetric) *symmetric = true;
+          return mm->blocked;
+        }
+      }
+    }
+    ++stamps.exact;
+    mm->room = -1;
+    fresh_ray_grid(w);
+    // A survey of the bodies around the segment: when none is a candidate (its reach touching
+    // the segment), the exact query below finds none either (it walks a subset of these cells)
+    // and the segment is clear, with room: how far the nearest body's reach stays from it,
+    // within the surveyed distance.
+    if (w.epoch >= mm->retry) {
+      const double grow = kMemoGrowCells * grid.cell();
+      double room = grow;
+      bool candidate = false;
+      const bool surveyed = grid.around(from_W, to_W, grow, kMemoMaxCells, stamps, [&](int i, double dist2) {
+        if (i == ignore_a || i == ignore_b) return false;
+        const double reach = grid.reach(i);
+        if (dist2 <= reach * reach) return candidate = true;
+        if (dist2 < (reach + room) * (reach + room)) room = std::sqrt(dist2) - reach;
+        return false;
+      });
+      if (surveyed && !candidate) {
+        const double slack = 1e-9 * (1 + grid.scale() + from_W.cwiseAbs().maxCoeff() + to_W.cwiseAbs().maxCoeff());
+        *mm = LosMemo{from_W, to_W, w.moved, room - slack, ignore_a, ignore_b, -1, false, false, 0};
+        ++stamps.kept;
+        if (symmetric) *symmetric = true;
+        return false;
+      }
+      if (!surveyed) mm->retry = w.epoch + kMemoRetryEpochs;
+    }
+  }
   fresh_ray_grid(w);
   // Any hit, not the closest: stop at the first body on the segment. Whether Bullet's ray test
   // hits one body does not depend on the others (its callback only orders the hits), so this is
@@ -654,9 +850,9 @@ bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int igno
   // asking Bullet; bodies it passes outside of their reach were never candidates. Both answers
   // hold for the reversed segment too; an answer Bullet gave need not (`symmetric` false).
   bool asked_bullet = false, hit = false, deep = false;
-  const RayGrid& grid = w.ray_grid;
-  const bool planar_line = from_W.z() == to_W.z();
-  w.ray_grid.candidates(from_W, to_W, w.ray_stamps[lane == 1 ? 1 : 0], [&](int i, double dist2) {
+  int deep_body = -1;
+  double deep_dist2 = 0, deep_inner = 0;
+  grid.candidates(from_W, to_W, stamps, [&](int i, double dist2) {
     if (i == ignore_a || i == ignore_b) return false;
     const Vec3& c = grid.centre(i);
     const double reach = grid.reach(i);
@@ -664,6 +860,7 @@ bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int igno
     if (dist2 < inner * inner && (from_W - c).squaredNorm() > reach * reach &&
         (to_W - c).squaredNorm() > reach * reach) {
       hit = deep = true;
+      deep_body = i, deep_dist2 = dist2, deep_inner = inner;
       return true;
     }
     btCollisionWorld::ClosestRayResultCallback cb(bt(from_W), bt(to_W));
@@ -673,6 +870,22 @@ bool World::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int igno
     return hit;
   });
   if (symmetric) *symmetric = deep || !asked_bullet;
+  if (mm && deep) {
+    // Hidden by a body the segment passes deep inside: it stays a hit while the segment stays
+    // that deep and both ends outside the body's reach (whatever else is on the way).
+    const Vec3& c = grid.centre(deep_body);
+    const double reach = grid.reach(deep_body);
+    const double room = std::min({deep_inner - std::sqrt(deep_dist2), std::sqrt((from_W - c).squaredNorm()) - reach,
+                                  std::sqrt((to_W - c).squaredNorm()) - reach});
+    const double slack = 1e-9 * (1 + grid.scale() + from_W.cwiseAbs().maxCoeff() + to_W.cwiseAbs().maxCoeff());
+    if (room > slack) {
+      *mm = LosMemo{from_W, to_W, w.moved, room - slack, ignore_a, ignore_b, deep_body, true,
+                    planar_line && c.z() == from_W.z(), 0};
+      ++stamps.kept;
+    }
+  } else if (mm && asked_bullet) {
+    mm->retry = w.epoch + kMemoRetryEpochs;
+  }
   return hit;
 }
 

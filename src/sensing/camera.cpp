@@ -77,12 +77,12 @@ SenseReason CameraSensor::in_view(int i, int j, const std::vector<Vec3>& p) cons
 }
 
 SenseReason CameraSensor::line_of_sight(int i, int j, const std::vector<Vec3>& p, const WorldQuery& world,
-                                        std::uint8_t* los, int lane) const {
+                                        std::uint8_t* los, int lane, int memo) const {
   // `los`: this tick's line of sight of the pair, when the opposite robot's query already
   // settled it for both directions (0: not yet, 1: clear, 2: blocked).
   if (los && *los) return *los == 2 ? SenseReason::occluded : SenseReason::visible;
   bool symmetric = false;
-  const bool hidden = world.blocked(p[i], p[j], i, j, los ? &symmetric : nullptr, lane);
+  const bool hidden = world.blocked(p[i], p[j], i, j, los ? &symmetric : nullptr, lane, memo);
   if (los && symmetric) *los = hidden ? 2 : 1;
   return hidden ? SenseReason::occluded : SenseReason::visible;
 }
@@ -115,7 +115,7 @@ void CameraSensor::classify_slots(const Formation& f, const SenseInput& in, Sens
           it.pending = true;  // robot j's own query (another thread's) comes first
           deferred.push_back(out.offset_scratch[s] + k);
         } else {
-          it.why = line_of_sight(i, j, p, *in.world, &out.los_scratch[nbs[k].edge], lane);
+          it.why = line_of_sight(i, j, p, *in.world, &out.los_scratch[nbs[k].edge], lane, nbs[k].edge);
         }
       }
       it.truth = Bearing::between(p[i], p[j]);
@@ -187,6 +187,8 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
   // Line of sight per graph edge this tick, shared by its two ends (classify()).
   std::vector<std::uint8_t>& los = out.los_scratch;
   if (spec_.occlusion) los.assign(f.edges.size(), 0);
+  // Each graph edge's line of sight under its own memo key (WorldQuery::blocked).
+  if (spec_.occlusion && in.world) in.world->memo_keys(f.edges.size());
   std::vector<std::pair<int, int>>& raw = out.raw_scratch;  // directed readings, in order
   raw.clear();
 
@@ -226,7 +228,7 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
       const std::size_t s = static_cast<std::size_t>(std::upper_bound(offset.begin(), offset.end(), e) - offset.begin()) - 1;
       const int i = f.followers[s];
       const Neighbor& nb = f.neighbors[i][e - offset[s]];
-      it.why = line_of_sight(i, nb.j, p, *in.world, &los[nb.edge], 0);
+      it.why = line_of_sight(i, nb.j, p, *in.world, &los[nb.edge], 0, nb.edge);
       it.pending = false;
     }
   } else {

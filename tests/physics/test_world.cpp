@@ -429,3 +429,103 @@ TEST_CASE("line of sight: two lanes queried at once answer as one thread does", 
   CHECK(hits > 200);                               // many segments blocked
   CHECK(hits < static_cast<long>(q.size()) - 200);  // and many clear
 }
+
+TEST_CASE("line of sight: keyed queries of a moving team answer as the exact ones, tick after tick",
+          "[world][threads]") {
+  // 300 spheres, cylinders and boxes (three static) drift through each other's lines of sight
+  // with velocities that change every 40 ticks; 1 500 pairs a few metres apart are asked about
+  // at every tick under their own memo keys, the odd keys from a second thread on lane 1. A
+  // second world, stepped alike, answers every query exactly (memo off): the answers must agree
+  // at every tick, and an answer the memo says holds both ways must hold for the reversed
+  // segment. The memo must have answered most queries, hidden and clear ones, while answers
+  // switched.
+  for (int d : {2, 3}) {
+    INFO("d = " << d);
+    std::mt19937_64 rng(5 + d);
+    const Scenario sc = scattered(rng, 300, 13, d == 3 ? 0.06 : 0.0, [](int i, RobotSpec& r) {
+      r.shape = i % 3 == 0 ? Shape::sphere : i % 3 == 1 ? Shape::cylinder : Shape::box;
+      if (r.shape == Shape::box) {
+        r.size = Vec3(0.6, 0.4, 0.5);
+      } else {
+        r.radius = 0.25 + 0.05 * (i % 4);
+      }
+    });
+    Scenario planar = sc;
+    planar.dimension = d;
+    if (d == 2) {
+      for (RobotSpec& r : planar.robots) r.start_W.z() = 0;
+    }
+    World memo(planar), exact(planar);
+    exact.use_line_of_sight_memo(false);
+    const int n = planar.n();
+    struct Pair {
+      int i, j;
+    };
+    std::vector<Pair> pairs;
+    std::uniform_int_distribution<int> pick(0, n - 1);
+    while (pairs.size() < 1500) {
+      const int i = pick(rng), j = pick(rng);
+      const double dist = (memo.position(i) - memo.position(j)).norm();
+      if (i != j && dist > 1.5 && dist < 6) pairs.push_back({i, j});
+    }
+    std::vector<Vec3> velocity(static_cast<std::size_t>(n)), force(static_cast<std::size_t>(n));
+    std::normal_distribution<double> speed(0, 0.2);  // [m/s]
+    const double dt = 0.005;
+    std::vector<int> got(pairs.size()), want(pairs.size()), last(pairs.size(), -1);
+    long mismatches = 0, reversed_wrong = 0, switches = 0, hidden = 0, seen = 0, differing_p = 0;
+    for (int tick = 0; tick < 400; ++tick) {
+      if (tick % 40 == 0) {
+        for (Vec3& v : velocity) v = Vec3(speed(rng), speed(rng), d == 3 ? 0.2 * speed(rng) : 0.0);
+      }
+      memo.memo_keys(pairs.size());
+      memo.lanes(2);
+      const auto ask = [&](std::size_t k, int lane) {
+        const Pair& pr = pairs[k];
+        bool symmetric = false;
+        const bool hit = memo.blocked(memo.position(pr.i), memo.position(pr.j), pr.i, pr.j, &symmetric, lane,
+                                      static_cast<int>(k));
+        got[k] = 2 * hit + symmetric;
+      };
+      std::thread other([&] {
+        for (std::size_t k = 1; k < pairs.size(); k += 2) ask(k, 1);
+      });
+      for (std::size_t k = 0; k < pairs.size(); k += 2) ask(k, 0);
+      other.join();
+      for (std::size_t k = 0; k < pairs.size(); ++k) {
+        const Pair& pr = pairs[k];
+        const Vec3 a = exact.position(pr.i), b = exact.position(pr.j);
+        differing_p += a != memo.position(pr.i) || b != memo.position(pr.j);
+        const bool hit = exact.blocked(a, b, pr.i, pr.j);
+        mismatches += (got[k] >= 2) != hit;
+        if (got[k] % 2 == 1) reversed_wrong += exact.blocked(b, a, pr.j, pr.i) != hit;
+        switches += last[k] >= 0 && last[k] != static_cast<int>(hit);
+        last[k] = hit;
+        (hit ? hidden : seen) += 1;
+      }
+      for (int i = 0; i < n; ++i) {
+        // A servo toward each body's velocity, time constant 0.1 s.
+        const double mass = planar.robots[static_cast<std::size_t>(i)].mass;
+        force[static_cast<std::size_t>(i)] = mass * (velocity[static_cast<std::size_t>(i)] - memo.velocity(i)) / 0.1;
+      }
+      for (int s = 0; s < 2; ++s) {
+        memo.step(force, dt);
+        exact.step(force, dt);
+      }
+    }
+    const World::LineOfSightStats st = memo.line_of_sight_stats(), none = exact.line_of_sight_stats();
+    INFO(mismatches << " mismatches, " << reversed_wrong << " wrong both ways, " << switches << " switches, " << hidden
+                    << " hidden, " << seen << " clear; memo " << st.memo_hits << " hits (" << st.memo_hits_blocked
+                    << " hidden), " << st.exact << " exact, " << st.kept << " kept");
+    CHECK(differing_p == 0);
+    CHECK(mismatches == 0);
+    CHECK(reversed_wrong == 0);
+    CHECK(switches > 500);                     // lines of sight did open and close
+    CHECK(hidden > 50000);
+    CHECK(seen > 50000);
+    CHECK(st.memo_hits > 80000);                          // of 600 000 queries
+    CHECK(st.memo_hits_blocked > 20000);                  // hidden ones
+    CHECK(st.memo_hits - st.memo_hits_blocked > 20000);   // and clear ones
+    CHECK(st.memo_hits + st.exact == 600000);  // every query under a key was counted once
+    CHECK(none.memo_hits == 0);
+  }
+}

@@ -48,13 +48,30 @@ class World final : public WorldQuery {
   // Line of sight for occlusion: first_hit(...).has_value(), stopping at the first body found and
   // deciding bodies the segment passes deep inside without Bullet (sensing/sensor.hpp).
   // `lane` 0 or 1: two threads may query at once, each with its own lane, after lanes(2).
+  // Under a `memo` key (sensing/sensor.hpp) an answer decided by geometry alone is kept with
+  // the room it has: a clear line of sight with how far every other body's reach stays from the
+  // segment, a blocked one with how deep the segment stays inside the body that hides it. Until
+  // the bodies' motion since (a bound on the farthest any body moved, summed over the ticks) and
+  // the ends' own motion use that room up, the answer is the kept one without a grid walk.
+  // Answers that involved Bullet's ray test are never kept.
   bool blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric = nullptr,
-               int lane = 0) const override;
+               int lane = 0, int memo = -1) const override;
+  void memo_keys(std::size_t keys) const override;
   // Up to two lanes; builds the line-of-sight grid from the current positions.
   int lanes(int wanted) const override;
 
+  // The line-of-sight memo (on by default); off, every query is the exact one (tests compare).
+  void use_line_of_sight_memo(bool on);
+  // Queries under a memo key: how many were answered from the memo (of them, how many hidden),
+  // how many were tested exactly, how many exact answers were kept.
+  struct LineOfSightStats {
+    long memo_hits = 0, memo_hits_blocked = 0, exact = 0, kept = 0;
+  };
+  LineOfSightStats line_of_sight_stats() const;
+
  private:
   struct Impl;
+  static void track_motion(Impl& w);
   static void fresh_ray_grid(Impl& w);
   std::unique_ptr<Impl> impl_;
 };

@@ -4,6 +4,7 @@
 // seeded streams, so a State can be copied and restored with its sensors.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -31,12 +32,20 @@ class WorldQuery {
   // reversed segment too (decided by geometry alone, far from every body's surface), so a
   // caller may reuse it for the opposite line of sight.
   // `lane`: which of the threads that lanes() allowed is asking (0 on a single thread).
+  // `memo`: a key 0 .. memo_keys() - 1 under which the caller asks about the same line of sight
+  // tick after tick (the camera: the graph edge), or -1. Under a key the world may answer from
+  // an earlier exact test that the bodies' motion since provably cannot have changed: the
+  // answer (and `symmetric`, when it is true) is the one the exact test would give now.
   virtual bool blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b,
-                       bool* symmetric = nullptr, int lane = 0) const {
+                       bool* symmetric = nullptr, int lane = 0, int memo = -1) const {
     (void)lane;
+    (void)memo;
     if (symmetric) *symmetric = false;
     return first_hit(from_W, to_W, ignore_a, ignore_b).has_value();
   }
+  // Makes keys 0 .. keys - 1 valid for blocked(..., memo) (forgetting what was kept when the
+  // count changes). Called on one thread, before the queries of a tick.
+  virtual void memo_keys(std::size_t keys) const { (void)keys; }
   // How many threads (1 .. wanted) may call blocked() at once, each with its own lane, until
   // the world next changes; prepares what their queries share. 1 unless the world says more.
   virtual int lanes(int wanted) const {
@@ -170,8 +179,9 @@ class CameraSensor final : public SensorModel {
   // Range and field of view only (visible: in both).
   SenseReason in_view(int i, int j, const std::vector<Vec3>& p) const;
   // Line of sight of an edge in view (visible or occluded), as classify() decides it.
+  // `memo`: the graph edge's index (WorldQuery::blocked), or -1.
   SenseReason line_of_sight(int i, int j, const std::vector<Vec3>& p, const WorldQuery& world,
-                            std::uint8_t* los, int lane) const;
+                            std::uint8_t* los, int lane, int memo = -1) const;
   // Classifies the graph edges of slots s0 .. s1 - 1 into out.edge_scratch (thread `lane`); an
   // edge in view whose other end is a follower of a slot below s0 is left pending (its line of
   // sight is decided after that follower's, as on one thread), its index in `deferred`.
