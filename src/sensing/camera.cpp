@@ -65,8 +65,10 @@ SensorState CameraSensor::initial_state(const Formation& f) const {
 }
 
 SenseReason CameraSensor::in_view(int i, int j, const std::vector<Vec3>& p) const {
-  const Vec3 e = p[j] - p[i];
-  const double dist = e.norm();
+  return in_view(i, p[j] - p[i], (p[j] - p[i]).norm());
+}
+
+SenseReason CameraSensor::in_view(int i, const Vec3& e, double dist) const {
   if (dist < spec_.range_min || dist > spec_.range_max) return SenseReason::range;
   if (cos_half_fov_ > -1.5 && dist > 0) {
     // Just inside the edge of the field of view counts as inside: cos compared with a tolerance
@@ -107,7 +109,9 @@ void CameraSensor::classify_slots(const Formation& f, const SenseInput& in, Sens
     for (std::size_t k = 0; k < nbs.size(); ++k) {
       const int j = nbs[k].j;
       EdgeSense& it = items[k];
-      it.why = in_view(i, j, p);
+      const Vec3 e = p[j] - p[i];
+      const double dist = e.norm();  // [m]
+      it.why = in_view(i, e, dist);
       it.pending = false;
       if (it.why == SenseReason::visible && occlusion) {
         const int sj = f.follower_slot[j];
@@ -118,7 +122,7 @@ void CameraSensor::classify_slots(const Formation& f, const SenseInput& in, Sens
           it.why = line_of_sight(i, j, p, *in.world, &out.los_scratch[nbs[k].edge], lane, nbs[k].edge);
         }
       }
-      it.truth = Bearing::between(p[i], p[j]);
+      it.truth = Bearing::between(p[i], p[j], dist);
       it.undefined = !it.truth;
       if (it.truth) {
         st.held[s][k] = it.truth->g();
@@ -127,8 +131,15 @@ void CameraSensor::classify_slots(const Formation& f, const SenseInput& in, Sens
       }
       if (exact && seen(it.why) && it.truth) {
         // Without noise and bias, perturb() draws nothing and returns the true bearing
-        // renormalised: the same value, computed here without its branches.
-        it.g = *Bearing::from_unit(it.truth->g().normalized());
+        // renormalised: the same value, computed here without its branches. A bearing whose
+        // squared norm is exactly 1 renormalises to itself (Eigen's normalized() divides by
+        // sqrt(1) = 1), as half of them do.
+        const Vec3& g = it.truth->g();
+        if (g.squaredNorm() == 1.0) {
+          it.g = it.truth;
+        } else {
+          it.g = *Bearing::from_unit(g.normalized());
+        }
         const double c = it.g->g().dot(it.truth->g());
         it.err2 = !(c >= 1.0) ? std::pow(std::acos(std::clamp(c, -1.0, 1.0)), 2) : 0.0;  // acos(1) = 0
       }

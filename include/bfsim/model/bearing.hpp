@@ -15,6 +15,9 @@ class Bearing {
  public:
   // g_ij = (p_j - p_i) / ||p_j - p_i||, eq. (1); nullopt when the points (nearly) coincide.
   static std::optional<Bearing> between(const Vec3& p_i_W, const Vec3& p_j_W);
+  // The same, bit for bit, given dist = (p_j_W - p_i_W).norm() [m] (one square root fewer for
+  // a caller that has it).
+  static std::optional<Bearing> between(const Vec3& p_i_W, const Vec3& p_j_W, double dist);
 
   // A bearing from a vector that is already a unit direction (a sensor's stored reading);
   // nullopt unless its norm is within 1e-9 of 1.

@@ -178,6 +178,8 @@ class CameraSensor final : public SensorModel {
                        std::uint8_t* los, int lane = 0) const;
   // Range and field of view only (visible: in both).
   SenseReason in_view(int i, int j, const std::vector<Vec3>& p) const;
+  // The same given e = p[j] - p[i] [m] and dist = e.norm() [m].
+  SenseReason in_view(int i, const Vec3& e, double dist) const;
   // Line of sight of an edge in view (visible or occluded), as classify() decides it.
   // `memo`: the graph edge's index (WorldQuery::blocked), or -1.
   SenseReason line_of_sight(int i, int j, const std::vector<Vec3>& p, const WorldQuery& world,
