@@ -386,3 +386,124 @@ TEST_CASE("a large occluded team senses the same on two threads as on one", "[ca
   }
   CHECK(worker.forks == 6);  // every sensing given the side thread split its work
 }
+
+TEST_CASE("an occluded moving team senses the same with the line-of-sight memo as with exact queries",
+          "[camera][threads]") {
+  // A 20 x 20 grid (2-D) and an 8 x 8 x 6 block (3-D) with edges to the next and the next but
+  // one robot along each axis: the far edges' lines of sight pass by the middle robot. Every
+  // follower weaves about its place (0.3 m, its own phase), so edges open and close. Two worlds
+  // step alike; the camera senses one with the memo (default) and its side thread, the other
+  // with every query exact and one thread: readings, counts, changes and sensor state must
+  // agree at every tick, and the memo must have answered most queries.
+  for (const int d : {2, 3}) {
+    for (const bool noisy : {false, true}) {
+      INFO("d = " << d << ", noisy: " << noisy);
+      const int nx = d == 2 ? 20 : 8, ny = nx, nz = d == 2 ? 1 : 6;
+      Scenario sc;
+      sc.name = "weave";
+      sc.dimension = d;
+      sc.duration = 1;
+      sc.controller = {kFiniteTimeLaw, 1, 1, 1, 10, 0.01};
+      sc.collision = {0.0, 0.2};
+      const auto id = [&](int x, int y, int z) { return (z * ny + y) * nx + x; };
+      for (int z = 0; z < nz; ++z) {
+        for (int y = 0; y < ny; ++y) {
+          for (int x = 0; x < nx; ++x) {
+            RobotSpec r;
+            r.name = "R" + std::to_string(id(x, y, z));
+            const bool leader = (x == 0 && y == 0 && z == 0) || (x == nx - 1 && y == 0 && z == 0) ||
+                                (x == 0 && y == ny - 1 && z == 0) || (d == 3 && x == 0 && y == 0 && z == nz - 1);
+            r.role = leader ? Role::leader : Role::follower;
+            r.target_W = r.start_W = Vec3(x, y, z);
+            sc.robots.push_back(r);
+          }
+        }
+      }
+      for (int z = 0; z < nz; ++z) {
+        for (int y = 0; y < ny; ++y) {
+          for (int x = 0; x < nx; ++x) {
+            for (const int hop : {1, 2}) {
+              if (x + hop < nx) sc.edges.push_back({id(x, y, z), id(x + hop, y, z)});
+              if (y + hop < ny) sc.edges.push_back({id(x, y, z), id(x, y + hop, z)});
+              if (z + hop < nz) sc.edges.push_back({id(x, y, z), id(x, y, z + hop)});
+            }
+            if (x + 1 < nx && y + 1 < ny) sc.edges.push_back({id(x, y, z), id(x + 1, y + 1, z)});
+          }
+        }
+      }
+      sc.sensing.present = true;
+      sc.sensing.occlusion = true;
+      if (noisy) {
+        sc.sensing.noise = NoiseModel::vmf;
+        sc.sensing.kappa = 2000;
+        sc.sensing.dropout = 0.05;
+      }
+      const Model m = make_model(sc, true);
+      const Formation& f = m.formation;
+      REQUIRE(f.followers.size() >= kCameraSplitFollowers);
+      World with_memo(sc), exact(sc);
+      exact.use_line_of_sight_memo(false);
+      TestSideThread worker;
+      SensorState st1 = m.sensor->initial_state(f), st2 = st1;
+      RandomStreams rng1(3), rng2(3);
+      SenseOutput o1, o2;
+      const int n = sc.n();
+      std::vector<Vec3> p1(static_cast<std::size_t>(n)), p2 = p1, force(static_cast<std::size_t>(n));
+      long changes = 0, occluded = 0, visible = 0, differing = 0;
+      const int ticks = 120;
+      for (int tick = 0; tick < ticks; ++tick) {
+        for (int i = 0; i < n; ++i) {
+          p1[static_cast<std::size_t>(i)] = with_memo.position(i);
+          p2[static_cast<std::size_t>(i)] = exact.position(i);
+        }
+        SenseInput in1, in2;
+        in1.p_W = &p1;
+        in1.world = &with_memo;
+        in1.side = &worker;
+        in2.p_W = &p2;
+        in2.world = &exact;
+        m.sensor->sense(f, in1, st1, rng1, o1);
+        m.sensor->sense(f, in2, st2, rng2, o2);
+        differing += p1 != p2;
+        differing += o1.measured != o2.measured;
+        differing += o1.readings != o2.readings || o1.missing_occluded != o2.missing_occluded ||
+                     o1.missing_dropout != o2.missing_dropout || o1.bearing_error_rms != o2.bearing_error_rms ||
+                     o1.min_visible != o2.min_visible || o1.lambda_min_sensed != o2.lambda_min_sensed ||
+                     o1.graph_changed != o2.graph_changed;
+        differing += o1.changes.size() != o2.changes.size();
+        for (std::size_t c = 0; c < std::min(o1.changes.size(), o2.changes.size()); ++c) {
+          const EdgeChange &a = o1.changes[c], &b = o2.changes[c];
+          differing += a.robot != b.robot || a.neighbour != b.neighbour || a.visible != b.visible || a.reason != b.reason;
+        }
+        differing += !(st1 == st2);
+        if (tick > 0) changes += static_cast<long>(o2.changes.size());
+        occluded += o2.missing_occluded;
+        visible += o2.readings;
+        // Weave: a servo (time constant 0.1 s) toward 0.6 m/s along a circle of each robot's
+        // own phase.
+        const double t = 0.01 * tick;
+        for (int i = 0; i < n; ++i) {
+          const double phase = 2.4 * i;
+          const Vec3 v(0.6 * std::sin(2 * t + phase), 0.6 * std::cos(2 * t + 1.3 * phase),
+                       d == 3 ? 0.4 * std::sin(2 * t + 0.7 * phase) : 0.0);
+          force[static_cast<std::size_t>(i)] = sc.robots[static_cast<std::size_t>(i)].mass * (v - with_memo.velocity(i)) / 0.1;
+        }
+        for (int step = 0; step < 2; ++step) {
+          with_memo.step(force, 0.005);
+          exact.step(force, 0.005);
+        }
+      }
+      const World::LineOfSightStats st = with_memo.line_of_sight_stats();
+      INFO(changes << " changes, " << occluded << " occluded and " << visible << " readings; memo " << st.memo_hits
+                   << " hits (" << st.memo_hits_blocked << " hidden), " << st.exact << " exact");
+      CHECK(differing == 0);
+      CHECK(worker.forks == ticks);  // every tick split over the side thread
+      CHECK(changes > 200);          // lines of sight opened and closed
+      CHECK(occluded > 10000);
+      CHECK(visible > 50000);
+      CHECK(st.memo_hits > (st.memo_hits + st.exact) / 3);  // many queries answered by the memo
+      CHECK(st.memo_hits_blocked > 1000);
+      CHECK(exact.line_of_sight_stats().memo_hits == 0);
+    }
+  }
+}
