@@ -2,6 +2,7 @@
 // bad sensing input as located exit-2 lines.
 #include <catch2/catch.hpp>
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -20,6 +21,12 @@ nlohmann::json run_summary(const test::TempDir& dir, const std::string& scenario
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   return nlohmann::json::parse(test::read_text(dir.path() / out / "summary.json"));
+}
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ULL;
+  return h;
 }
 
 std::size_t count_lines(const std::string& text) {
@@ -88,6 +95,26 @@ TEST_CASE("occlusion hides the graph; switching (Remark 3) keeps the team conver
   CHECK(on["error_at_T"].get<double>() < 1e-3);
   CHECK(off["min_visible_neighbours"].get<int>() == 0);
   CHECK(off["error_at_T"].get<double>() > 0.5);
+}
+
+TEST_CASE("golden: occlusion_30's trajectory and sensing bytes are those of exact line-of-sight queries",
+          "[sensing][cli][determinism]") {
+  // The hashes are 74a4b7a's, before World::blocked kept answers between ticks (the memo): the
+  // memo may only skip queries whose answer it can prove, so every byte stays. Lines of sight
+  // open and close here (switching, occluded edges, robots crossing). Changes with the same
+  // things as the paper scenario's golden hash (tests/cli/test_hardening.cpp).
+  for (const char* threads : {"1", "2"}) {
+    INFO("threads " << threads);
+    test::TempDir dir;
+    run_summary(dir, "occlusion_30.yaml", "g", {"--threads", threads});
+    const std::string traj = test::read_text(dir.path() / "g" / "trajectory.csv");
+    const std::string sensing = test::read_text(dir.path() / "g" / "sensing.csv");
+    CHECK(traj.size() == 8441614u);
+    CHECK(fnv1a(traj) == 0xfd342be86995cf07ULL);
+    CHECK(sensing.size() == 78849u);
+    CHECK(fnv1a(sensing) == 0xe70d8565688c2e2cULL);
+    CHECK(count_lines(sensing) > 1000);  // many visibility changes
+  }
 }
 
 TEST_CASE("a constant disturbance leaves a residual error after T that grows with the force", "[disturbance][cli]") {
