@@ -214,16 +214,137 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
   out.edge_scratch.resize(offset[slots]);
   std::vector<std::size_t>& deferred = out.deferred_scratch;
   deferred.clear();
+  double err2 = 0;
+  int min_visible = n;
+  std::vector<EdgeStatus>& now = out.now_scratch;
+  // The order-dependent pass over slots s_begin .. s_end - 1 (classified): random draws, sums,
+  // rows, changes, in slot order.
+  const auto ordered = [&](std::size_t s_begin, std::size_t s_end) {
+    for (std::size_t s = s_begin; s < s_end; ++s) {
+      const int i = f.followers[s];
+      const auto& nbs = f.neighbors[i];
+      now.clear();
+      auto& row = (*fresh)[s];
+      // The graph's edges come first in every row, in their order, with their g*: a row that
+      // already holds them (every tick but the first, as IdealBearingSensor's) gets its
+      // readings written in place; switched-in edges follow.
+      const bool in_place = row.size() >= nbs.size();
+      if (in_place) {
+        row.erase(row.begin() + static_cast<std::ptrdiff_t>(nbs.size()), row.end());
+      } else {
+        row.clear();
+      }
+      int visible = 0;
+      // The reading of edge i -> j (nullopt: none), its draws and sums. `reading`: the exact
+      // reading of `truth` already taken (no noise, no bias), or nullptr.
+      auto deliver = [&](int j, const std::optional<Bearing>& truth, SenseReason why,
+                         const EdgeSense* reading) -> std::optional<Bearing> {
+        if (!seen(why) || !truth) return std::nullopt;
+        if (spec_.dropout > 0 && rng.uniform(Stream::sensor_dropout) < spec_.dropout) {
+          ++out.missing_dropout;
+          return std::nullopt;
+        }
+        std::optional<Bearing> g;
+        if (reading) {
+          err2 += reading->err2;
+          g = reading->g;
+        } else {
+          g = exact ? *Bearing::from_unit(truth->g().normalized()) : perturb(*truth, rng);
+          const double c = g->g().dot(truth->g());
+          if (!(c >= 1.0)) err2 += std::pow(std::acos(std::clamp(c, -1.0, 1.0)), 2);  // acos(1) = 0
+        }
+        ++out.readings;
+        raw.emplace_back(std::min(i, j), std::max(i, j));
+        return g;
+      };
+      const EdgeSense* items = out.edge_scratch.data() + offset[s];
+      for (std::size_t k = 0; k < nbs.size(); ++k) {
+        const int j = nbs[k].j;
+        const EdgeSense& it = items[k];
+        const SenseReason why = it.why;
+        now.push_back({j, why});
+        if (it.undefined) out.undefined.push_back({i, j});
+        if (seen(why)) ++visible;
+        if (why == SenseReason::range) ++out.missing_range;
+        if (why == SenseReason::fov) ++out.missing_fov;
+        if (why == SenseReason::occluded) ++out.missing_occluded;
+        std::optional<Bearing> g = deliver(j, it.truth, why, exact ? &it : nullptr);
+        if (in_place) {
+          row[k].g = g;
+        } else {
+          row.push_back({j, g, f.g_star_from(i, nbs[k])});
+        }
+      }
+      if (spec_.switching == Switching::nearest && visible < spec_.min_neighbours) {
+        // Remark 3: gain the nearest visible robots that are not graph neighbours, with g* from the
+        // target formation, until min_neighbours are seen.
+        std::vector<std::pair<double, int>> cand;
+        for (int j = 0; j < n; ++j) {
+          if (j == i) continue;
+          if (std::any_of(nbs.begin(), nbs.end(), [j](const Neighbor& nb) { return nb.j == j; })) continue;
+          const double dist = (p[j] - p[i]).norm();
+          if (dist >= spec_.range_min && dist <= spec_.range_max) cand.emplace_back(dist, j);
+        }
+        std::sort(cand.begin(), cand.end());
+        for (const auto& [dist, j] : cand) {
+          if (visible >= spec_.min_neighbours) break;
+          if (classify(i, j, p, in.world, nullptr) != SenseReason::visible) continue;
+          const auto g_star = Bearing::between(p_star_[i], p_star_[j]);
+          const auto truth = Bearing::between(p[i], p[j]);
+          if (!g_star || !truth) continue;
+          now.push_back({j, SenseReason::switched_in});
+          ++visible;
+          std::optional<Bearing> g = deliver(j, truth, SenseReason::switched_in, nullptr);
+          row.push_back({j, g, *g_star});
+        }
+      }
+      min_visible = std::min(min_visible, visible);
+      // Changes against the last tick (every edge at the first tick).
+      const auto by_neighbour = [](const EdgeStatus& a, const EdgeStatus& b) { return a.neighbour < b.neighbour; };
+      if (!std::is_sorted(now.begin(), now.end(), by_neighbour)) std::sort(now.begin(), now.end(), by_neighbour);
+      auto& before = st.edges[s];
+      if (!st.started) {
+        for (const EdgeStatus& e : now) out.changes.push_back({i, e.neighbour, seen(e.reason), e.reason});
+      } else if (before != now) {
+        std::size_t a = 0, b = 0;
+        while (a < before.size() || b < now.size()) {
+          if (b == now.size() || (a < before.size() && before[a].neighbour < now[b].neighbour)) {
+            // A switched-in edge no longer needed.
+            out.changes.push_back({i, before[a].neighbour, false, SenseReason::switched_out});
+            ++a;
+          } else if (a == before.size() || now[b].neighbour < before[a].neighbour) {
+            out.changes.push_back({i, now[b].neighbour, seen(now[b].reason), now[b].reason});
+            ++b;
+          } else {
+            if (seen(before[a].reason) != seen(now[b].reason) || before[a].reason != now[b].reason) {
+              out.changes.push_back({i, now[b].neighbour, seen(now[b].reason), now[b].reason});
+            }
+            ++a;
+            ++b;
+          }
+        }
+        before.assign(now.begin(), now.end());
+      }
+      if (!st.started) before.assign(now.begin(), now.end());
+    }
+  };
+
   const bool split = in.side && spec_.occlusion && in.world && slots >= kCameraSplitFollowers && in.world->lanes(2) == 2;
   if (split) {
-    // Balanced by edges: the first slot past half of them.
-    const std::size_t mid =
-        static_cast<std::size_t>(std::lower_bound(offset.begin(), offset.end(), offset[slots] / 2) - offset.begin());
+    // This thread classifies slots 0 .. mid - 1 and takes them through the ordered pass while
+    // the side thread classifies the rest (the first slots' draws come first in either order);
+    // then the rest's ordered pass. Split by edges so that both threads are busy about as long
+    // before the join: this one gets kCameraMainShare of them.
+    const std::size_t mid = static_cast<std::size_t>(
+        std::lower_bound(offset.begin(), offset.end(),
+                         static_cast<std::size_t>(kCameraMainShare * static_cast<double>(offset[slots]))) -
+        offset.begin());
     const std::function<void()> side_job = [&] { classify_slots(f, in, st, out, mid, slots, 1, deferred); };
     std::vector<std::size_t> none;  // slot 0 on: nothing waits for another thread
     in.side->fork(side_job);
     try {
       classify_slots(f, in, st, out, 0, mid, 0, none);
+      ordered(0, mid);
     } catch (...) {
       try {
         in.side->join();
@@ -242,108 +363,12 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
       it.why = line_of_sight(i, nb.j, p, *in.world, &los[nb.edge], 0, nb.edge);
       it.pending = false;
     }
+    ordered(mid, slots);
   } else {
     classify_slots(f, in, st, out, 0, slots, 0, deferred);
+    ordered(0, slots);
   }
 
-  double err2 = 0;
-  int min_visible = n;
-  std::vector<EdgeStatus>& now = out.now_scratch;
-  for (std::size_t s = 0; s < slots; ++s) {
-    const int i = f.followers[s];
-    const auto& nbs = f.neighbors[i];
-    now.clear();
-    auto& row = (*fresh)[s];
-    row.clear();
-    int visible = 0;
-    // `reading`: the exact reading of `truth` already taken (no noise, no bias), or nullptr.
-    auto deliver = [&](int j, const std::optional<Bearing>& truth, const Bearing& g_star, SenseReason why,
-                       const EdgeSense* reading) {
-      if (!seen(why) || !truth) {
-        row.push_back({j, std::nullopt, g_star});
-        return;
-      }
-      if (spec_.dropout > 0 && rng.uniform(Stream::sensor_dropout) < spec_.dropout) {
-        ++out.missing_dropout;
-        row.push_back({j, std::nullopt, g_star});
-        return;
-      }
-      if (reading) {
-        err2 += reading->err2;
-        row.push_back({j, reading->g, g_star});
-      } else {
-        const Bearing g = exact ? *Bearing::from_unit(truth->g().normalized()) : perturb(*truth, rng);
-        const double c = g.g().dot(truth->g());
-        if (!(c >= 1.0)) err2 += std::pow(std::acos(std::clamp(c, -1.0, 1.0)), 2);  // acos(1) = 0
-        row.push_back({j, g, g_star});
-      }
-      ++out.readings;
-      raw.emplace_back(std::min(i, j), std::max(i, j));
-    };
-    const EdgeSense* items = out.edge_scratch.data() + offset[s];
-    for (std::size_t k = 0; k < nbs.size(); ++k) {
-      const int j = nbs[k].j;
-      const EdgeSense& it = items[k];
-      const SenseReason why = it.why;
-      now.push_back({j, why});
-      if (it.undefined) out.undefined.push_back({i, j});
-      if (seen(why)) ++visible;
-      if (why == SenseReason::range) ++out.missing_range;
-      if (why == SenseReason::fov) ++out.missing_fov;
-      if (why == SenseReason::occluded) ++out.missing_occluded;
-      deliver(j, it.truth, f.g_star_from(i, nbs[k]), why, exact ? &it : nullptr);
-    }
-    if (spec_.switching == Switching::nearest && visible < spec_.min_neighbours) {
-      // Remark 3: gain the nearest visible robots that are not graph neighbours, with g* from the
-      // target formation, until min_neighbours are seen.
-      std::vector<std::pair<double, int>> cand;
-      for (int j = 0; j < n; ++j) {
-        if (j == i) continue;
-        if (std::any_of(nbs.begin(), nbs.end(), [j](const Neighbor& nb) { return nb.j == j; })) continue;
-        const double dist = (p[j] - p[i]).norm();
-        if (dist >= spec_.range_min && dist <= spec_.range_max) cand.emplace_back(dist, j);
-      }
-      std::sort(cand.begin(), cand.end());
-      for (const auto& [dist, j] : cand) {
-        if (visible >= spec_.min_neighbours) break;
-        if (classify(i, j, p, in.world, nullptr) != SenseReason::visible) continue;
-        const auto g_star = Bearing::between(p_star_[i], p_star_[j]);
-        const auto truth = Bearing::between(p[i], p[j]);
-        if (!g_star || !truth) continue;
-        now.push_back({j, SenseReason::switched_in});
-        ++visible;
-        deliver(j, truth, *g_star, SenseReason::switched_in, nullptr);
-      }
-    }
-    min_visible = std::min(min_visible, visible);
-    // Changes against the last tick (every edge at the first tick).
-    const auto by_neighbour = [](const EdgeStatus& a, const EdgeStatus& b) { return a.neighbour < b.neighbour; };
-    if (!std::is_sorted(now.begin(), now.end(), by_neighbour)) std::sort(now.begin(), now.end(), by_neighbour);
-    auto& before = st.edges[s];
-    if (!st.started) {
-      for (const EdgeStatus& e : now) out.changes.push_back({i, e.neighbour, seen(e.reason), e.reason});
-    } else if (before != now) {
-      std::size_t a = 0, b = 0;
-      while (a < before.size() || b < now.size()) {
-        if (b == now.size() || (a < before.size() && before[a].neighbour < now[b].neighbour)) {
-          // A switched-in edge no longer needed.
-          out.changes.push_back({i, before[a].neighbour, false, SenseReason::switched_out});
-          ++a;
-        } else if (a == before.size() || now[b].neighbour < before[a].neighbour) {
-          out.changes.push_back({i, now[b].neighbour, seen(now[b].reason), now[b].reason});
-          ++b;
-        } else {
-          if (seen(before[a].reason) != seen(now[b].reason) || before[a].reason != now[b].reason) {
-            out.changes.push_back({i, now[b].neighbour, seen(now[b].reason), now[b].reason});
-          }
-          ++a;
-          ++b;
-        }
-      }
-      before.assign(now.begin(), now.end());
-    }
-    if (!st.started) before.assign(now.begin(), now.end());
-  }
   st.started = true;
   out.bearing_error_rms = out.readings > 0 ? std::sqrt(err2 / static_cast<double>(out.readings)) : 0.0;
   out.min_visible = slots == 0 ? 0 : min_visible;

@@ -160,6 +160,9 @@ class IdealBearingSensor final : public SensorModel {
 // Followers from which the camera, given a SideThread and occlusion, splits its per-edge
 // classification over both threads: below it, handing the work over costs more than it wins.
 inline constexpr std::size_t kCameraSplitFollowers = 256;
+// The share of the edges the calling thread classifies when split: it also takes them through
+// the ordered pass (draws, sums, rows) while the side thread classifies the rest.
+inline constexpr double kCameraMainShare = 0.4;
 
 // A camera: bearing noise (von Mises-Fisher or Gaussian angle), bias, dropout, latency, range,
 // field of view about each robot's heading, occlusion by other bodies, and topology switching
