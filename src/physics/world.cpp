@@ -50,7 +50,7 @@ std::vector<Vec3> starts(const Scenario& sc) {
 // A uniform grid of the bodies' bounding spheres, for line-of-sight queries: a segment visits the
 // cells it crosses (3-D DDA), and only the bodies listed there get Bullet's exact ray test. It
 // replaces Bullet's broadphase ray traversal, which at 1 000 robots with occlusion took 40 % of
-// the run (tools/bench_sim.cpp, occl-* cases). Rebuilt lazily after each step; cells are sized so
+// the run (tools/bench_sim.cpp, occl-* cases). Built by the first query that needs it after a step; cells are sized so
 // that there are about as many cells as bodies (and never fewer than one body diameter).
 class RayGrid {
  public:
@@ -209,7 +209,8 @@ class RayGrid {
   template <class F>
   bool around(const Vec3& from, const Vec3& to, double grow, std::size_t max_cells, Stamps& st, F&& f) const {
     // Padded for the rounding of the cell bounds (both sides' are within ulps of the exact ones).
-    const double pad = grow * (1 + 1e-9) + 1e-9 * (1 + scale_);
+    const double pad =
+        grow * (1 + 1e-9) + 1e-9 * (1 + scale_ + from.cwiseAbs().maxCoeff() + to.cwiseAbs().maxCoeff());
     int c0[3], c1[3];
     std::size_t cells = 1;
     for (int a = 0; a < 3; ++a) {
