@@ -50,8 +50,9 @@ std::vector<Vec3> starts(const Scenario& sc) {
 // A uniform grid of the bodies' bounding spheres, for line-of-sight queries: a segment visits the
 // cells it crosses (3-D DDA), and only the bodies listed there get Bullet's exact ray test. It
 // replaces Bullet's broadphase ray traversal, which at 1 000 robots with occlusion took 40 % of
-// the run (tools/bench_sim.cpp, occl-* cases). Built by the first query that needs it after a step; cells are sized so
-// that there are about as many cells as bodies (and never fewer than one body diameter).
+// the run (tools/bench_sim.cpp, occl-* cases). Built by the first query that needs it after a
+// step; cells are sized so that there are about as many cells as bodies (and never fewer than
+// one body diameter).
 class RayGrid {
  public:
   // Which bodies one query has visited: one per thread that queries at once, each in its own

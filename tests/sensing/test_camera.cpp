@@ -473,7 +473,8 @@ TEST_CASE("an occluded moving team senses the same with the line-of-sight memo a
         differing += o1.changes.size() != o2.changes.size();
         for (std::size_t c = 0; c < std::min(o1.changes.size(), o2.changes.size()); ++c) {
           const EdgeChange &a = o1.changes[c], &b = o2.changes[c];
-          differing += a.robot != b.robot || a.neighbour != b.neighbour || a.visible != b.visible || a.reason != b.reason;
+          differing += a.robot != b.robot || a.neighbour != b.neighbour || a.visible != b.visible ||
+                       a.reason != b.reason;
         }
         differing += !(st1 == st2);
         if (tick > 0) changes += static_cast<long>(o2.changes.size());
@@ -486,7 +487,8 @@ TEST_CASE("an occluded moving team senses the same with the line-of-sight memo a
           const double phase = 2.4 * i;
           const Vec3 v(0.6 * std::sin(2 * t + phase), 0.6 * std::cos(2 * t + 1.3 * phase),
                        d == 3 ? 0.4 * std::sin(2 * t + 0.7 * phase) : 0.0);
-          force[static_cast<std::size_t>(i)] = sc.robots[static_cast<std::size_t>(i)].mass * (v - with_memo.velocity(i)) / 0.1;
+          const double mass = sc.robots[static_cast<std::size_t>(i)].mass;
+          force[static_cast<std::size_t>(i)] = mass * (v - with_memo.velocity(i)) / 0.1;
         }
         for (int step = 0; step < 2; ++step) {
           with_memo.step(force, 0.005);
