@@ -304,6 +304,24 @@ class TestSideThread final : public SideThread {
 };
 }  // namespace
 
+namespace {
+// The model of the large occluded teams below: occlusion on, and with `noisy` vMF noise (kappa
+// 2000) and 5 % dropout, drawn in the ordered pass, set in `sc` (the tests build their sensors
+// and worlds from it too); enough followers for the side thread.
+Model occluded_camera_model(Scenario& sc, bool noisy) {
+  sc.sensing.present = true;
+  sc.sensing.occlusion = true;
+  if (noisy) {
+    sc.sensing.noise = NoiseModel::vmf;
+    sc.sensing.kappa = 2000;
+    sc.sensing.dropout = 0.05;
+  }
+  Model m = make_model(sc, true);
+  REQUIRE(m.formation.followers.size() >= kCameraSplitFollowers);
+  return m;
+}
+}  // namespace
+
 TEST_CASE("a large occluded team senses the same on two threads as on one", "[camera][threads]") {
   // A 24 x 24 grid (3 leaders) with edges to the next and the next but one robot along each
   // axis and one diagonal: the far edges pass through the middle robot's body, most hidden, some
@@ -335,15 +353,9 @@ TEST_CASE("a large occluded team senses the same on two threads as on one", "[ca
       }
     }
   }
-  sc.sensing.present = true;
-  sc.sensing.occlusion = true;
   sc.sensing.fov_deg = 300;
-  sc.sensing.noise = NoiseModel::vmf;
-  sc.sensing.kappa = 2000;
-  sc.sensing.dropout = 0.05;
-  const Model m = make_model(sc, true);
+  const Model m = occluded_camera_model(sc, true);
   const Formation& f = m.formation;
-  REQUIRE(f.followers.size() >= kCameraSplitFollowers);
   std::vector<Vec3> p;
   for (const RobotSpec& rb : sc.robots) p.push_back(rb.start_W);
   const World w(sc, p, std::vector<Vec3>(p.size(), Vec3::Zero()));
@@ -431,16 +443,8 @@ TEST_CASE("an occluded moving team senses the same with the line-of-sight memo a
           }
         }
       }
-      sc.sensing.present = true;
-      sc.sensing.occlusion = true;
-      if (noisy) {
-        sc.sensing.noise = NoiseModel::vmf;
-        sc.sensing.kappa = 2000;
-        sc.sensing.dropout = 0.05;
-      }
-      const Model m = make_model(sc, true);
+      const Model m = occluded_camera_model(sc, noisy);
       const Formation& f = m.formation;
-      REQUIRE(f.followers.size() >= kCameraSplitFollowers);
       World with_memo(sc), exact(sc);
       exact.use_line_of_sight_memo(false);
       TestSideThread worker;
