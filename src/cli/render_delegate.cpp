@@ -45,7 +45,9 @@ std::optional<int> delegate_render(int argc, char** argv) {
     std::cerr << "bfsim: cannot start the renderer " << exe.string() << ": " << std::strerror(errno) << "\n";
     return 1;
   }
-  std::cerr << "bfsim: the renderer bfsim-render is not installed (looked for " << tried << ")\n";
+  std::cerr << "bfsim: the renderer bfsim-render is not installed (looked for " << tried
+            << "); in a build tree: cmake --build " << program_path().parent_path().string()
+            << " --target bfsim-render\n";
   return 1;
 }
 
