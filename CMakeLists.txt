@@ -77,21 +77,40 @@ foreach(f ${BFSIM_DATA_FILES})
   configure_file(${f} ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/bfsim/${name} COPYONLY)
 endforeach()
 
-# ---- core library: spec -> model -> physics -> sensing -> control -> sim -> io -> app ----------
+# ---- the library's folders, bottom first ------------------------------------------------------
+# A folder (src/<F>/ with include/bfsim/<F>/) includes only itself and the folders before it in
+# this list, so the folders include each other without cycles; tools/check_layers.py (the ctest
+# `include_layers`) fails on any include pointing up, or on a folder missing from the list.
+#   core       vectors, bearings, coincidence, located errors, seeded random streams
+#   scenario   the schema: reader, writer, validate(), meshes, classes
+#   formation  the target formation: graph, g*, B_ff, Assumption 1, (13), (14), p*(t), diagnosis
+#   physics    the Bullet world, motors, line-of-sight queries
+#   sensing    sensors: physics state -> measured bearings
+#   control    control laws and their registry
+#   model      the immutable Model: formation + sensor + law + motors
+#   sim        State, step(), simulate(), clearance monitor, events, summary
+#   io         output formats, recorder, run folders
+#   app        run pipeline, batches, expectations, check report, generate, sweeps
+#   render     frames and video (its own library)
+#   cli        the command-line programs
+set(BFSIM_LAYERS core scenario formation physics sensing control model sim io app render cli)
+
+# ---- core library ----------------------------------------------------------------------------
 add_library(bfsim_core STATIC
-  src/spec/error.cpp
-  src/spec/geometry.cpp
-  src/spec/bound.cpp
-  src/spec/scenario.cpp
-  src/spec/yaml_doc.cpp
-  src/spec/validate.cpp
-  src/spec/mesh.cpp
-  src/spec/classes.cpp
-  src/model/bearing.cpp
-  src/model/formation.cpp
-  src/model/motion.cpp
-  src/model/diagnose.cpp
-  src/model/model.cpp
+  src/core/error.cpp
+  src/core/geometry.cpp
+  src/core/bearing.cpp
+  src/core/random.cpp
+  src/scenario/bound.cpp
+  src/scenario/scenario.cpp
+  src/scenario/yaml_doc.cpp
+  src/scenario/validate.cpp
+  src/scenario/law_names.cpp
+  src/scenario/mesh.cpp
+  src/scenario/classes.cpp
+  src/formation/formation.cpp
+  src/formation/motion.cpp
+  src/formation/diagnose.cpp
   src/physics/motor.cpp
   src/physics/world.cpp
   src/sensing/sensor.cpp
@@ -99,7 +118,7 @@ add_library(bfsim_core STATIC
   src/sensing/noise.cpp
   src/control/law.cpp
   src/control/registry.cpp
-  src/sim/random.cpp
+  src/model/model.cpp
   src/sim/events.cpp
   src/sim/clearance.cpp
   src/sim/state.cpp
@@ -107,6 +126,7 @@ add_library(bfsim_core STATIC
   src/sim/step.cpp
   src/sim/simulate.cpp
   src/io/files.cpp
+  src/io/check_json.cpp
   src/io/formats.cpp
   src/io/summary.cpp
   src/io/recorder.cpp

@@ -19,13 +19,13 @@
 #include "bfsim/control/law.hpp"
 #include "bfsim/io/run_folder.hpp"
 #include "bfsim/io/summary.hpp"
-#include "bfsim/model/formation.hpp"
+#include "bfsim/formation/formation.hpp"
 #include "bfsim/model/model.hpp"
 #include "bfsim/sim/state.hpp"
 #include "bfsim/sim/step.hpp"
-#include "bfsim/spec/error.hpp"
-#include "bfsim/spec/scenario.hpp"
-#include "bfsim/spec/validate.hpp"
+#include "bfsim/core/error.hpp"
+#include "bfsim/scenario/scenario.hpp"
+#include "bfsim/scenario/validate.hpp"
 #include "bfsim/version.hpp"
 
 namespace py = pybind11;

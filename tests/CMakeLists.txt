@@ -1,19 +1,20 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# Tests mirror src/ (spec, model, physics, sensing, control, sim, io, app, render, cli): one
-# file per unit, plus end-to-end CLI tests that run build/bfsim.
+# Tests mirror src/ (core, scenario, formation, physics, sensing, control, model, sim, io, app,
+# render, cli): one file per unit, plus end-to-end CLI tests that run build/bfsim.
 add_executable(bfsim_tests
   main.cpp
   support.cpp
-  spec/test_scenario.cpp spec/test_validate.cpp spec/test_limits.cpp spec/test_bound.cpp
-  spec/test_mesh.cpp spec/test_classes.cpp spec/test_yaml_doc.cpp
+  core/test_bearing.cpp
+  core/test_random.cpp
+  scenario/test_scenario.cpp scenario/test_validate.cpp scenario/test_limits.cpp scenario/test_bound.cpp
+  scenario/test_mesh.cpp scenario/test_classes.cpp scenario/test_yaml_doc.cpp
+  formation/test_formation.cpp
+  formation/test_eigen.cpp
+  formation/test_motion.cpp
+  formation/test_diagnose.cpp
   model/test_model.cpp
-  model/test_bearing.cpp
-  model/test_formation.cpp
-  model/test_eigen.cpp
-  model/test_motion.cpp
-  model/test_diagnose.cpp
   physics/test_motor.cpp
   physics/test_world.cpp
   sensing/test_sensor.cpp
@@ -25,7 +26,6 @@ add_executable(bfsim_tests
   sim/test_simulation.cpp
   sim/test_state.cpp
   sim/test_prepare.cpp
-  sim/test_random.cpp
   sim/test_moving_leaders.cpp
   io/test_formats.cpp
   io/test_recorder.cpp
@@ -62,6 +62,17 @@ catch_discover_tests(bfsim_tests)
 # The shipped scenarios are regression tests: every `expect:` block must hold.
 add_test(NAME shipped_scenarios_meet_expectations
          COMMAND bfsim test ${CMAKE_SOURCE_DIR}/scenarios --jobs 2)
+
+# The folders include each other only downwards (the order: BFSIM_LAYERS in CMakeLists.txt); the
+# self-test proves the check reports an upward include.
+add_test(NAME include_layers COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layers.py
+                                     --root ${CMAKE_SOURCE_DIR})
+add_test(NAME include_layers_self_test COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/check_layers.py --self-test)
+
+# Under CI=true a disk-full test that cannot mount its tmpfs fails instead of warning: run one as
+# an unprivileged user (who may not mount) and expect that failure, with its reason.
+add_test(NAME disk_full_tests_fail_under_ci_without_tmpfs
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/disk_full_under_ci.sh $<TARGET_FILE:bfsim_tests>)
 
 # Benchmarks are not timed tests: CI only proves they run (tiny smoke mode).
 add_test(NAME bench_render_smoke COMMAND bench_render --smoke)

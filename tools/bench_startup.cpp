@@ -31,7 +31,7 @@
 #include "bfsim/sim/prepare.hpp"
 #include "bfsim/sim/state.hpp"
 #include "bfsim/sim/step.hpp"
-#include "bfsim/spec/validate.hpp"
+#include "bfsim/scenario/validate.hpp"
 #include "fresh_process.hpp"
 
 using namespace bfsim;

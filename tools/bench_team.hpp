@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "bfsim/app/generate.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim::bench {
 

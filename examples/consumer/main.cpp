@@ -3,7 +3,7 @@
 #include <bfsim/app/run.hpp>
 #include <bfsim/control/registry.hpp>
 #include <bfsim/io/summary.hpp>
-#include <bfsim/spec/error.hpp>
+#include <bfsim/core/error.hpp>
 #include <bfsim/version.hpp>
 
 #include <algorithm>

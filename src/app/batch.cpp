@@ -12,7 +12,7 @@
 #include "bfsim/app/run.hpp"
 #include "bfsim/io/files.hpp"
 #include "bfsim/io/recorder.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 
 namespace bfsim {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "bfsim/model/bearing.hpp"
+#include "bfsim/core/bearing.hpp"
 
 namespace bfsim {
 

@@ -6,7 +6,7 @@
 
 #include "bfsim/io/files.hpp"
 #include "bfsim/io/recorder.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 
 namespace bfsim {
 

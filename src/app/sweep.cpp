@@ -19,7 +19,7 @@
 #include "bfsim/app/run.hpp"
 #include "bfsim/io/files.hpp"
 #include "bfsim/model/model.hpp"
-#include "bfsim/sim/random.hpp"
+#include "bfsim/core/random.hpp"
 #include "bfsim/version.hpp"
 #include "sweep_internal.hpp"
 

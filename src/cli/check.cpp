@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "bfsim/app/report.hpp"
-#include "bfsim/model/formation.hpp"
-#include "bfsim/spec/validate.hpp"
+#include "bfsim/formation/formation.hpp"
+#include "bfsim/scenario/validate.hpp"
 #include "common.hpp"
 
 namespace bfsim::cli {

@@ -1,4 +1,4 @@
-// The command line: one file per command (check, run, test, render, generate, plot), each
+// The command line: one file per command (check, run, test, render, generate, plot, sweep), each
 // calling the library; this file parses and reports errors at the boundary.
 #include "cli/cli.hpp"
 
@@ -6,7 +6,7 @@
 #include <new>
 
 #include "bfsim/io/files.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 #include "bfsim/version.hpp"
 #include "common.hpp"
 #include "render_delegate.hpp"

@@ -4,7 +4,7 @@
 
 #include "bfsim/app/generate.hpp"
 #include "bfsim/io/files.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 #include "common.hpp"
 
 namespace bfsim::cli {

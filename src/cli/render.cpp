@@ -19,7 +19,7 @@
 #include "bfsim/io/run_folder.hpp"
 #include "bfsim/render/renderer.hpp"
 #include "bfsim/render/video.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 #include "common.hpp"
 
 namespace bfsim::cli {

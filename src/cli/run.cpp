@@ -7,7 +7,7 @@
 #include "bfsim/app/heap.hpp"
 #include "bfsim/app/run.hpp"
 #include "bfsim/io/recorder.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 #include "common.hpp"
 
 namespace bfsim::cli {

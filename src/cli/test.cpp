@@ -6,7 +6,7 @@
 
 #include "bfsim/app/batch.hpp"
 #include "bfsim/io/files.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 #include "common.hpp"
 
 namespace bfsim::cli {

@@ -5,6 +5,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "bfsim/scenario/law_names.hpp"
+
 namespace bfsim {
 
 namespace {
@@ -33,8 +35,11 @@ void register_law(const std::string& name, LawFactory factory) {
   if (name.empty()) throw std::invalid_argument("a law needs a name");
   if (!factory) throw std::invalid_argument("law '" + name + "' has no factory");
   Registry& r = registry();
-  std::lock_guard<std::mutex> lock(r.mutex);
-  r.laws[name] = std::move(factory);
+  {
+    std::lock_guard<std::mutex> lock(r.mutex);
+    r.laws[name] = std::move(factory);
+  }
+  declare_law_name(name);  // so validate() accepts `controller.law: <name>`
 }
 
 bool law_registered(const std::string& name) {

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <system_error>
 
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 
 namespace bfsim {
 

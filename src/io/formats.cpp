@@ -9,7 +9,7 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 
 namespace bfsim {
 

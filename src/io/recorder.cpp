@@ -11,7 +11,7 @@
 #include "bfsim/io/files.hpp"
 #include "bfsim/io/formats.hpp"
 #include "bfsim/io/summary.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 
 namespace bfsim {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "bfsim/io/formats.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 
 namespace bfsim {
 

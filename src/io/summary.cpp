@@ -1,7 +1,7 @@
 #include "bfsim/io/summary.hpp"
 
-#include "../app/report_json.hpp"
-#include "bfsim/spec/classes.hpp"
+#include "check_json.hpp"
+#include "bfsim/scenario/classes.hpp"
 
 namespace bfsim {
 
@@ -66,7 +66,7 @@ std::string summary_json(const Model& m, const Summary& s) {
                            {"g_star_rotates", m.g_star_rotates}};
   }
   // Heterogeneous teams (more than one body class within a role) also name each robot's class
-  // (bfsim/spec/classes.hpp), which tools/plot.py groups by; uniform teams keep the old keys only.
+  // (bfsim/scenario/classes.hpp), which tools/plot.py groups by; uniform teams keep the old keys only.
   const RobotClasses rc = robot_classes(sc);
   bool heterogeneous = false;
   int first_class[2] = {-1, -1};  // per role: the class of its first robot

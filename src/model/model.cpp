@@ -8,8 +8,8 @@
 
 #include "bfsim/control/registry.hpp"
 #include "model_alongside.hpp"
-#include "bfsim/spec/error.hpp"
-#include "bfsim/spec/validate.hpp"
+#include "bfsim/core/error.hpp"
+#include "bfsim/scenario/validate.hpp"
 
 namespace bfsim {
 

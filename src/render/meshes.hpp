@@ -13,8 +13,8 @@
 #include <tuple>
 #include <vector>
 
-#include "bfsim/spec/mesh.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/mesh.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim::render {
 
@@ -34,7 +34,7 @@ Mesh make_mesh(const TriangleMesh& tm);
 class MeshCache {
  public:
   const Mesh& get(Shape shape, bool top_view, int lod);
-  // A robot mesh file (shape: mesh, spec/mesh.hpp), in metres; loaded once.
+  // A robot mesh file (shape: mesh, scenario/mesh.hpp), in metres; loaded once.
   const Mesh& get_file(const std::string& path);
 
  private:

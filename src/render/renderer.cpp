@@ -26,7 +26,7 @@
 #include <stdexcept>
 
 #include "bfsim/sim/clearance.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 #include "render/gl_context.hpp"
 #include "render/meshes.hpp"
 #include "render/run_extras.hpp"

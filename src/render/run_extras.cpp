@@ -7,7 +7,7 @@
 #include <unordered_map>
 
 #include "bfsim/io/formats.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 
 namespace bfsim::render {
 

@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim::render {
 

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "bfsim/io/files.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 
 extern char** environ;
 

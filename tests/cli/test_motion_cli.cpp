@@ -7,7 +7,7 @@
 
 #include "bfsim/io/formats.hpp"
 #include "bfsim/io/run_folder.hpp"
-#include "bfsim/model/motion.hpp"
+#include "bfsim/formation/motion.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;

@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -67,7 +68,8 @@ int wait_exit_within(int pid, double seconds) {
 }
 
 // A small tmpfs (a real full disk), unmounted when the object dies. mounted() is false when
-// this process may not mount (not root): the caller WARNs and returns.
+// this process may not mount (not root): the caller WARNs and returns, except under CI=true
+// (CI runs as root), where a disk-full test that cannot run its check fails.
 class Tmpfs {
  public:
   explicit Tmpfs(const std::string& options) {
@@ -90,8 +92,14 @@ class Tmpfs {
   bool ok_ = false;
 };
 
+bool under_ci() {
+  const char* ci = std::getenv("CI");
+  return ci != nullptr && std::string(ci) == "true";
+}
+
 #define REQUIRE_TMPFS(t)                                                                 \
   if (!(t).mounted()) {                                                                  \
+    if (under_ci()) FAIL("cannot mount a tmpfs under CI=true: the disk-full check cannot run"); \
     WARN("skipped: cannot mount a tmpfs here (needs root, as in CI)");                   \
     return;                                                                              \
   }

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 #include "support.hpp"
 
 TEST_CASE("check --json on a 1 000-robot lattice: the sparse eigen-methods, verified and named",

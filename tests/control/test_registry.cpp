@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "bfsim/control/registry.hpp"
+#include "bfsim/scenario/law_names.hpp"
 #include "bfsim/sim/simulate.hpp"
 #include "support.hpp"
 
@@ -74,4 +75,25 @@ TEST_CASE("a law object given to make_model replaces the registry's", "[registry
   opt.law = std::make_shared<DriftLaw>(d);
   const Model m = make_model(load_scenario(test::source_path("scenarios/paper_square.yaml"), {{"duration=1"}}), opt);
   CHECK(m.law == opt.law);
+}
+
+TEST_CASE("the schema's law names are the registry's: each built-in has a factory, a new law's name is declared",
+          "[registry][layers]") {
+  // The scenario folder validates controller.law against its own list of names (it may not
+  // include control/); the registry declares every law it adds. The two lists must agree.
+  LawDesign d;
+  d.controller.a = 2;
+  d.followers = {1};
+  d.U = {Vec3::Ones()};
+  for (const std::string& name : known_law_names()) {
+    INFO(name);
+    CHECK(law_registered(name));
+    CHECK(make_law(name, d) != nullptr);
+  }
+  for (const std::string& name : registered_laws()) CHECK(law_name_known(name));
+  CHECK_FALSE(law_name_known("test_declared_late"));
+  register_law("test_declared_late", [](const LawDesign& ld) { return std::make_unique<DriftLaw>(ld); });
+  CHECK(law_name_known("test_declared_late"));
+  CHECK_NOTHROW(load_scenario(test::source_path("scenarios/paper_square.yaml"), {{"controller.law=test_declared_late"}}));
+  CHECK_THROWS_AS(declare_law_name(""), std::invalid_argument);
 }

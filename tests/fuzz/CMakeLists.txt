@@ -6,6 +6,6 @@ foreach(target fuzz_scenario fuzz_set fuzz_run fuzz_yaml)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
-# fuzz_yaml compares the reader's two YAML readers: it sees src/spec's internal tree and yaml-cpp.
+# fuzz_yaml compares the reader's two YAML readers: it sees src/scenario's internal tree and yaml-cpp.
 target_include_directories(fuzz_yaml PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(fuzz_yaml PRIVATE yaml-cpp)

@@ -5,9 +5,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "bfsim/model/formation.hpp"
+#include "bfsim/formation/formation.hpp"
 #include "bfsim/app/report.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > 20000) return 0;

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace {
 const char* kBase = R"(name: paper_square

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "spec/yaml_doc.hpp"
-#include "spec/tree_difference.hpp"
+#include "scenario/yaml_doc.hpp"
+#include "scenario/tree_difference.hpp"
 
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

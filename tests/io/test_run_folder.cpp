@@ -3,7 +3,7 @@
 
 #include "bfsim/app/run.hpp"
 #include "bfsim/io/run_folder.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 #include "support.hpp"
 
 using namespace bfsim;

@@ -186,7 +186,7 @@ TEST_CASE("a big and a small robot: the nearest pair by surface is not the neare
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/distance.h>
 
-#include "bfsim/spec/mesh.hpp"
+#include "bfsim/scenario/mesh.hpp"
 #include "support.hpp"
 
 namespace {

@@ -6,7 +6,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "bfsim/model/motion.hpp"
+#include "bfsim/formation/motion.hpp"
 #include "bfsim/sim/simulate.hpp"
 #include "bfsim/sim/step.hpp"
 #include "support.hpp"

@@ -10,7 +10,7 @@
 #include "bfsim/app/generate.hpp"
 #include "bfsim/sim/prepare.hpp"
 #include "bfsim/sim/simulate.hpp"
-#include "bfsim/spec/error.hpp"
+#include "bfsim/core/error.hpp"
 #include "observe.hpp"
 #include "support.hpp"
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bfsim/app/expect.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 

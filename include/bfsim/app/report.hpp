@@ -5,9 +5,9 @@
 
 #include <optional>
 
-#include "bfsim/model/formation.hpp"
-#include "bfsim/model/motion.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/formation/formation.hpp"
+#include "bfsim/formation/motion.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "bfsim/spec/error.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/core/error.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 

@@ -8,9 +8,9 @@
 #include <span>
 #include <vector>
 
-#include "bfsim/model/bearing.hpp"
+#include "bfsim/core/bearing.hpp"
 #include "bfsim/sensing/measurement.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 

@@ -1,5 +1,6 @@
 // Laws by name. `controller.law` in a scenario names an entry; the built-ins (finite_time,
-// proportional) are always there, and a program can add its own before it loads scenarios:
+// proportional, tracking) are always there, and a program can add its own before it loads
+// scenarios:
 //
 //   bfsim::register_law("my_law", [](const bfsim::LawDesign& d) {
 //     return std::make_unique<MyLaw>(d);

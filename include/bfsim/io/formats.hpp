@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 

@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "bfsim/control/law.hpp"
-#include "bfsim/model/formation.hpp"
-#include "bfsim/model/motion.hpp"
+#include "bfsim/formation/formation.hpp"
+#include "bfsim/formation/motion.hpp"
 #include "bfsim/physics/motor.hpp"
 #include "bfsim/sensing/sensor.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 
@@ -42,7 +42,7 @@ struct ModelOptions {
 // The design data a law is made with (control/law.hpp): gains, d, followers, U_i.
 LawDesign law_design(const Scenario& sc, const Formation& f);
 
-// Validates the scenario (spec/validate.hpp), builds the formation and the law. A non-unique
+// Validates the scenario (scenario/validate.hpp), builds the formation and the law. A non-unique
 // formation is refused (InputError) unless allowed.
 Model make_model(Scenario sc, const ModelOptions& opt);
 Model make_model(Scenario sc, bool allow_nonunique = false);

@@ -2,7 +2,7 @@
 // commanded velocity v_cmd = S_i u_i. First-order tracking with time constant tau, saturated.
 #pragma once
 
-#include "bfsim/model/bearing.hpp"
+#include "bfsim/core/vec.hpp"
 
 namespace bfsim {
 

@@ -1,6 +1,6 @@
 // The physics world: a Bullet (double precision) rigid-body world hosting the robots, each with
-// its own shape (sphere, upright cylinder, axis-aligned box) and body kind (static, kinematic,
-// dynamic: spec/scenario.hpp). d = 2: bodies are confined to the plane z = 0 by Bullet's linear
+// its own shape (sphere, upright cylinder, axis-aligned box, mesh: its convex hull) and body kind (static, kinematic,
+// dynamic: scenario/scenario.hpp). d = 2: bodies are confined to the plane z = 0 by Bullet's linear
 // factor (no ground, so no friction can eat the command). No gravity; no rotation (angular
 // factor 0: the robots are omnidirectional). Bullet types stay inside.
 #pragma once
@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
-#include "bfsim/model/bearing.hpp"
-#include "bfsim/sensing/sensor.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/core/vec.hpp"
+#include "bfsim/physics/query.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "bfsim/io/run_folder.hpp"
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 

@@ -5,7 +5,7 @@
 
 #include <optional>
 
-#include "bfsim/model/bearing.hpp"
+#include "bfsim/core/bearing.hpp"
 
 namespace bfsim {
 

@@ -1,8 +1,8 @@
 // Bearing noise on the unit circle and sphere, drawn from a seeded stream.
 #pragma once
 
-#include "bfsim/model/bearing.hpp"
-#include "bfsim/sim/random.hpp"
+#include "bfsim/core/bearing.hpp"
+#include "bfsim/core/random.hpp"
 
 namespace bfsim {
 

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "bfsim/spec/scenario.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
 

@@ -12,7 +12,7 @@
 #include "bfsim/sensing/sensor.hpp"
 #include "bfsim/sim/clearance.hpp"
 #include "bfsim/sim/events.hpp"
-#include "bfsim/sim/random.hpp"
+#include "bfsim/core/random.hpp"
 
 namespace bfsim {
 

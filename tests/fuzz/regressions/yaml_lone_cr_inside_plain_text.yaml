@@ -1,2 +1,3 @@
 name# A 30-robot gridNULLx 5, s:ߏ
-dimensionpachosea-NULLing graphiag?nal, so with occluson 
+dimensionpachosea-NULLing graphiag?nal, so with occlus
+on 

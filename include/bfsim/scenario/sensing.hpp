@@ -1,0 +1,52 @@
+// The scenario's sensing and disturbance blocks (schema v1 additions, every field optional):
+// what a follower's camera gives its law, and the external forces on the bodies. Absent blocks
+// mean the paper's assumptions: exact bearings to every graph neighbour, no forces.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace bfsim {
+
+enum class NoiseModel { none, vmf, angle };
+enum class Switching { none, nearest };
+
+struct SensingSpec {
+  NoiseModel noise = NoiseModel::none;
+  double kappa = 0;      // von Mises-Fisher concentration (noise: vmf); d = 2: von Mises on the angle
+  double sigma_deg = 0;  // [deg] angle noise standard deviation (noise: angle)
+  double bias_deg = 0;   // [deg] constant rotation of every reading (d = 2; d = 3: about z)
+  double dropout = 0;    // probability a reading is missing, per edge and tick
+  double latency = 0;    // [s] readings are this old: a whole multiple of controller.tick
+  double range_min = 0;  // [m] sensing distance, centre to centre
+  double range_max = std::numeric_limits<double>::infinity();
+  double fov_deg = 360;  // [deg] field of view centred on each robot's heading
+  bool occlusion = false;  // another robot's body on the line of sight hides the neighbour
+  Switching switching = Switching::none;  // Remark 3: gain visible neighbours when own are hidden
+  int min_neighbours = 1;                 // for switching
+
+  bool present = false;  // the scenario has a sensing block (outputs gain the sensing columns)
+};
+
+const char* to_string(NoiseModel m);  // none | vmf | angle
+const char* to_string(Switching s);   // none | nearest
+
+enum class DisturbanceKind { constant, step, impulse, sine, white };
+const char* to_string(DisturbanceKind k);
+
+// An external force on follower bodies, applied in Bullet every physics step.
+struct DisturbanceSpec {
+  DisturbanceKind kind = DisturbanceKind::constant;
+  std::vector<int> robots;  // robot indices; empty: every follower ("robots: all")
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();      // [N] constant, step
+  double from = 0, until = std::numeric_limits<double>::infinity();  // [s] step (and others' window)
+  double t = 0;                                         // [s] impulse time
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();    // [N s] impulse
+  Eigen::Vector3d amplitude = Eigen::Vector3d::Zero();  // [N] sine
+  double period = 1;                                    // [s] sine
+  double sigma = 0;                                     // [N] white, per axis, seeded
+};
+
+}  // namespace bfsim
