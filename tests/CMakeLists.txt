@@ -16,6 +16,7 @@ add_executable(bfsim_tests
   formation/test_diagnose.cpp
   model/test_model.cpp
   physics/test_motor.cpp
+  physics/test_dynamics.cpp
   physics/test_world.cpp
   sensing/test_sensor.cpp
   sensing/test_noise.cpp

@@ -42,6 +42,12 @@ const char* to_string(BodyKind k) {
   }
   return "dynamic";
 }
+const char* to_string(DynamicsKind k) {
+  switch (k) {
+    case DynamicsKind::omni: return "omni";
+  }
+  return "omni";
+}
 const char* to_string(Shape sh) {
   switch (sh) {
     case Shape::sphere: return "sphere";
@@ -902,7 +908,7 @@ RobotSpec read_robot(const Context& ctx, const YNode& n, std::size_t idx, int d)
   const MapReader m(ctx, n, valid_identifier(r.name) ? "robots." + r.name : fallback,
                     {"name", "role", "start", "target", "S", "S_model", "mass", "body", "shape",
                      "radius", "size", "heading", "max_speed", "mesh", "max_force", "motor_tau",
-                     "color", "motion", "start_velocity"});
+                     "color", "motion", "start_velocity", "dynamics"});
   const YNode role = m.required("role");
   const std::string role_s = as_string(ctx, role, m.path("role"));
   if (role_s == "leader") {
@@ -967,6 +973,19 @@ RobotSpec read_robot(const Context& ctx, const YNode& n, std::size_t idx, int d)
     }
   }
   if (const YNode ms = m.optional("max_speed")) r.max_speed = as_number_or_inf(ctx, ms, m.path("max_speed"));
+  if (const YNode dy = m.optional("dynamics")) {
+    const MapReader dm(ctx, dy, m.path("dynamics"), {"kind"});
+    const YNode k = dm.required("kind");
+    const std::string kind = as_string(ctx, k, dm.path("kind"));
+    bool known = false;
+    for (const DynamicsKind dk : {DynamicsKind::omni}) {
+      if (kind == to_string(dk)) {
+        r.dynamics = dk;
+        known = true;
+      }
+    }
+    if (!known) ctx.fail(k, dm.path("kind"), "unknown dynamics kind " + quoted(kind) + "; expected one of: omni");
+  }
   if (const YNode me = m.optional("mesh")) {
     ctx.note(me, m.path("mesh"));
     r.mesh = resolve_mesh_path(ctx.file(), as_string(ctx, me, m.path("mesh")));
@@ -1331,6 +1350,10 @@ std::string scenario_yaml(const Scenario& sc) {
       }
     }
     if (std::isfinite(r.max_speed)) y << YAML::Key << "max_speed" << YAML::Value << r.max_speed;
+    if (r.dynamics != DynamicsKind::omni) {  // the default is not written (scenario.yaml as before)
+      y << YAML::Key << "dynamics" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "kind"
+        << YAML::Value << to_string(r.dynamics) << YAML::EndMap;
+    }
     // Body fields only when given: runs that use none keep a byte-identical scenario.yaml.
     if (r.body) y << YAML::Key << "body" << YAML::Value << to_string(*r.body);
     if (r.shape) y << YAML::Key << "shape" << YAML::Value << to_string(*r.shape);

@@ -16,19 +16,9 @@ void initial_motion(const Scenario& sc, bool leaders_move, std::vector<Vec3>& p_
 
 struct Engine {
   Engine(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W)
-      : world(sc, p_W, v_W), monitor(sc, p_W) {
-    plant.reserve(sc.robots.size());
-    for (const RobotSpec& r : sc.robots) plant.push_back({r.S, r.max_speed});
-  }
+      : world(sc, p_W, v_W), monitor(sc, p_W) {}
   World world;
   ClearanceMonitor monitor;
-  // Per robot, the two fields of its RobotSpec the control tick reads for every follower at every
-  // tick, packed (a RobotSpec spans several cache lines and these two sit in different ones).
-  struct Plant {
-    Vec3 S;            // diagonal of S_i, eq. (7)
-    double max_speed;  // [m/s] cap on the commanded speed
-  };
-  std::vector<Plant> plant;
 };
 
 // The loop's stages, for control_tick / physics_step (src/sim/step.cpp) and for simulate's

@@ -1,5 +1,7 @@
 #include "bfsim/sim/state.hpp"
 
+#include <cmath>
+
 #include "engine.hpp"
 
 namespace bfsim {
@@ -33,6 +35,12 @@ State::State(const Model& m) : rng(m.scenario.seed) {
   const int n = m.formation.n;
   detail::initial_motion(m.scenario, m.moving != nullptr, p_W, v_W);
   p_star_W = m.formation.p_star_W;
+  yaw.assign(n, 0.0);
+  if (m.scenario.dimension == 2) {
+    for (int i = 0; i < n; ++i) {
+      if (const auto& h = m.scenario.robots[i].heading) yaw[i] = std::atan2(h->y(), h->x());
+    }
+  }
   law_memory.assign(m.formation.followers.size() * static_cast<std::size_t>(m.law->memory_size()), 0.0);
   u.assign(n, Vec3::Zero());
   v_cmd_W.assign(n, Vec3::Zero());

@@ -67,13 +67,8 @@ void detail::Stages::command(const Model& m, State& s, SideThread* side) {
                         : m.law->command(static_cast<int>(slot), measured, t);
     if (f.d == 2) u.z() = 0;
     s.u[i] = u;
-    const detail::Engine::Plant& plant = eng.plant[i];
-    Vec3 v = plant.S.cwiseProduct(u);
-    const double cap = plant.max_speed;
-    if (cap < std::numeric_limits<double>::infinity() && v.norm() > cap) {
-      v *= cap / v.norm();  // the motor cannot be commanded faster
-    }
-    s.v_cmd_W[i] = v;
+    // The plant (physics/dynamics.hpp) maps u_i to what its drive tracks: S_i u_i for omni.
+    s.v_cmd_W[i] = plant_command(m.plants[i], u, {s.v_W[i], s.yaw[i]});
   }
   // Motor saturation over the control period that just ended.
   for (int i : m.driven) {
@@ -158,7 +153,7 @@ void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Ve
   const int n = m.formation.n;
   const double dt = m.scenario.physics.step;
   for (int i : m.driven) {
-    const MotorOutput out = motor_force(m.motors[i], s.v_cmd_W[i], v_W[i]);
+    const MotorOutput out = plant_drive(m.plants[i], s.v_cmd_W[i], {v_W[i], s.yaw[i]});
     s.force_W_[i] = out.force_W;
     if (out.saturated) s.saturated_now_[i] = true;
   }

@@ -1,6 +1,6 @@
 // The Model: everything about a run that never changes while it runs — the validated scenario,
 // the formation derived from it (graph, g*, B_ff, conditions), the sensor model, the control
-// law, the motors. Immutable and shared by every State made from it; a State holds no pointer
+// law, the plants (dynamics and motors). Immutable and shared by every State made from it; a State holds no pointer
 // or reference into it.
 #pragma once
 
@@ -10,7 +10,7 @@
 #include "bfsim/control/law.hpp"
 #include "bfsim/formation/formation.hpp"
 #include "bfsim/formation/motion.hpp"
-#include "bfsim/physics/motor.hpp"
+#include "bfsim/physics/dynamics.hpp"
 #include "bfsim/sensing/sensor.hpp"
 #include "bfsim/scenario/scenario.hpp"
 
@@ -21,7 +21,7 @@ struct Model {
   Formation formation;
   std::shared_ptr<const SensorModel> sensor;
   std::shared_ptr<const ControlLaw> law;
-  std::vector<MotorSpec> motors;  // per robot (used by dynamic bodies)
+  std::vector<Plant> plants;      // per robot: its dynamics (used by dynamic bodies)
   std::vector<int> driven;        // robots with a velocity motor: the dynamic bodies
   long steps_per_tick = 1;        // physics steps per control tick
   long ticks = 0;                 // control ticks after t = 0; the run records ticks 0..ticks

@@ -26,10 +26,14 @@ enum class Role { leader, follower };
 // their velocity motors and pushed by contacts.
 enum class BodyKind { static_body, kinematic, dynamic };
 enum class Shape { sphere, cylinder, box, mesh };
+// A follower's dynamics (its plant, physics/dynamics.hpp): how its drive turns u_i into motion.
+// omni: the paper's p_i' = S_i u_i on a force-limited omnidirectional velocity motor (default).
+enum class DynamicsKind { omni };
 
 const char* to_string(Role r);
 const char* to_string(BodyKind k);  // static | kinematic | dynamic
 const char* to_string(Shape s);     // sphere | cylinder | box | mesh
+const char* to_string(DynamicsKind k);  // omni
 
 // The built-in laws' names; controller.law may name any law in the registry (control/registry.hpp).
 inline constexpr const char* kFiniteTimeLaw = "finite_time";
@@ -86,6 +90,7 @@ struct RobotSpec {
   // Sensing and drive (optional).
   std::optional<Vec3> heading;   // camera axis, unit (d = 2: from `heading: DEG`); default +x
   double max_speed = std::numeric_limits<double>::infinity();  // [m/s] cap on the commanded speed
+  DynamicsKind dynamics = DynamicsKind::omni;  // `dynamics: {kind: omni}` (followers)
   std::optional<double> max_force;  // [N] per axis; default physics.max_force
   std::optional<double> motor_tau;  // [s] velocity-motor time constant; default physics.motor_tau
   // Motion (optional): a leader's path; a follower's velocity at t = 0.

@@ -49,6 +49,8 @@ class State {
   long tick = 0;  // control ticks taken (the next tick has index `tick`)
   double t = 0;   // [s] = step * physics.step
   std::vector<Vec3> p_W, v_W;   // [m], [m/s] per robot
+  std::vector<double> yaw;      // [rad] per robot: its orientation about z (d = 2: the heading's
+                                // angle from +x; d = 3: 0). Constant for omni robots
   std::vector<Vec3> u;          // control input u_i per robot (zero for leaders), eq. (9)
   std::vector<Vec3> v_cmd_W;    // [m/s] commanded velocity S_i u_i
   std::vector<bool> saturated;  // motor hit max_force during the last control period

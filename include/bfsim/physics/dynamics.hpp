@@ -1,0 +1,53 @@
+// Follower dynamics (a robot's plant): how its drive turns the law's single-integrator input u_i
+// into motion. One kind per entry of DynamicsKind (scenario.hpp, `robots[].dynamics.kind`):
+//   omni  the paper's p_i' = S_i u_i (eq. (7)) on a force-limited omnidirectional velocity motor:
+//         v_cmd = S_i u_i capped at max_speed, F = m (v_cmd - v) / tau per axis, clipped.
+// A new kind is an enum entry, a case in each of plant_command() and plant_drive() below, and
+// its own file (src/physics/<kind>.cpp); the compiler (-Wswitch, no default) names a switch
+// that misses it. The plant sees the robot's own motion (velocity, yaw), never its neighbours.
+#pragma once
+
+#include "bfsim/core/vec.hpp"
+#include "bfsim/physics/motor.hpp"
+#include "bfsim/scenario/scenario.hpp"
+
+namespace bfsim {
+
+// A follower's plant, resolved from its RobotSpec once (Model::plants).
+struct Plant {
+  DynamicsKind kind = DynamicsKind::omni;
+  Vec3 S = Vec3::Ones();   // diagonal of S_i, eq. (7)
+  double max_speed = 0;    // [m/s] cap on the commanded speed (infinity: none)
+  MotorSpec motor;         // the drive's mass, time constant and force limit
+};
+
+// The robot's own motion, as its drive senses it.
+struct PlantState {
+  Vec3 v_W = Vec3::Zero();  // [m/s]
+  double yaw = 0;           // [rad] about z (d = 2; 0 in d = 3)
+};
+
+Plant make_plant(const Scenario& sc, int i);
+
+namespace omni {
+Vec3 command(const Plant& p, const Vec3& u);
+}  // namespace omni
+
+// At each control tick: the velocity the drive tracks until the next tick.
+inline Vec3 plant_command(const Plant& p, const Vec3& u, const PlantState& st) {
+  (void)st;
+  switch (p.kind) {
+    case DynamicsKind::omni: return omni::command(p, u);
+  }
+  return omni::command(p, u);  // not reached
+}
+
+// Each physics step: the drive's force toward the held command.
+inline MotorOutput plant_drive(const Plant& p, const Vec3& v_cmd_W, const PlantState& st) {
+  switch (p.kind) {
+    case DynamicsKind::omni: return motor_force(p.motor, v_cmd_W, st.v_W);
+  }
+  return motor_force(p.motor, v_cmd_W, st.v_W);  // not reached
+}
+
+}  // namespace bfsim
