@@ -27,6 +27,7 @@ add_executable(bfsim_tests
   sim/test_prepare.cpp
   sim/test_random.cpp
   sim/test_moving_leaders.cpp
+  sim/test_step.cpp
   io/test_formats.cpp
   io/test_recorder.cpp
   io/test_run_folder.cpp

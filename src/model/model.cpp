@@ -26,6 +26,29 @@ LawDesign law_design(const Scenario& sc, const Formation& f) {
   return d;
 }
 
+namespace {
+
+// [steps] how far from a grid point x = tau / h still counts as on it: 1e-9, plus more than the
+// rounding of a typed tau and h and their quotient (~2e-16 |x|) for long runs (up to 1e10 steps).
+double on_grid_slack(double x) { return 1e-9 + 1e-13 * std::abs(x); }
+
+long clamp_index(double k) {  // k integral or +-inf (validate() refuses a NaN time)
+  constexpr double never = static_cast<double>(kNever);
+  return k >= never ? kNever : k <= -never ? -kNever : static_cast<long>(k);
+}
+
+}  // namespace
+
+long first_index_at(double tau, double h) {
+  const double x = tau / h;
+  return clamp_index(std::isinf(x) ? x : std::ceil(x - on_grid_slack(x)));
+}
+
+long last_index_at(double tau, double h) {
+  const double x = tau / h;
+  return clamp_index(std::isinf(x) ? x : std::floor(x + on_grid_slack(x)));
+}
+
 namespace detail {
 
 Model make_model_alongside(Scenario sc, const ModelOptions& opt, const std::function<void(const Scenario&)>& alongside) {
@@ -71,9 +94,15 @@ Model make_model_alongside(Scenario sc, const ModelOptions& opt, const std::func
   }
   m.steps_per_tick = sc.ticks_per_step_ratio();
   const double tick = sc.controller.tick;
-  m.ticks = static_cast<long>(std::floor(sc.duration / tick + 1e-9));
-  const long kT = static_cast<long>(std::ceil(sc.controller.T / tick - 1e-9));
+  m.ticks = last_index_at(sc.duration, tick);
+  const long kT = first_index_at(sc.controller.T, tick);
   m.tick_at_T = kT <= m.ticks ? kT : -1;
+  const double kT1 = std::round((sc.controller.T - 1.0) / tick);  // nearest: a figure, not an event
+  m.tick_at_T_minus_1 = kT1 >= 0 && kT1 <= static_cast<double>(m.ticks) ? static_cast<long>(kT1) : -1;
+  const double dt = sc.physics.step;
+  for (const DisturbanceSpec& d : sc.disturbances) {
+    m.disturbance_steps.push_back({first_index_at(d.from, dt), first_index_at(d.until, dt), first_index_at(d.t, dt)});
+  }
   if (side.valid()) side.get();
   m.scenario = std::move(sc);
   return m;

@@ -204,8 +204,8 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
     }
     if (k == m.tick_at_T) sum.error_at_T = error;
     if (m.tick_at_T > 0 && k == m.tick_at_T - 1) sum.control_norm_T_minus_tick = u_norm;
-    if (std::abs(t - (c.T - 1.0)) < 0.5 * c.tick) sum.control_norm_T_minus_1 = u_norm;
-    if (finite_time && k > 0 && t < c.T - 1e-9 * c.T && delta0 > 0) {
+    if (k == m.tick_at_T_minus_1) sum.control_norm_T_minus_1 = u_norm;
+    if (finite_time && k > 0 && (m.tick_at_T < 0 || k < m.tick_at_T) && delta0 > 0) {
       // Bound (21) as printed and with the square roots the proof gives.
       const double mu_t = mu(c, t);
       const double printed = std::exp(-m.formation.a_bar * t) * std::pow(mu_t, -m.formation.b_bar) * delta0;

@@ -112,30 +112,34 @@ void detail::Stages::monitor(const Model& m, State& s) {
 
 namespace {
 
-// External forces of the scenario's disturbances on robot i during the step from t to t + dt.
+// External forces of the scenario's disturbances during physics step `step` (from t = step dt to
+// (step + 1) dt). Their windows are step indices (Model::disturbance_steps): an impulse acts in
+// exactly one step, and `impulse` gains exactly its norm.
 void add_disturbances(const Model& m, RandomStreams& rng, std::vector<Vec3>& force_W, double& impulse,
-                      double t, double dt) {
+                      long step, double dt) {
   const Scenario& sc = m.scenario;
-  for (const DisturbanceSpec& d : sc.disturbances) {
+  const double t = static_cast<double>(step) * dt;
+  for (std::size_t k = 0; k < sc.disturbances.size(); ++k) {
+    const DisturbanceSpec& d = sc.disturbances[k];
+    const DisturbanceSteps& at = m.disturbance_steps[k];
+    const bool window = step >= at.from && step < at.until;
+    if (d.kind == DisturbanceKind::impulse ? step != at.at : !window) continue;
     auto apply = [&](int i) {
       if (sc.body_of(i) != BodyKind::dynamic) return;
       Vec3 F = Vec3::Zero();
-      const bool window = t >= d.from && t < d.until;
       switch (d.kind) {
         case DisturbanceKind::constant:
-        case DisturbanceKind::step:
-          if (window) F = d.force;
-          break;
-        case DisturbanceKind::impulse:
-          if (d.t >= t && d.t < t + dt) F = d.impulse / dt;  // the whole impulse in one step
-          break;
-        case DisturbanceKind::sine:
-          if (window) F = d.amplitude * std::sin(2 * std::numbers::pi * t / d.period);
-          break;
+        case DisturbanceKind::step: F = d.force; break;
+        case DisturbanceKind::impulse: {
+          Vec3 J = d.impulse;
+          if (sc.dimension == 2) J.z() = 0;
+          force_W[i] += J / dt;  // the whole impulse in one step
+          impulse += J.norm();   // not |J / dt| dt, which may differ from |J| in the last bit
+          return;
+        }
+        case DisturbanceKind::sine: F = d.amplitude * std::sin(2 * std::numbers::pi * t / d.period); break;
         case DisturbanceKind::white:
-          if (window) {
-            for (int a = 0; a < sc.dimension; ++a) F[a] = d.sigma * rng.normal(Stream::disturbance);
-          }
+          for (int a = 0; a < sc.dimension; ++a) F[a] = d.sigma * rng.normal(Stream::disturbance);
           break;
       }
       if (sc.dimension == 2) F.z() = 0;
@@ -163,7 +167,7 @@ void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Ve
     if (out.saturated) s.saturated_now_[i] = true;
   }
   if (!m.scenario.disturbances.empty()) {
-    add_disturbances(m, s.rng, s.force_W_, impulse, static_cast<double>(step) * dt, dt);
+    add_disturbances(m, s.rng, s.force_W_, impulse, step, dt);
   }
   if (m.moving) {
     // Kinematic leaders: placed on their paths at the end of this step; Bullet derives their

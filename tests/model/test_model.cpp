@@ -2,10 +2,15 @@
 // alone; the physics then accelerates each robot as its own motor says.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <utility>
 
 #include "bfsim/model/model.hpp"
 #include "bfsim/sim/state.hpp"
 #include "bfsim/sim/step.hpp"
+#include "support.hpp"
 
 using namespace bfsim;
 
@@ -76,4 +81,38 @@ TEST_CASE("a low max_force saturates and accelerates at F/m, a long motor_tau la
   // 1 - exp(-0.1 / 0.2) = 39 % of it.
   CHECK((s.v_W[3] - s.v_cmd_W[3]).norm() < 0.05 * s.v_cmd_W[3].norm());
   CHECK(s.v_W[4].norm() / s.v_cmd_W[4].norm() == Approx(1 - std::exp(-0.1 / 0.2)).margin(0.03));
+}
+
+TEST_CASE("regression: a scheduled time is the first step from it, at every ordinary time", "[model][timing]") {
+  // tau = j ms as a user types it ("1.130"), steps of 5, 1 and 3 ms and ticks of 10 ms: the index
+  // is ceil(j / h) in integers, whichever way tau / h rounds in floating point.
+  int wrong = 0;
+  const std::pair<long, const char*> grids[] = {{5, "0.005"}, {1, "0.001"}, {3, "0.003"}, {10, "0.01"}};
+  for (const auto& [h_ms, h_typed] : grids) {
+    const double h = std::stod(h_typed);
+    for (long j = 0; j <= 60000; ++j) {
+      char tau[32];
+      std::snprintf(tau, sizeof tau, "%ld.%03ld", j / 1000, j % 1000);
+      const long first = (j + h_ms - 1) / h_ms, last = j / h_ms;
+      if (first_index_at(std::stod(tau), h) != first || last_index_at(std::stod(tau), h) != last) {
+        ++wrong;
+        UNSCOPED_INFO(tau << " s on " << h << " s: " << first_index_at(std::stod(tau), h) << ", "
+                          << last_index_at(std::stod(tau), h) << " not " << first << ", " << last);
+      }
+    }
+  }
+  CHECK(wrong == 0);
+  CHECK(first_index_at(0.0312, 0.005) == 7);  // off the grid: the next step
+  CHECK(first_index_at(-0.0312, 0.005) == -6);
+  CHECK(first_index_at(std::numeric_limits<double>::infinity(), 0.005) == kNever);
+  CHECK(first_index_at(1e300, 0.005) == kNever);
+  CHECK(last_index_at(-std::numeric_limits<double>::infinity(), 0.005) == -kNever);
+  // The Model converts once: the wind scenario's kick at 10 s is step 2000 of 5 ms.
+  const Model m = make_model(load_scenario(test::source_path("scenarios/wind.yaml")));
+  REQUIRE(m.disturbance_steps.size() == 2);
+  CHECK(m.disturbance_steps[1].at == 2000);
+  CHECK(m.disturbance_steps[0].from == 0);
+  CHECK(m.disturbance_steps[0].until == kNever);
+  CHECK(m.tick_at_T == 5000);
+  CHECK(m.tick_at_T_minus_1 == 4900);
 }

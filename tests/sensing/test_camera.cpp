@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <numbers>
@@ -10,6 +11,7 @@
 
 #include "bfsim/physics/world.hpp"
 #include "bfsim/sim/simulate.hpp"
+#include "bfsim/sim/step.hpp"
 
 using namespace bfsim;
 
@@ -181,6 +183,42 @@ TEST_CASE("latency delays readings by exactly the set number of ticks", "[camera
   }
   for (int k = 6; k < 30; ++k) {
     for (int e = 0; e < 2; ++e) CHECK((seen_b[k][e] - truth[k - 5][e]).norm() < 1e-12);
+  }
+}
+
+TEST_CASE("regression: a latency of d seconds delays readings by exactly round(d / tick) ticks", "[camera][timing]") {
+  // d = L tick for L = 1..30 as a user types it ("0.27", "0.081"), with ticks of 10 ms and 3 ms:
+  // the reading at tick k is the true bearing at tick max(0, k - L), never one tick off.
+  for (const long tick_us : {10000L, 3000L}) {
+    for (long L = 1; L <= 30; ++L) {
+      char d[32];
+      std::snprintf(d, sizeof d, "0.%03ld", L * tick_us / 1000);
+      INFO("tick " << tick_us << " us, latency " << d << " s");
+      Scenario sc = team(2, {Vec3(3, 0, 0), Vec3(0, 3, 0)});
+      sc.robots[0].target_W = Vec3(1, 1, 0);
+      sc.physics.step = 0.001;
+      sc.controller.tick = static_cast<double>(tick_us) * 1e-6;
+      sc.sensing.latency = std::stod(d);
+      const Model m = make_model(sc, true);
+      State s(m);
+      std::vector<std::vector<Vec3>> truth, seen;
+      for (long k = 0; k < L + 4; ++k) {
+        std::vector<Vec3> g;
+        for (int j : {1, 2}) g.push_back((s.p_W[j] - s.p_W[0]).normalized());
+        truth.push_back(g);
+        control_tick(m, s);
+        g.clear();
+        for (const Measurement& ms : s.measured()[0]) g.push_back(ms.g->g());
+        seen.push_back(g);
+        for (long p = 0; p < m.steps_per_tick; ++p) physics_step(m, s);
+      }
+      int wrong = 0;
+      for (long k = 0; k < L + 4; ++k) {
+        for (int e = 0; e < 2; ++e) wrong += (seen[k][e] - truth[std::max(0L, k - L)][e]).norm() > 1e-12;
+      }
+      CHECK(wrong == 0);
+      CHECK((truth[1][0] - truth[0][0]).norm() > 1e-9);  // F moves: one tick off would show
+    }
   }
 }
 

@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "bfsim/model/motion.hpp"
 #include "bfsim/sim/simulate.hpp"
@@ -168,4 +170,68 @@ TEST_CASE("Moving leaders need a unique formation even with allow_nonunique") {
   CHECK_THROWS_WITH(make_model(sc, true), Catch::Contains("moving leaders need a unique target formation"));
   // Without motion the same team may still be simulated when allowed.
   CHECK_NOTHROW(make_model(load_scenario(test::source_path("scenarios/square_nonunique.yaml")), true));
+}
+
+TEST_CASE("regression: maneuver from/until and waypoint times at ordinary times switch at the first step from them",
+          "[timing]") {
+  // Leader paths are continuous functions of t = k dt (README "Scheduled times"): no boundary can
+  // be passed twice or skipped. With from = 0.01 j s (j = 1..300, until 0.5 s later) and 5 or 1
+  // ms steps, the leader is still at its start at step k_from = from / dt (to rounding), has moved
+  // exactly v dt at k_from + 1, reaches its end at k_until and holds it; with 3 ms steps (times off
+  // the grid) it has moved v (k dt - from) at the first step k from `from`.
+  const Scenario base = convoy();
+  const int L = 0;  // L1 (the maneuver replaces the leaders' own motion)
+  const Vec3 v(0.1, -0.05, 0);
+  for (const long dt_us : {5000L, 1000L, 3000L}) {
+    INFO("dt " << dt_us << " us");
+    const double dt = static_cast<double>(dt_us) * 1e-6;
+    int wrong = 0;
+    for (long j = 1; j <= 300; ++j) {
+      Scenario sc = base;
+      for (RobotSpec& r : sc.robots) r.motion = {};
+      sc.maneuver.present = true;
+      sc.maneuver.translate_W = v;
+      const long from_us = 10000 * j, until_us = from_us + 500000;
+      auto typed = [](long us) {  // the double a user's "1.13" is
+        char b[32];
+        std::snprintf(b, sizeof b, "%ld.%02ld", us / 1000000, us / 10000 % 100);
+        return std::stod(b);
+      };
+      sc.maneuver.from = typed(from_us);
+      sc.maneuver.until = typed(until_us);
+      const long k_from = (from_us + dt_us - 1) / dt_us, k_until = (until_us + dt_us - 1) / dt_us;
+      const Vec3 p0 = sc.robots[L].start_W;
+      auto at = [&](long k) { return leader_position(sc, L, static_cast<double>(k) * dt); };
+      auto off = [&](const Vec3& p, const Vec3& want, long k) {
+        if ((p - want).norm() <= 1e-12) return;
+        ++wrong;
+        UNSCOPED_INFO("from " << sc.maneuver.from << ", step " << k << ": " << p.transpose() << " not " << want.transpose());
+      };
+      off(at(k_from - 1), p0, k_from - 1);
+      off(at(k_from), p0 + v * (static_cast<double>(k_from * dt_us - from_us) * 1e-6), k_from);
+      off(at(k_from + 1), p0 + v * (static_cast<double>((k_from + 1) * dt_us - from_us) * 1e-6), k_from + 1);
+      off(at(k_until - 1), p0 + v * (static_cast<double>((k_until - 1) * dt_us - from_us) * 1e-6), k_until - 1);
+      off(at(k_until), p0 + v * 0.5, k_until);
+      off(at(k_until + 7), p0 + v * 0.5, k_until + 7);
+    }
+    CHECK(wrong == 0);
+  }
+
+  // In the loop: a piecewise-linear waypoint path through 1.13 s and 2.27 s; the kinematic leader
+  // is at each waypoint at step 226 / 454 (5 ms) and turns there.
+  std::string y = test::read_text(test::source_path("scenarios/convoy.yaml"));
+  y = test::edit(y, "motion: {velocity: [0.2, 0]}}", "motion: {waypoints: [[0, [1, 0]], [1.13, [2, 0]], [2.27, [2, 1]]]}}");
+  const Model m = make_model(parse_scenario(y, "wp.yaml"));
+  REQUIRE(m.scenario.physics.step == 0.005);
+  State s(m);
+  std::vector<Vec3> p{s.p_W[L]};
+  for (long k = 0; k < 500; ++k) {
+    step(m, s);
+    p.push_back(s.p_W[L]);  // p[k]: at t = k dt
+  }
+  CHECK((p[226] - Vec3(2, 0, 0)).norm() <= 1e-12);
+  CHECK((p[454] - Vec3(2, 1, 0)).norm() <= 1e-12);
+  CHECK((p[226] - p[225] - Vec3(0.005 / 1.13, 0, 0)).norm() <= 1e-12);  // along x up to 1.13 s
+  CHECK((p[227] - p[226] - Vec3(0, 0.005 / 1.14, 0)).norm() <= 1e-12);  // along y after it
+  CHECK((p[455] - p[454]).norm() <= 1e-12);                              // held after the last
 }

@@ -16,6 +16,25 @@
 
 namespace bfsim {
 
+// The one rule for scheduled times (README "Scheduled times"). A time tau [s] on a grid of
+// spacing h [s] (physics steps, control ticks) is the first index k with k h >= tau, a tau within
+// 1e-9 steps of a grid point counting as on it: k = ceil(tau/h - e), e = 1e-9 + 1e-13 |tau/h|
+// (the second term covers the rounding of tau/h in long runs).
+// Computed once when the Model is built; the loop compares integer steps and ticks, never times
+// (a float comparison of tau with t = k h hits the step before or after when tau/h rounds the
+// other way: an impulse at t = 1.13 s with 5 ms steps was never applied, one at 10 s twice).
+// Clamped to +-kNever (tau = inf, or beyond any run).
+inline constexpr long kNever = 1L << 60;
+long first_index_at(double tau, double h);
+// The last index k with k h <= tau, same tolerance: k = floor(tau/h + e).
+long last_index_at(double tau, double h);
+
+// A disturbance's times as physics-step indices (first_index_at): it acts during the steps k with
+// from <= k < until (the step from t = k dt to (k + 1) dt); an impulse, during step `at` alone.
+struct DisturbanceSteps {
+  long from = 0, until = kNever, at = 0;
+};
+
 struct Model {
   Scenario scenario;
   Formation formation;
@@ -26,6 +45,8 @@ struct Model {
   long steps_per_tick = 1;        // physics steps per control tick
   long ticks = 0;                 // control ticks after t = 0; the run records ticks 0..ticks
   long tick_at_T = -1;            // first tick with t >= T, or -1 if the run ends before T
+  long tick_at_T_minus_1 = -1;    // the tick nearest T - 1 s (summary's control_norm_T_minus_1), or -1
+  std::vector<DisturbanceSteps> disturbance_steps;  // per scenario.disturbances[k]
   // Moving leaders (robots[].motion or a maneuver): p*(t) every tick; null when no leader moves.
   std::shared_ptr<const MovingTargets> moving;
   bool g_star_rotates = false;    // a rotating maneuver: the laws get g*(t) = R(t) g*(0)
