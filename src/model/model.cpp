@@ -98,10 +98,12 @@ Model make_model_alongside(Scenario sc, const ModelOptions& opt, const std::func
   const long kT = first_index_at(sc.controller.T, tick);
   m.tick_at_T = kT <= m.ticks ? kT : -1;
   const double kT1 = std::round((sc.controller.T - 1.0) / tick);  // nearest: a figure, not an event
-  m.tick_at_T_minus_1 = kT1 >= 0 && kT1 <= static_cast<double>(m.ticks) ? static_cast<long>(kT1) : -1;
+  const bool in_run = kT1 >= 0 && kT1 <= static_cast<double>(m.ticks);
+  m.tick_at_T_minus_1 = in_run ? static_cast<long>(kT1) : -1;
   const double dt = sc.physics.step;
   for (const DisturbanceSpec& d : sc.disturbances) {
-    m.disturbance_steps.push_back({first_index_at(d.from, dt), first_index_at(d.until, dt), first_index_at(d.t, dt)});
+    m.disturbance_steps.push_back(
+        {first_index_at(d.from, dt), first_index_at(d.until, dt), first_index_at(d.t, dt)});
   }
   if (side.valid()) side.get();
   m.scenario = std::move(sc);

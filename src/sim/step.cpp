@@ -115,8 +115,8 @@ namespace {
 // External forces of the scenario's disturbances during physics step `step` (from t = step dt to
 // (step + 1) dt). Their windows are step indices (Model::disturbance_steps): an impulse acts in
 // exactly one step, and `impulse` gains exactly its norm.
-void add_disturbances(const Model& m, RandomStreams& rng, std::vector<Vec3>& force_W, double& impulse,
-                      long step, double dt) {
+void add_disturbances(const Model& m, RandomStreams& rng, std::vector<Vec3>& force_W,
+                      double& impulse, long step, double dt) {
   const Scenario& sc = m.scenario;
   const double t = static_cast<double>(step) * dt;
   for (std::size_t k = 0; k < sc.disturbances.size(); ++k) {
@@ -129,7 +129,9 @@ void add_disturbances(const Model& m, RandomStreams& rng, std::vector<Vec3>& for
       Vec3 F = Vec3::Zero();
       switch (d.kind) {
         case DisturbanceKind::constant:
-        case DisturbanceKind::step: F = d.force; break;
+        case DisturbanceKind::step:
+          F = d.force;
+          break;
         case DisturbanceKind::impulse: {
           Vec3 J = d.impulse;
           if (sc.dimension == 2) J.z() = 0;
@@ -137,7 +139,9 @@ void add_disturbances(const Model& m, RandomStreams& rng, std::vector<Vec3>& for
           impulse += J.norm();   // not |J / dt| dt, which may differ from |J| in the last bit
           return;
         }
-        case DisturbanceKind::sine: F = d.amplitude * std::sin(2 * std::numbers::pi * t / d.period); break;
+        case DisturbanceKind::sine:
+          F = d.amplitude * std::sin(2 * std::numbers::pi * t / d.period);
+          break;
         case DisturbanceKind::white:
           for (int a = 0; a < sc.dimension; ++a) F[a] = d.sigma * rng.normal(Stream::disturbance);
           break;

@@ -83,7 +83,8 @@ TEST_CASE("a low max_force saturates and accelerates at F/m, a long motor_tau la
   CHECK(s.v_W[4].norm() / s.v_cmd_W[4].norm() == Approx(1 - std::exp(-0.1 / 0.2)).margin(0.03));
 }
 
-TEST_CASE("regression: a scheduled time is the first step from it, at every ordinary time", "[model][timing]") {
+TEST_CASE("regression: a scheduled time is the first step from it, at every ordinary time",
+          "[model][timing]") {
   // tau = j ms as a user types it ("1.130"), steps of 5, 1 and 3 ms and ticks of 10 ms: the index
   // is ceil(j / h) in integers, whichever way tau / h rounds in floating point.
   int wrong = 0;

@@ -186,7 +186,8 @@ TEST_CASE("latency delays readings by exactly the set number of ticks", "[camera
   }
 }
 
-TEST_CASE("regression: a latency of d seconds delays readings by exactly round(d / tick) ticks", "[camera][timing]") {
+TEST_CASE("regression: a latency of d seconds delays readings by exactly round(d / tick) ticks",
+          "[camera][timing]") {
   // d = L tick for L = 1..30 as a user types it ("0.27", "0.081"), with ticks of 10 ms and 3 ms:
   // the reading at tick k is the true bearing at tick max(0, k - L), never one tick off.
   for (const long tick_us : {10000L, 3000L}) {

@@ -172,7 +172,8 @@ TEST_CASE("Moving leaders need a unique formation even with allow_nonunique") {
   CHECK_NOTHROW(make_model(load_scenario(test::source_path("scenarios/square_nonunique.yaml")), true));
 }
 
-TEST_CASE("regression: maneuver from/until and waypoint times at ordinary times switch at the first step from them",
+TEST_CASE("regression: maneuver from/until and waypoint times at ordinary times switch at the first step "
+          "from them",
           "[timing]") {
   // Leader paths are continuous functions of t = k dt (README "Scheduled times"): no boundary can
   // be passed twice or skipped. With from = 0.01 j s (j = 1..300, until 0.5 s later) and 5 or 1
@@ -205,12 +206,14 @@ TEST_CASE("regression: maneuver from/until and waypoint times at ordinary times 
       auto off = [&](const Vec3& p, const Vec3& want, long k) {
         if ((p - want).norm() <= 1e-12) return;
         ++wrong;
-        UNSCOPED_INFO("from " << sc.maneuver.from << ", step " << k << ": " << p.transpose() << " not " << want.transpose());
+        UNSCOPED_INFO("from " << sc.maneuver.from << ", step " << k << ": " << p.transpose() << " not "
+                              << want.transpose());
       };
+      auto moved = [&](long k) { return Vec3(p0 + v * (static_cast<double>(k * dt_us - from_us) * 1e-6)); };
       off(at(k_from - 1), p0, k_from - 1);
-      off(at(k_from), p0 + v * (static_cast<double>(k_from * dt_us - from_us) * 1e-6), k_from);
-      off(at(k_from + 1), p0 + v * (static_cast<double>((k_from + 1) * dt_us - from_us) * 1e-6), k_from + 1);
-      off(at(k_until - 1), p0 + v * (static_cast<double>((k_until - 1) * dt_us - from_us) * 1e-6), k_until - 1);
+      off(at(k_from), moved(k_from), k_from);
+      off(at(k_from + 1), moved(k_from + 1), k_from + 1);
+      off(at(k_until - 1), moved(k_until - 1), k_until - 1);
       off(at(k_until), p0 + v * 0.5, k_until);
       off(at(k_until + 7), p0 + v * 0.5, k_until + 7);
     }
@@ -220,7 +223,8 @@ TEST_CASE("regression: maneuver from/until and waypoint times at ordinary times 
   // In the loop: a piecewise-linear waypoint path through 1.13 s and 2.27 s; the kinematic leader
   // is at each waypoint at step 226 / 454 (5 ms) and turns there.
   std::string y = test::read_text(test::source_path("scenarios/convoy.yaml"));
-  y = test::edit(y, "motion: {velocity: [0.2, 0]}}", "motion: {waypoints: [[0, [1, 0]], [1.13, [2, 0]], [2.27, [2, 1]]]}}");
+  y = test::edit(y, "motion: {velocity: [0.2, 0]}}",
+                 "motion: {waypoints: [[0, [1, 0]], [1.13, [2, 0]], [2.27, [2, 1]]]}}");
   const Model m = make_model(parse_scenario(y, "wp.yaml"));
   REQUIRE(m.scenario.physics.step == 0.005);
   State s(m);

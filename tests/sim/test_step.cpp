@@ -38,8 +38,8 @@ constexpr int kF = 2;  // the free robot
 // the disturbances change its velocity: F is a free body.
 Model free_robot(long dt_us, long duration_us, const std::string& disturbances) {
   const std::string y = "name: kicks\ndimension: 2\nduration: " + seconds(duration_us) +
-                        "\ncontroller: {law: finite_time, a: 2, b: 5, h: 6, T: 1, tick: " + seconds(2 * dt_us) +
-                        "}\nphysics: {step: " + seconds(dt_us) +
+                        "\ncontroller: {law: finite_time, a: 2, b: 5, h: 6, T: 1, tick: " +
+                        seconds(2 * dt_us) + "}\nphysics: {step: " + seconds(dt_us) +
                         "}\ncollision: {gamma: 0, radius: 0.2}\ngraph: complete\nrobots:\n"
                         "  - {name: L1, role: leader, start: [0, 0]}\n"
                         "  - {name: L2, role: leader, start: [4, 0]}\n"
@@ -79,8 +79,11 @@ TEST_CASE("regression: an impulse at an ordinary time is applied exactly once, a
     at_us.push_back(30000);
     const std::vector<long> after_end = {duration_us, 3500000};  // never applied, never counted
     std::string ds;
-    for (const long us : at_us) ds += "  - {kind: impulse, robots: [F], t: " + seconds(us) + ", impulse: [0, -0.001]}\n";
-    for (const long us : after_end) ds += "  - {kind: impulse, robots: [F], t: " + seconds(us) + ", impulse: [0, -0.001]}\n";
+    auto kick = [](long us) {
+      return "  - {kind: impulse, robots: [F], t: " + seconds(us) + ", impulse: [0, -0.001]}\n";
+    };
+    for (const long us : at_us) ds += kick(us);
+    for (const long us : after_end) ds += kick(us);
     const Model m = free_robot(dt_us, duration_us, ds);
     std::map<long, int> expected;  // step -> impulses in it
     for (const long us : at_us) ++expected[step_from(us, dt_us)];
@@ -110,7 +113,8 @@ TEST_CASE("regression: an impulse at an ordinary time is applied exactly once, a
   }
 }
 
-TEST_CASE("regression: step forces start and stop at the first step from their from and until", "[disturbance][timing]") {
+TEST_CASE("regression: step forces start and stop at the first step from their from and until",
+          "[disturbance][timing]") {
   // 300 step forces of 0.01 N, from 0.01 j s until 0.01 j + 0.5 s: in step k the robot gains
   // (number of windows holding k) x 0.01 N x dt.
   const double f = 0.01;
@@ -141,17 +145,20 @@ TEST_CASE("regression: step forces start and stop at the first step from their f
     }
     CHECK(wrong == 0);
     if (500000 % dt_us == 0) CHECK(active_steps == 300 * (500000 / dt_us));  // every window 0.5 s long
-    CHECK(simulate(m).disturbance_impulse_total == Approx(static_cast<double>(active_steps) * f * dt).epsilon(1e-9));  // 1e5 sums
+    const double total = static_cast<double>(active_steps) * f * dt;
+    CHECK(simulate(m).disturbance_impulse_total == Approx(total).epsilon(1e-9));  // 1e5 sums
   }
 }
 
-TEST_CASE("regression: a sine force acts in the steps of its window with the phase of t = k dt", "[disturbance][timing]") {
+TEST_CASE("regression: a sine force acts in the steps of its window with the phase of t = k dt",
+          "[disturbance][timing]") {
   // amplitude 0.02 N, period 0.37 s, from 0.027 until 2.27 s: the phase counts from t = 0 (with 9 ms
   // steps the old `t >= from` started it at step 4, not 3).
   for (const long dt_us : kSteps) {
     INFO("dt " << dt_us << " us");
-    const Model m = free_robot(
-        dt_us, 2500000, "  - {kind: sine, robots: [F], from: 0.027, until: 2.27, amplitude: [0, 0.02], period: 0.37}\n");
+    const Model m = free_robot(dt_us, 2500000,
+                               "  - {kind: sine, robots: [F], from: 0.027, until: 2.27, amplitude: [0, 0.02], "
+                               "period: 0.37}\n");
     const double dt = m.scenario.physics.step;
     const long from = step_from(27000, dt_us), until = step_from(2270000, dt_us);
     const std::vector<double> dv = dv_y(m);
@@ -159,7 +166,8 @@ TEST_CASE("regression: a sine force acts in the steps of its window with the pha
     for (std::size_t k = 0; k < dv.size(); ++k) {
       const long kk = static_cast<long>(k);
       const double t = static_cast<double>(kk) * dt;
-      const double want = kk >= from && kk < until ? 0.02 * std::sin(2 * std::numbers::pi * t / 0.37) * dt : 0.0;
+      const bool on = kk >= from && kk < until;
+      const double want = on ? 0.02 * std::sin(2 * std::numbers::pi * t / 0.37) * dt : 0.0;
       const bool ok = want == 0.0 ? dv[k] == 0.0 : std::abs(dv[k] - want) <= 1e-12 * std::abs(want) + 1e-18;
       if (!ok) {
         ++wrong;

@@ -45,7 +45,7 @@ struct Model {
   long steps_per_tick = 1;        // physics steps per control tick
   long ticks = 0;                 // control ticks after t = 0; the run records ticks 0..ticks
   long tick_at_T = -1;            // first tick with t >= T, or -1 if the run ends before T
-  long tick_at_T_minus_1 = -1;    // the tick nearest T - 1 s (summary's control_norm_T_minus_1), or -1
+  long tick_at_T_minus_1 = -1;    // the tick nearest T - 1 s (control_norm_T_minus_1), or -1
   std::vector<DisturbanceSteps> disturbance_steps;  // per scenario.disturbances[k]
   // Moving leaders (robots[].motion or a maneuver): p*(t) every tick; null when no leader moves.
   std::shared_ptr<const MovingTargets> moving;

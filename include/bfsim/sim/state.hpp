@@ -60,7 +60,8 @@ class State {
   SensorState sensor;           // the sensor model's memory
   RandomStreams rng;            // seeded by the scenario's seed, one stream per purpose
 
-  double disturbance_impulse = 0;  // [N s] sum of |external force| dt over robots and steps
+  // [N s] sum of |external force| dt over robots and steps; an impulse J adds |J| itself.
+  double disturbance_impulse = 0;
 
   // Per follower slot, what its sensors gave its law at the last tick.
   const std::vector<std::vector<Measurement>>& measured() const { return sensed_.measured; }
