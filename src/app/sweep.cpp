@@ -20,7 +20,9 @@
 #include "bfsim/io/files.hpp"
 #include "bfsim/model/model.hpp"
 #include "bfsim/sim/random.hpp"
+#include "bfsim/spec/limits.hpp"
 #include "bfsim/version.hpp"
+#include "spec/yaml_doc.hpp"
 #include "sweep_internal.hpp"
 
 namespace bfsim {
@@ -124,6 +126,7 @@ SweepSpec load_sweep(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::Load(buf.str());
+    yaml_doc::check_aliases(root, limits::kMaxYamlValues);  // flow_text() and the reader recurse
   } catch (const YAML::Exception& e) {
     const Location at = e.mark.is_null() ? Location{path, 0, 0}
                                          : Location{path, e.mark.line + 1, e.mark.column + 1};

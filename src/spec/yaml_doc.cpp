@@ -405,7 +405,61 @@ bool reference_decode(std::string_view text, T& out) {
 
 }  // namespace
 
+void check_aliases(const YAML::Node& root, std::size_t max_values) {
+  // The containers from the root to the node being walked, each with its next child.
+  struct Frame {
+    YAML::Node node;
+    YAML::const_iterator it, end;
+    bool value_next = false;  // a map's: its pair's value is next (the key was walked)
+  };
+  constexpr std::size_t kMaxDepth = 2000;  // yaml-cpp's own parser depth guard (DepthGuard)
+  std::vector<Frame> path;
+  std::size_t values = 0;
+  auto enter = [&](const YAML::Node& n) {
+    if (++values > max_values) {
+      throw YAML::ParserException(n.Mark(), "its aliases expand to more than " + std::to_string(max_values) +
+                                                " YAML values");
+    }
+    if (!n.IsSequence() && !n.IsMap()) return;
+    // Only a container can hold itself; identity, not equal content.
+    for (const Frame& f : path) {
+      if (f.node.is(n)) {
+        throw YAML::ParserException(n.Mark(), "a YAML alias inside this anchored value refers to it "
+                                              "(a value that would contain itself)");
+      }
+    }
+    if (path.size() >= kMaxDepth) {
+      throw YAML::ParserException(n.Mark(), "its aliases nest values more than " + std::to_string(kMaxDepth) +
+                                                " deep");
+    }
+    const YAML::Node& c = n;
+    path.push_back({n, c.begin(), c.end()});
+  };
+  if (!root.IsDefined()) return;
+  enter(root);
+  while (!path.empty()) {
+    Frame& f = path.back();
+    if (f.it == f.end) {
+      path.pop_back();
+      continue;
+    }
+    // Taken before enter(), which may move `f`; bound at construction (a yaml-cpp Node's
+    // assignment would write into the node it refers to).
+    const YAML::Node next = [&f]() -> YAML::Node {
+      if (f.node.IsSequence()) return *f.it++;
+      if (!f.value_next) {
+        f.value_next = true;
+        return f.it->first;
+      }
+      f.value_next = false;
+      return (f.it++)->second;
+    }();
+    enter(next);
+  }
+}
+
 Tree from_yaml_cpp(const YAML::Node& root) {
+  check_aliases(root, limits::kMaxYamlValues);
   Tree tree;
   if (root.IsDefined()) tree.set_root(copy_yaml_cpp(tree, root));
   return tree;

@@ -106,8 +106,16 @@ class Tree {
 std::optional<Tree> read_fast(std::string_view text);
 
 // A copy of a yaml-cpp tree (the reference reader's), marks included; an undefined node gives a
-// Tree whose root is undefined.
+// Tree whose root is undefined. Checks the tree first (check_aliases): throws what it throws.
 Tree from_yaml_cpp(const YAML::Node& root);
+
+// yaml-cpp makes an alias the very node of its anchor, so "&a [*a]" (or "&a {k: *a}", or a longer
+// loop) is a node that contains itself, and whatever walks it (a copy, an emitter, a reader)
+// recurses until the stack overflows; nested aliases ("billion laughs") share nodes that a walk
+// expands exponentially. Walks `root` as a reader would, with a bounded stack of its own, and
+// throws a YAML::ParserException at the anchored node that contains itself, or at the node where
+// the expansion passes `max_values` values or yaml-cpp's own depth limit.
+void check_aliases(const YAML::Node& root, std::size_t max_values);
 
 // yaml-cpp's number and boolean rules (YAML::convert<T>::decode) on a scalar's text: a quick exact
 // path for plain decimal text, yaml-cpp itself for anything else.

@@ -1,6 +1,8 @@
 """Scenarios from Python: load / loads with overrides, check, and located InputErrors."""
 
 import json
+import subprocess
+import sys
 
 import pytest
 
@@ -81,3 +83,27 @@ def test_loads_reports_its_source_in_errors():
     assert info.value.file == "mine.yaml"
     assert info.value.field == "dimension"
     assert info.value.line == 3
+
+
+LOOP = "a YAML alias inside this anchored value refers to it (a value that would contain itself)"
+
+
+def test_regression_loads_of_an_alias_inside_its_own_anchor_is_an_input_error():
+    """regression (#23): bfsim.loads("&a [*a]") overflowed the stack and took the interpreter
+    down; it is a located bfsim.InputError. Run in a child interpreter, so that a crash is this
+    test's failure (exit -11), not the end of the whole pytest run."""
+    code = (
+        "import bfsim\n"
+        "for text in ('&a [*a]\\n', '&a {k: *a}\\n', 'name: x\\nrobots: &r\\n  - [*r]\\n'):\n"
+        "    try:\n"
+        "        bfsim.loads(text, source='loop.yaml')\n"
+        "    except bfsim.InputError as e:\n"
+        "        print(e)\n"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines() == [
+        "loop.yaml:1:1: not valid YAML: " + LOOP,
+        "loop.yaml:1:1: not valid YAML: " + LOOP,
+        "loop.yaml:2:9: not valid YAML: " + LOOP,
+    ]

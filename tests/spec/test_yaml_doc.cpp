@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -14,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "bfsim/spec/error.hpp"
+#include "bfsim/spec/scenario.hpp"
 #include "spec/yaml_doc.hpp"
 #include "support.hpp"
 #include "tree_difference.hpp"
@@ -202,4 +205,78 @@ TEST_CASE("libyaml reads a plain scalar with a question mark in a flow map that 
   CHECK(t->root().key(0).str() == "r?");
   CHECK(t->root()["r?"].mark().column == 5);
   CHECK_THROWS_AS(YAML::Load("{r?: 0}"), YAML::Exception);
+}
+
+// Issue #23: yaml-cpp makes an alias the node of its anchor, so "&a [*a]" is a node that holds
+// itself; copying it into a Tree recursed until the stack overflowed (a segfault in check, run,
+// --set, sweep files and bfsim.loads, which all read through from_yaml_cpp or load_sweep).
+TEST_CASE("regression: an alias inside its own anchor is a located error, not a stack overflow", "[yaml][alias]") {
+  struct Case {
+    const char* text;
+    int line, column;  // 1-based, of the anchored node that holds itself
+  };
+  for (const Case& c : {Case{"&a [*a]\n", 1, 1}, Case{"&a {k: *a}\n", 1, 1},
+                        Case{"name: x\nrobots: &r\n  - {name: F1, extra: [1, {deeper: *r}]}\n", 2, 9},
+                        Case{"a: &x {b: &y [1, {c: *x}]}\n", 1, 4}, Case{"k: &a {*a : 1}\n", 1, 4}}) {
+    INFO(c.text);
+    try {
+      (void)bfsim::yaml_doc::from_yaml_cpp(YAML::Load(c.text));
+      FAIL("accepted a value that contains itself");
+    } catch (const YAML::ParserException& e) {
+      CHECK(e.msg == "a YAML alias inside this anchored value refers to it (a value that would contain itself)");
+      CHECK(e.mark.line + 1 == c.line);
+      CHECK(e.mark.column + 1 == c.column);
+    }
+    try {
+      (void)bfsim::parse_scenario(c.text, "loop.yaml");
+      FAIL("parse_scenario accepted a value that contains itself");
+    } catch (const bfsim::InputError& e) {
+      CHECK(std::string(e.what()) ==
+            "loop.yaml:" + std::to_string(c.line) + ":" + std::to_string(c.column) +
+                ": not valid YAML: a YAML alias inside this anchored value refers to it (a value that would "
+                "contain itself)");
+    }
+  }
+  // --set: the column inside the argument, as for its other YAML errors.
+  try {
+    (void)bfsim::load_scenario(test::source_path("scenarios/paper_square.yaml"), {{"controller.T=&a [*a]"}});
+    FAIL("--set accepted a value that contains itself");
+  } catch (const bfsim::InputError& e) {
+    CHECK(std::string(e.what()).rfind("--set 'controller.T=&a [*a]':1:14: controller.T: value is not valid YAML: "
+                                      "a YAML alias inside this anchored value refers to it",
+                                      0) == 0);
+  }
+  // An alias used twice side by side, or a value's alias next to it, is no loop: read as before.
+  const Tree ok = bfsim::yaml_doc::from_yaml_cpp(YAML::Load("a: &v [1, 2]\nb: [*v, *v]\n"));
+  CHECK(ok.root()["b"][1][1].str() == "2");
+}
+
+TEST_CASE("regression: nested aliases (\"billion laughs\") stop at the value limit, in bounded time",
+          "[yaml][alias]") {
+  // Ten levels of ten aliases each: 10^10 values once expanded, a few hundred bytes of text.
+  std::string text = "l0: &l0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int k = 1; k <= 10; ++k) {
+    const std::string prev = "*l" + std::to_string(k - 1);
+    text += "l" + std::to_string(k) + ": &l" + std::to_string(k) + " [";
+    for (int j = 0; j < 10; ++j) text += (j ? ", " : "") + prev;
+    text += "]\n";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    (void)bfsim::parse_scenario(text, "laughs.yaml");
+    FAIL("accepted 10^10 values");
+  } catch (const bfsim::InputError& e) {
+    CHECK(std::string(e.what()).find(": not valid YAML: its aliases expand to more than 5000000 YAML values") !=
+          std::string::npos);
+    CHECK(e.where().line >= 1);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(seconds < 5);  // ~5 million nodes visited, then the error (~0.3 s here)
+  // Expansion past yaml-cpp's own depth guard (each alias adds its anchor's depth): an error too.
+  std::string deep = "a0: &a0 [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n";
+  for (int k = 1; k < 100; ++k) {
+    const std::string open(50, '['), close(50, ']');
+    deep += "a" + std::to_string(k) + ": &a" + std::to_string(k) + " " + open + "*a" + std::to_string(k - 1) + close + "\n";
+  }
+  CHECK_THROWS_WITH(bfsim::parse_scenario(deep, "deep.yaml"), Catch::Contains(": not valid YAML: its aliases nest values more than 2000 deep"));
 }

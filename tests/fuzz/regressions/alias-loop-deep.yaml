@@ -1,0 +1,3 @@
+name: x
+robots: &r
+  - {name: F1, extra: [1, {deeper: *r}]}
