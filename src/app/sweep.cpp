@@ -663,7 +663,7 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
     status = std::string(to_string(s.status));
     const double gamma = m.scenario.collision.gamma;
     metrics = {s.error_at_T ? num10(*s.error_at_T) : "",
-               num10(s.error_final),
+               s.error_final ? num10(*s.error_final) : "",
                s.convergence_time ? num10(*s.convergence_time) : "",
                s.convergence_time ? "1" : "0",
                num10(s.min_separation),

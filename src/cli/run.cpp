@@ -33,7 +33,7 @@ std::string human_summary(const Model& m, const Summary& s, const std::string& d
   o += sc.name + ": " + std::string(to_string(s.status)) + ", " + fmt(s.sim_seconds) + " s simulated in " +
        fmt(s.wall_seconds, 3) + " s wall (" + fmt(s.real_time_factor, 3) + "x real time)\n";
   o += "  error ||p - p*||   initial " + fmt(s.error_initial) + " m, at T = " + fmt(sc.controller.T) +
-       " s: " + fmt_opt(s.error_at_T, " m") + ", final " + fmt(s.error_final) + " m\n";
+       " s: " + fmt_opt(s.error_at_T, " m") + ", final " + fmt_opt(s.error_final, " m") + "\n";
   o += "  convergence        " +
        (s.convergence_time ? "error <= " + fmt(sc.tolerance) + " m from t = " + fmt(*s.convergence_time) + " s"
                            : "not reached (tolerance " + fmt(sc.tolerance) + " m)") + "\n";

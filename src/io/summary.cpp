@@ -34,7 +34,7 @@ std::string summary_json(const Model& m, const Summary& s) {
   j["steps"] = s.steps;
   j["sim_seconds"] = s.sim_seconds;
   j["error_initial"] = s.error_initial;
-  j["error_final"] = s.error_final;
+  j["error_final"] = opt(s.error_final);
   j["error_at_T"] = opt(s.error_at_T);
   j["tolerance"] = sc.tolerance;
   j["convergence_time"] = opt(s.convergence_time);

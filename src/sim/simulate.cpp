@@ -34,6 +34,13 @@ bool clearance_is_sane(const State& s) {
   return std::isfinite(s.clearance.min_separation) && std::isfinite(s.clearance.min_clearance);
 }
 
+// ||x||, also when the sum of squares overflows (a law commanding 1e200 m/s): the same bits as
+// norm() whenever that is finite.
+double overflow_safe_norm(const Eigen::VectorXd& x) {
+  const double n = x.norm();
+  return std::isfinite(n) ? n : x.stableNorm();
+}
+
 Eigen::VectorXd stacked_u(const Model& m, const State& s) {
   const auto& fl = m.formation.followers;
   Eigen::VectorXd u(3 * fl.size());
@@ -141,6 +148,7 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
   long last_above_tol = -1;  // last tick whose error exceeded the tolerance
   Eigen::VectorXd u_prev;
   double error = 0;
+  bool recorded = false;  // a tick passed the checks: `error` is its (finite) error
   // Two threads (detail::Stages): the physics steps of the next control period run on `worker`
   // into `next` while this thread finishes tick k; `next` becomes the State's once both are done.
   detail::PhysicsFrame next;
@@ -169,8 +177,9 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
     }
     const double t = m.tick_time(k);
     error = s.error;
+    recorded = true;
     const Eigen::VectorXd u = stacked_u(m, s);
-    const double u_norm = u.norm();
+    const double u_norm = overflow_safe_norm(u);
 
     if (k == 0) sum.error_initial = error;
     if (error > tol) last_above_tol = k;
@@ -195,7 +204,7 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
       sum.max_control_norm_time = t;
     }
     if (k > 0) {
-      const double jump = (u - u_prev).norm();
+      const double jump = overflow_safe_norm(u - u_prev);
       if (k == m.tick_at_T) {
         sum.control_jump_at_T = jump;
       } else {
@@ -256,9 +265,12 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
   sum.steps = s.step;
   sum.disturbance_impulse_total = s.disturbance_impulse;
   sum.sim_seconds = m.tick_time(sum.ticks);
-  sum.error_final = error;
+  // The last finite error; none when the very first tick failed (nothing was recorded).
+  if (recorded) sum.error_final = error;
   if (last_above_tol < sum.ticks) sum.convergence_time = m.tick_time(last_above_tol + 1);
   if (sum.status == RunStatus::interrupted && last_above_tol == sum.ticks) sum.convergence_time.reset();
+  // A run that broke down never converged, however small its last finite error was.
+  if (sum.status == RunStatus::numerical_failure) sum.convergence_time.reset();
   sum.wall_seconds = std::chrono::duration<double>(clock::now() - wall0).count();
   sum.real_time_factor = sum.wall_seconds > 0 ? sum.sim_seconds / sum.wall_seconds : 0;
   return sum;

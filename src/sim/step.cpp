@@ -70,8 +70,19 @@ void detail::Stages::command(const Model& m, State& s, SideThread* side) {
     const detail::Engine::Plant& plant = eng.plant[i];
     Vec3 v = plant.S.cwiseProduct(u);
     const double cap = plant.max_speed;
-    if (cap < std::numeric_limits<double>::infinity() && v.norm() > cap) {
-      v *= cap / v.norm();  // the motor cannot be commanded faster
+    if (cap < std::numeric_limits<double>::infinity()) {
+      const double speed = v.norm();
+      if (speed > cap && std::isfinite(speed)) {
+        v *= cap / speed;  // the motor cannot be commanded faster
+      } else if (speed > cap) {
+        // The squares overflowed (a command of 1e200 m/s): the direction from the vector scaled
+        // by its largest component, whose norm is in [1, sqrt(3)], else cap / inf stops the robot.
+        const double big = v.cwiseAbs().maxCoeff();
+        if (std::isfinite(big)) {
+          const Vec3 dir = v / big;
+          v = dir * (cap / dir.norm());
+        }
+      }
     }
     s.v_cmd_W[i] = v;
   }

@@ -3,9 +3,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <set>
 
 #include "bfsim/app/sweep.hpp"
+#include "bfsim/control/registry.hpp"
 #include "support.hpp"
 
 namespace {
@@ -257,4 +260,43 @@ TEST_CASE("sweep: a list of scenario files is the first grid axis", "[sweep]") {
                                          "]\nrandom: {perturb_starts: 0.1}\n");
   CHECK(error_of(g.string()).find("g.yaml:3:26: random.perturb_starts: needs a single scenario") !=
         std::string::npos);
+}
+
+namespace {
+// Holds the followers still (at their targets below: error 0) until t = 0.5 s, then NaN.
+class NanLaterLaw final : public bfsim::ControlLaw {
+ public:
+  bfsim::Vec3 command(int, std::span<const bfsim::Measurement>, double t) const override {
+    return t < 0.5 ? bfsim::Vec3::Zero() : bfsim::Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
+};
+}  // namespace
+
+TEST_CASE("regression: the sweep row of a numerical failure is not converged", "[sweep][numerics]") {
+  // The run stopped at t = 0.5 s with every error before it 0 (<= tolerance): its row said
+  // converged 1, convergence_time 0.
+  bfsim::register_law("test_nan_later", [](const bfsim::LawDesign&) { return std::make_unique<NanLaterLaw>(); });
+  test::TempDir dir;
+  const std::string f = sweep_file(dir,
+                                   "set: {duration: 1, controller.law: test_nan_later, robots.F1.start: [1, -4], "
+                                   "robots.F2.start: [5, -4]}\ngrid: {controller.T: [20]}\n");
+  const auto spec = bfsim::load_sweep(f);
+  const auto runs = bfsim::expand_sweep(spec);
+  const auto out = dir.path() / "out";
+  bfsim::prepare_sweep_dir(spec, runs, out, false);
+  bfsim::SweepRunOptions opt;
+  opt.out = out;
+  bfsim::run_sweep_runs(spec, runs, {0}, opt);
+  std::string line = test::read_text(out / "rows" / "0.csv");
+  line.erase(line.find('\n'));
+  const auto row = bfsim::split_csv_line(line);
+  const auto header = bfsim::results_header(spec);
+  REQUIRE(row.size() == header.size());
+  auto cell = [&](const std::string& c) {
+    return row[static_cast<std::size_t>(std::find(header.begin(), header.end(), c) - header.begin())];
+  };
+  CHECK(cell("status") == "numerical_failure");
+  CHECK(cell("converged") == "0");
+  CHECK(cell("convergence_time") == "");
+  CHECK(cell("error_final") == "0");  // the last finite error (t = 0.49 s)
 }

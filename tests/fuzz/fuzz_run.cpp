@@ -62,7 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bfsim::Model m = bfsim::make_model(sc, /*allow_nonunique=*/true);
   const bfsim::Summary s = bfsim::simulate(m);
   if (s.status == bfsim::RunStatus::completed) {
-    for (double v : {s.error_initial, s.error_final, s.min_separation, s.min_clearance, s.max_control_norm,
+    for (double v : {s.error_initial, s.error_final.value_or(std::nan("")), s.min_separation, s.min_clearance, s.max_control_norm,
                      s.max_control_rate}) {
       if (!std::isfinite(v)) std::abort();
     }

@@ -87,17 +87,17 @@ TEST_CASE("Constant-velocity leaders: tracking ends on p*(t) and finite_time tra
   const Model ft = make_model(convoy());
   const Summary s_ft = simulate(ft);
   const double lag = hand_lag(ft.formation, ft.scenario.controller.a, Vec3(0.2, 0, 0));
-  INFO("finite_time: error_final " << s_ft.error_final << " m, hand-derived lag " << lag << " m");
-  CHECK(s_ft.error_final > 1e-2);
-  CHECK(s_ft.error_final == Approx(lag).epsilon(0.05));
+  INFO("finite_time: error_final " << s_ft.error_final.value() << " m, hand-derived lag " << lag << " m");
+  CHECK(s_ft.error_final.value() > 1e-2);
+  CHECK(s_ft.error_final.value() == Approx(lag).epsilon(0.05));
   // Before T the growing gain still pulls the error down: at T it is far below the lag.
   REQUIRE(s_ft.error_at_T);
   CHECK(*s_ft.error_at_T < 0.2 * lag);
 
   const Model tr = make_model(load_scenario(test::source_path("scenarios/convoy_tracking.yaml")));
   const Summary s_tr = simulate(tr);
-  INFO("tracking: error_final " << s_tr.error_final << " m");
-  CHECK(s_tr.error_final < 1e-3);
+  INFO("tracking: error_final " << s_tr.error_final.value() << " m");
+  CHECK(s_tr.error_final.value() < 1e-3);
   CHECK(s_tr.status == RunStatus::completed);
 
   // The error is against p*(t): against the targets at t = 0 it would be the distance driven.
@@ -135,10 +135,10 @@ TEST_CASE("scale_rotate: the tracking law follows a shrinking and turning hexago
     if (std::abs(mm.tick_time(s.tick - 1) - 35.0) < 1e-9) err_mid = s.error;
   };
   const Summary sum = simulate(m, ctl);
-  INFO("error at 35 s (during the rotation) " << err_mid << " m, final " << sum.error_final << " m");
+  INFO("error at 35 s (during the rotation) " << err_mid << " m, final " << sum.error_final.value() << " m");
   CHECK(err_mid > 1e-4);  // rotation: the targets accelerate, the PI law trails a little
   CHECK(err_mid < 0.05);
-  CHECK(sum.error_final < 1e-3);
+  CHECK(sum.error_final.value() < 1e-3);
   CHECK(sum.contacts == 0);
 }
 

@@ -3,11 +3,13 @@
 #include <catch2/catch.hpp>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
 
 #include "bfsim/app/generate.hpp"
+#include "bfsim/control/registry.hpp"
 #include "bfsim/sim/simulate.hpp"
 #include "observe.hpp"
 #include "support.hpp"
@@ -181,7 +183,7 @@ TEST_CASE("robots are bodies: a follower steered through a leader collides and g
   CHECK(r.summary.min_clearance <= contact_tolerance(0.2));  // touching, per FCL
   CHECK(r.summary.min_clearance > -0.02);    // Bullet keeps penetration small
   CHECK(r.summary.min_separation > 0.38);
-  CHECK(r.summary.error_final < 1e-3);  // it still got there
+  CHECK(r.summary.error_final.value() < 1e-3);  // it still got there
 }
 
 TEST_CASE("the same scenario gives the identical trajectory twice", "[simulation]") {
@@ -359,4 +361,66 @@ TEST_CASE("threads = 0 runs Bullet beside the monitor only for large teams", "[s
   const Model large = make_model(parse_scenario(generate_scenario(g), "lattice.yaml"));
   CHECK(resolve_threads(large, 0) == (usable_cores() >= 2 ? 2 : 1));
   CHECK(resolve_threads(large, 1) == 1);
+}
+
+// ---- Issue #23: commands at the edge of the double range, laws that return NaN ----------------
+
+namespace {
+// A law of a test's own: every follower gets `u` from `from` on (zero before).
+class FixedLaw final : public ControlLaw {
+ public:
+  FixedLaw(Vec3 u, double from) : u_(u), from_(from) {}
+  Vec3 command(int, std::span<const Measurement>, double t) const override { return t >= from_ ? u_ : Vec3::Zero(); }
+
+ private:
+  Vec3 u_;
+  double from_;
+};
+
+Model fixed_law_model(const Vec3& u, double from, std::vector<Override> sets) {
+  static int laws = 0;
+  const std::string name = "test_fixed_" + std::to_string(++laws);
+  register_law(name, [u, from](const LawDesign&) { return std::make_unique<FixedLaw>(u, from); });
+  sets.push_back({"controller.law=" + name});
+  return make_model(load_scenario(test::source_path("scenarios/paper_square.yaml"), sets));
+}
+}  // namespace
+
+TEST_CASE("regression: a 1e200 m/s command with max_speed moves the robot at max_speed in its direction",
+          "[simulation][numerics]") {
+  // ||(1e200, -1e200)|| overflows to inf: the cap's scale cap / inf was 0 and the robots stopped.
+  const Model m = fixed_law_model(Vec3(1e200, -1e200, 0), 0, {{"duration=1"}, {"robots.F1.max_speed=0.5"},
+                                                             {"robots.F2.max_speed=0.5"}});
+  State st(m);
+  for (int k = 0; k < 200; ++k) step(m, st);  // 1 s
+  for (int i : {2, 3}) {
+    INFO(m.scenario.robots[i].name);
+    const Vec3 moved = st.p_W[i] - m.scenario.robots[i].start_W;
+    CHECK(moved.norm() == Approx(0.5).margin(0.02));        // 1 s at 0.5 m/s, less the motor's lag
+    CHECK(moved.x() == Approx(-moved.y()).epsilon(1e-6));   // along (1, -1)
+    CHECK(st.v_cmd_W[i].norm() == Approx(0.5).epsilon(1e-12));
+  }
+  const Summary s = simulate(m);
+  CHECK(s.status == RunStatus::completed);
+  // ||u|| stacked over both followers: 2e200, not inf (nor null in summary.json).
+  CHECK(s.max_control_norm == Approx(2e200).epsilon(1e-12));
+}
+
+TEST_CASE("regression: a numerical failure never reports convergence", "[simulation][numerics]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  SECTION("NaN from the first tick: no finite error at all") {
+    const Summary s = simulate(fixed_law_model(Vec3(nan, 0, 0), 0, {{"duration=1"}}));
+    CHECK(s.status == RunStatus::numerical_failure);
+    CHECK_FALSE(s.convergence_time.has_value());  // was 0.0
+    CHECK_FALSE(s.error_final.has_value());       // was 0.0
+  }
+  SECTION("at the targets (error 0 <= tolerance) until the law returns NaN at t = 0.5 s") {
+    const Summary s = simulate(fixed_law_model(Vec3(nan, 1, 0), 0.5,
+                                               {{"duration=1"}, {"robots.F1.start=[1, -4]"}, {"robots.F2.start=[5, -4]"}}));
+    CHECK(s.status == RunStatus::numerical_failure);
+    CHECK(s.sim_seconds == Approx(0.49));
+    CHECK_FALSE(s.convergence_time.has_value());  // was 0.0: "converged" from the start
+    REQUIRE(s.error_final.has_value());
+    CHECK(*s.error_final == Approx(0).margin(1e-9));  // the last finite error, at t = 0.49 s
+  }
 }

@@ -15,7 +15,8 @@ struct Summary {
   RunStatus status = RunStatus::completed;
   long ticks = 0, steps = 0;
   double sim_seconds = 0;
-  double error_initial = 0, error_final = 0;
+  double error_initial = 0;
+  std::optional<double> error_final;  // the last finite error; none if the first tick failed
   std::optional<double> error_at_T;
   std::optional<double> convergence_time;
   double min_separation = 0, min_separation_time = 0;
