@@ -114,6 +114,12 @@ std::filesystem::path data_dir() {
 }
 
 void make_plots(const std::string& run_dir, const std::string& format) {
+  if (plot_run_folder(run_dir, format) != 0) {
+    throw std::runtime_error("plotting failed (plot.py refused the run folder bfsim wrote)");
+  }
+}
+
+int plot_run_folder(const std::string& run_dir, const std::string& format) {
   const char* env = std::getenv("BFSIM_PYTHON");
   const std::string py = env ? env : "/usr/bin/python3";  // Debian's: it sees python3-matplotlib
   const std::string script = (data_dir() / "plot.py").string();
@@ -122,7 +128,9 @@ void make_plots(const std::string& run_dir, const std::string& format) {
   }
   const int rc = spawn_wait({py, script, run_dir, "--format", format});
   if (rc == 3) throw std::runtime_error("matplotlib is missing: install the Debian package python3-matplotlib");
+  if (rc == kExitBadInput) return rc;  // plot.py's fail(): it has said what is wrong
   if (rc != 0) throw std::runtime_error("plotting failed (" + script + " exited " + std::to_string(rc) + ")");
+  return 0;
 }
 
 std::function<void(double, double)> progress_printer(const std::string& name) {

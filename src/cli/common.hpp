@@ -60,6 +60,9 @@ std::filesystem::path data_dir();
 
 // PNG plots of a run folder, by plot.py on Debian's python3 + matplotlib.
 void make_plots(const std::string& run_dir, const std::string& format = "png");  // png | svg | pdf
+// The same, but a folder plot.py refuses (its exit 2, its one line on stderr) returns
+// kExitBadInput instead of throwing: bad input to `bfsim plot`, not a failure of bfsim's. 0 when done.
+int plot_run_folder(const std::string& run_dir, const std::string& format);
 
 // Progress on a terminal only: one line, rewritten in place.
 std::function<void(double, double)> progress_printer(const std::string& name);

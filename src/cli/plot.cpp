@@ -30,7 +30,7 @@ void add_plot(CLI::App& app, Action& action) {
       }
       check_output_file(std::filesystem::path(a->dir) / "plots.json");
       FolderLock lock(a->dir, "run_dir");
-      make_plots(a->dir, a->format);
+      if (plot_run_folder(a->dir, a->format) == kExitBadInput) return kExitBadInput;  // plot.py's line said why
       std::cout << "plots written to " << a->dir << "/fig{1_trajectories,2_controls,3_error,4_separation}." << a->format
                 << " (what they show: plots.json)\n";
       return 0;

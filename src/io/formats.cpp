@@ -146,6 +146,7 @@ TrajectoryData read_bin(const fs::path& traj, const Scenario& sc) {
   }
   if (in.gcount() != 0) throw InputError({traj.string(), 0, 0}, "", "the last record is incomplete (torn file?)");
   if (run.t.empty()) throw InputError({traj.string(), 0, 0}, "", "no trajectory records");
+  run.last_line = record;
   return run;
 }
 
@@ -179,6 +180,7 @@ TrajectoryData read_csv(const fs::path& traj, const Scenario& sc, const char* he
   if (run.p_W.back().size() != static_cast<std::size_t>(sc.n())) {
     throw InputError({traj.string(), ln, 1}, "", "the last time has rows missing (torn file?)");
   }
+  run.last_line = ln;
   return run;
 }
 
@@ -192,7 +194,7 @@ TrajectoryData read_targets(const fs::path& file, const Scenario& sc) { return r
 
 MetricsData read_metrics(const fs::path& metr) {
   MetricsData m;
-  for_each_row(metr, kMetricsHeader, 4, [&](const auto& f, int line) {
+  m.last_line = for_each_row(metr, kMetricsHeader, 4, [&](const auto& f, int line) {
     m.t.push_back(parse_double(f[0], metr, line, "t"));
     m.error.push_back(parse_double(f[1], metr, line, "error"));
     m.min_separation.push_back(parse_double(f[2], metr, line, "min_separation"));

@@ -1,6 +1,11 @@
 #include "bfsim/io/run_folder.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "bfsim/io/formats.hpp"
 #include "bfsim/spec/error.hpp"
@@ -8,6 +13,45 @@
 namespace bfsim {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+std::string seconds(double t) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", t);
+  return b;
+}
+
+// A file cut at a record boundary reads as a shorter, valid one (a video whose robots freeze for
+// the rest of the run): its end must be the run's. The trajectory is written every record_every
+// ticks and at the last tick of a finished run, so a run stopped early (interrupted) ends it up
+// to record_every - 1 ticks before its last metrics row; metrics.csv ends where summary.json's
+// sim_seconds says (when there is one to read: plot.py judges that file).
+void check_same_end(const fs::path& dir, const fs::path& traj, const RecordedRun& run, int traj_last_line,
+                    const fs::path& metr, const MetricsData& me) {
+  const Scenario& sc = run.scenario;
+  const double tick = sc.controller.tick;
+  const double metrics_end = me.t.back();
+  double run_end = metrics_end;
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (summary.is_object() && summary.contains("sim_seconds") && summary["sim_seconds"].is_number()) {
+    run_end = summary["sim_seconds"].get<double>();
+    if (std::abs(run_end - metrics_end) > 0.5 * tick) {
+      throw InputError({metr.string(), me.last_line, 1}, "t",
+                       "the metrics end at t = " + seconds(metrics_end) + " s, the run at t = " +
+                           seconds(run_end) + " s (summary.json): the file was cut or replaced");
+    }
+  }
+  const double gap = metrics_end - run.t.back();
+  if (gap > (sc.record_every - 0.5) * tick || gap < -0.5 * tick) {
+    throw InputError({traj.string(), traj_last_line, 1}, "t",
+                     "the trajectory ends at t = " + seconds(run.t.back()) + " s, the run at t = " +
+                         seconds(metrics_end) + " s (metrics.csv): the file was cut or replaced");
+  }
+}
+
+}  // namespace
 
 RecordedRun load_run(const fs::path& dir) {
   RecordedRun run;
@@ -34,6 +78,7 @@ RecordedRun load_run(const fs::path& dir) {
     run.p_star_W = std::move(ta.p_W);
   }
   MetricsData me = read_metrics(metr);
+  check_same_end(dir, traj, run, tr.last_line, metr, me);
   run.metric_t = std::move(me.t);
   run.error = std::move(me.error);
   run.min_separation = std::move(me.min_separation);

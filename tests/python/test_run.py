@@ -208,3 +208,19 @@ def test_a_python_finite_time_law_is_the_builtin_law(scenarios, name):
     np.testing.assert_allclose(mine.trajectory, builtin.trajectory, rtol=0, atol=1e-12)
     assert {k: v for k, v in mine.summary.items() if k not in TIMING} == \
         {k: v for k, v in builtin.summary.items() if k not in TIMING}
+
+
+def test_regression_load_run_refuses_a_trajectory_cut_at_a_record_boundary(scenarios, tmp_path):
+    """regression (#23): a trajectory.csv cut after whole records read as a shorter run (the
+    robots of a video froze); load_run names the file and its last line."""
+    bfsim.run(bfsim.load(scenarios / "paper_square.yaml", set={"duration": 2}), out=tmp_path / "r")
+    traj = tmp_path / "r" / "trajectory.csv"
+    lines = traj.read_text().splitlines(keepends=True)
+    assert len(lines) == 1 + 201 * 4
+    traj.write_text("".join(lines[: 1 + 100 * 4]))
+    with pytest.raises(bfsim.InputError) as info:
+        bfsim.load_run(tmp_path / "r")
+    assert str(info.value) == (
+        f"{traj}:401:1: t: the trajectory ends at t = 0.99 s, the run at t = 2 s (metrics.csv): "
+        "the file was cut or replaced"
+    )

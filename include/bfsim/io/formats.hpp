@@ -47,6 +47,7 @@ void append_targets_csv(std::string& out, double t, const Scenario& sc, const st
 struct TrajectoryData {
   std::vector<double> t;               // [s] recorded times, increasing
   std::vector<std::vector<Vec3>> p_W;  // [record][robot] positions
+  int last_line = 0;                   // where the last record is: its line (CSV), its number (binary)
 };
 // Both formats get the same checks: header, robot count and order, finite numbers, increasing
 // times, no torn last record.
@@ -56,6 +57,7 @@ TrajectoryData read_targets(const std::filesystem::path& file, const Scenario& s
 
 struct MetricsData {
   std::vector<double> t, error, min_separation, min_clearance;
+  int last_line = 0;  // the line of the last row
 };
 MetricsData read_metrics(const std::filesystem::path& file);
 
