@@ -42,6 +42,7 @@ add_executable(bfsim_tests
   cli/test_hardening.cpp
   cli/test_sensing_cli.cpp
   cli/test_reliability.cpp
+  cli/test_reliability3.cpp
   cli/test_sweep_cli.cpp
   cli/test_bodies_cli.cpp
   cli/test_motion_cli.cpp

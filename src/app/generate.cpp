@@ -78,6 +78,7 @@ std::string generate_scenario(const GenerateOptions& opt) {
   std::vector<int> leaders{0};
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   while (static_cast<int>(leaders.size()) < opt.leaders) {
+    if (opt.stop && opt.stop->load(std::memory_order_relaxed)) return {};  // ~n operations a leader
     const Vec3& last = target[leaders.back()];
     int far = 0;
     for (int i = 0; i < n; ++i) {

@@ -17,13 +17,18 @@ struct GenerateArgs {
 
 int cmd_generate(const GenerateArgs& a) {
   check_output_file(a.out, "--out");  // before minutes of generating
+  // A signal during the generation stops it (polled in its long loops): 130/143 and no file.
+  // During the write, the write completes (no temporary file left), then 130/143.
+  StopScope scope;
+  GenerateOptions gen = a.gen;
+  gen.stop = &g_stop;
   std::string text;
   try {
-    text = generate_scenario(a.gen);
+    text = generate_scenario(gen);
   } catch (const std::invalid_argument& e) {
     throw InputError({"generate", 0, 0}, "", e.what());
   }
-  StopScope scope;  // the write completes (no temporary file left); a signal then gives 130/143
+  if (g_stop.load()) return interrupted_exit_code();
   write_file_atomically(a.out, text, "--out");
   if (g_stop.load()) return interrupted_exit_code();
   std::cout << "wrote " << a.out << " (" << a.gen.robots << " robots, d = " << a.gen.dimension << ")\n";
