@@ -432,8 +432,7 @@ void check_aliases(const YAML::Node& root, std::size_t max_values) {
       throw YAML::ParserException(n.Mark(), "its aliases nest values more than " + std::to_string(kMaxDepth) +
                                                 " deep");
     }
-    const YAML::Node& c = n;
-    path.push_back({n, c.begin(), c.end()});
+    path.push_back({n, n.begin(), n.end()});
   };
   if (!root.IsDefined()) return;
   enter(root);

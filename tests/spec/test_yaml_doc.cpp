@@ -271,7 +271,9 @@ TEST_CASE("regression: nested aliases (\"billion laughs\") stop at the value lim
     CHECK(e.where().line >= 1);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  CHECK(seconds < 5);  // ~5 million nodes visited, then the error (~0.3 s here)
+  // ~5 million nodes visited, then the error: 0.7 s in a Release build, a few seconds under the
+  // sanitizers; unbounded, the copy would never end (or exhaust memory first).
+  CHECK(seconds < 30);
   // Expansion past yaml-cpp's own depth guard (each alias adds its anchor's depth): an error too.
   std::string deep = "a0: &a0 [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n";
   for (int k = 1; k < 100; ++k) {
