@@ -126,7 +126,7 @@ SweepSpec load_sweep(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::Load(buf.str());
-    yaml_doc::check_aliases(root, limits::kMaxYamlValues);  // flow_text() and the reader recurse
+    yaml_doc::check_aliases(root, limits::kMaxYamlExpandedValues);  // flow_text() and the reader recurse
   } catch (const YAML::Exception& e) {
     const Location at = e.mark.is_null() ? Location{path, 0, 0}
                                          : Location{path, e.mark.line + 1, e.mark.column + 1};

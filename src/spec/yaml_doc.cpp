@@ -458,7 +458,7 @@ void check_aliases(const YAML::Node& root, std::size_t max_values) {
 }
 
 Tree from_yaml_cpp(const YAML::Node& root) {
-  check_aliases(root, limits::kMaxYamlValues);
+  check_aliases(root, limits::kMaxYamlExpandedValues);
   Tree tree;
   if (root.IsDefined()) tree.set_root(copy_yaml_cpp(tree, root));
   return tree;

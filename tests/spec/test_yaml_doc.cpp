@@ -266,14 +266,14 @@ TEST_CASE("regression: nested aliases (\"billion laughs\") stop at the value lim
     (void)bfsim::parse_scenario(text, "laughs.yaml");
     FAIL("accepted 10^10 values");
   } catch (const bfsim::InputError& e) {
-    CHECK(std::string(e.what()).find(": not valid YAML: its aliases expand to more than 5000000 YAML values") !=
+    CHECK(std::string(e.what()).find(": not valid YAML: its aliases expand to more than 16000000 YAML values") !=
           std::string::npos);
     CHECK(e.where().line >= 1);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // ~5 million nodes visited, then the error: 0.7 s in a Release build, a few seconds under the
+  // 16 million nodes visited, then the error: ~2 s in a Release build, more under the
   // sanitizers; unbounded, the copy would never end (or exhaust memory first).
-  CHECK(seconds < 30);
+  CHECK(seconds < 60);
   // Expansion past yaml-cpp's own depth guard (each alias adds its anchor's depth): an error too.
   std::string deep = "a0: &a0 [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[1]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]]\n";
   for (int k = 1; k < 100; ++k) {

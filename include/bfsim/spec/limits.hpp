@@ -12,6 +12,10 @@ inline constexpr std::size_t kMaxFileBytes = 64u << 20;   // a scenario file: 64
 // yaml-cpp holds about 500 bytes per YAML value: a file is refused before parsing when it could
 // hold more values than this (counted as separators , : [ { and line breaks), ~2.5 GB at most.
 inline constexpr std::size_t kMaxYamlValues = 5'000'000;
+// Values once aliases are expanded (yaml-cpp shares an anchor's node, the reader copies it; nested
+// aliases grow exponentially): room for 1 000 000 robots written as aliases of one (~9 values
+// each, then refused by kMaxRobots), ~0.5 GB of reader tree at most.
+inline constexpr std::size_t kMaxYamlExpandedValues = 16'000'000;
 inline constexpr std::size_t kMaxRobots = 1'000'000;      // robots
 inline constexpr std::size_t kMaxEdges = 5'000'000;       // graph edges, listed or n(n-1)/2 of `complete`
 inline constexpr std::size_t kMaxSetKeyChars = 4096;      // a --set key (the part before '=')
