@@ -165,7 +165,14 @@ target_include_directories(bfsim_core SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 # ---- renderer (OpenGL off-screen, video) ------------------------------------------
 add_library(bfsim_render STATIC src/render/renderer.cpp src/render/video.cpp src/render/gl_context.cpp
                                 src/render/meshes.cpp src/render/run_extras.cpp
-                                src/render/stb_impl.cpp)
+                                src/render/stb_impl.cpp src/render/palette.cpp src/render/scene.cpp
+                                src/render/canvas.cpp src/render/colouring.cpp src/render/pairs.cpp
+                                src/render/text.cpp src/render/hud.cpp src/render/layers.cpp
+                                src/render/layers/grid.cpp src/render/layers/trails.cpp
+                                src/render/layers/fov_wedges.cpp src/render/layers/graph_edges.cpp
+                                src/render/layers/drop_lines.cpp src/render/layers/ghosts.cpp
+                                src/render/layers/gamma_rings.cpp src/render/layers/bodies.cpp
+                                src/render/layers/contact_markers.cpp)
 add_library(bfsim::render ALIAS bfsim_render)
 set_target_properties(bfsim_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)
 target_link_libraries(bfsim_render PUBLIC bfsim_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)

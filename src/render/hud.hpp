@@ -1,0 +1,40 @@
+// The heads-up display, drawn on the CPU into the read-back frame: robot names (when legible),
+// the separations of pairs below gamma, grid tick labels and a scale bar (2-D) or axis labels
+// (3-D), the status box (time, error, separation), the legend, the colour bar of metric
+// colourings and the timeline of events.csv.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "bfsim/render/renderer.hpp"
+#include "render/frame.hpp"
+#include "render/text.hpp"
+
+namespace bfsim::render {
+
+class Hud {
+ public:
+  // Text sizes follow the frame height.
+  Hud(const std::vector<unsigned char>& ttf, int height);
+  // Draws over `rgb` (the frame f, scene.opt's size); records labels and the scale bar in st.
+  void draw(std::vector<std::uint8_t>& rgb, const Frame& f, FrameStats& st) const;
+
+ private:
+  bool labels_legible(const Scene& s) const;
+  void grid_labels(std::vector<std::uint8_t>& rgb, const Frame& f) const;
+  void scale_bar(std::vector<std::uint8_t>& rgb, const Frame& f, FrameStats& st) const;
+  void axis_labels(std::vector<std::uint8_t>& rgb, const Frame& f) const;
+  void status(std::vector<std::uint8_t>& rgb, const Frame& f) const;
+  void legend(std::vector<std::uint8_t>& rgb, const Frame& f, const FrameStats& st) const;
+  void colour_bar(std::vector<std::uint8_t>& rgb, const Frame& f) const;
+  void timeline(std::vector<std::uint8_t>& rgb, const Frame& f) const;
+
+  Font hud_font_, name_font_, small_font_;
+};
+
+// [px] height of the timeline strip at the bottom of a frame `height` px high.
+inline int timeline_height(int height) { return std::max(14, height / 28); }
+
+}  // namespace bfsim::render
