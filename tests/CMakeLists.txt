@@ -36,7 +36,9 @@ add_executable(bfsim_tests
   app/test_heap.cpp
   app/test_generate.cpp
   app/test_sweep.cpp
+  render/test_layer.cpp
   render/test_renderer.cpp
+  render/test_scene.cpp
   render/test_video.cpp
   cli/test_cli.cpp
   cli/test_hardening.cpp
