@@ -1,4 +1,4 @@
-// Shape classes as unit triangle meshes, drawn instanced (render/renderer.cpp transforms every
+// Shape classes as unit triangle meshes, drawn instanced (render/canvas.cpp transforms every
 // instance of a class into one vertex batch, one draw call). A sphere has radius 1, a cylinder
 // radius 1 and height 1 (axis z), a box edges 1; an instance scales by (r, r, r), (r, r, h) or
 // the box's size. Top views (2-D) use flat outlines: a disc or a square, with their rims.
