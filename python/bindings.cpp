@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -60,6 +61,22 @@ py::array_t<double> take_vector(std::vector<double>&& v, std::vector<py::ssize_t
 
 // ---- control laws written in Python -------------------------------------------------------
 
+// While run_model simulates on this thread: where a law's KeyboardInterrupt is kept, so that the
+// run ends `interrupted` with its folder written (bfsim::Interrupted) and the same
+// KeyboardInterrupt is raised after. Null elsewhere (step): the KeyboardInterrupt propagates.
+thread_local std::optional<py::error_already_set>* law_interrupt = nullptr;
+
+class KeepLawInterrupt {
+ public:
+  explicit KeepLawInterrupt(std::optional<py::error_already_set>& slot) : outer_(std::exchange(law_interrupt, &slot)) {}
+  ~KeepLawInterrupt() { law_interrupt = outer_; }
+  KeepLawInterrupt(const KeepLawInterrupt&) = delete;
+  KeepLawInterrupt& operator=(const KeepLawInterrupt&) = delete;
+
+ private:
+  std::optional<py::error_already_set>* outer_;
+};
+
 // A ControlLaw that calls `obj.command(slot, measurements, t)`. The simulation runs without the
 // GIL; each call takes it for the time of the Python call.
 class PyLaw final : public bfsim::ControlLaw {
@@ -81,7 +98,14 @@ class PyLaw final : public bfsim::ControlLaw {
       py::object g = m.g ? py::object(bearing(m.g->g())) : py::object(py::none());
       ms[k] = py::make_tuple(m.neighbour, std::move(g), bearing(m.g_star.g()));
     }
-    const py::object r = command_(slot, std::move(ms), t);
+    py::object r;
+    try {
+      r = command_(slot, std::move(ms), t);
+    } catch (py::error_already_set& e) {
+      if (!law_interrupt || !e.matches(PyExc_KeyboardInterrupt)) throw;
+      law_interrupt->emplace(std::move(e));
+      throw bfsim::Interrupted();
+    }
     const auto u = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(r);
     if (!u || u.ndim() != 1 || (u.shape(0) != d_ && u.shape(0) != 3)) {
       throw py::value_error("bfsim: a law's command() must return a vector of length " +
@@ -152,17 +176,46 @@ PyModel make_py_model(bfsim::Scenario sc, const py::object& law, bool allow_nonu
   return pm;
 }
 
-// A State and the lock that one stepping thread holds (two threads stepping one State would race;
-// they wait for each other instead). The lock is always taken with the GIL released, so a thread
-// waiting for it never blocks a Python law running in the thread that holds it.
+// The lock that one stepping thread holds (two threads stepping one State would race; they wait
+// for each other instead), and which thread holds it.
+struct StepLock {
+  std::mutex mu;
+  std::atomic<std::thread::id> owner{};
+};
+
+// Holds a State's StepLock for one step call. Taken with the GIL released, so a thread waiting
+// for it never blocks a Python law running in the thread that holds it.
+class Stepping {
+ public:
+  explicit Stepping(StepLock& l) : l_(l), lock_(l.mu) { l_.owner = std::this_thread::get_id(); }
+  ~Stepping() { l_.owner = std::thread::id(); }
+  Stepping(const Stepping&) = delete;
+  Stepping& operator=(const Stepping&) = delete;
+
+ private:
+  StepLock& l_;
+  std::lock_guard<std::mutex> lock_;
+};
+
+// A State and its StepLock.
 struct PyState {
   bfsim::State s;
-  std::unique_ptr<std::mutex> mu = std::make_unique<std::mutex>();
+  std::unique_ptr<StepLock> lock = std::make_unique<StepLock>();
 
   explicit PyState(bfsim::State state) : s(std::move(state)) {}
+  // A law called by step() on this thread reaching for the State being stepped would wait for the
+  // lock its own thread holds, forever: refused. (The State is mid-tick then, not a State a copy
+  // could continue from.)
+  void refuse_own_step(const std::string& who) const {
+    if (lock->owner.load() == std::this_thread::get_id()) {
+      throw std::runtime_error(who + ": this State is being stepped (by the step() that called the law); "
+                               "copy or step it between steps");
+    }
+  }
   PyState copy() const {
+    refuse_own_step("bfsim.State.copy");
     py::gil_scoped_release nogil;
-    std::lock_guard<std::mutex> lock(*mu);
+    std::lock_guard<std::mutex> l(lock->mu);
     return PyState(s);
   }
 };
@@ -175,10 +228,13 @@ std::optional<py::error_already_set> poll_signals() {
   return py::error_already_set();
 }
 
+// The State's own Model (its id, not its size: a State of another model of as many robots does not
+// fit either), checked here for a Python error before bfsim::step's own check.
 void check_fits(const PyModel& pm, const PyState& st) {
-  if (static_cast<int>(st.s.p_W.size()) != pm.m->formation.n) {
-    throw py::value_error("bfsim.step: the state was not made for this model (" + std::to_string(st.s.p_W.size()) +
-                          " robots, the model has " + std::to_string(pm.m->formation.n) + ")");
+  if (st.s.model_id() != pm.m->id) {
+    throw py::value_error("bfsim.step: the state was made for another model (" + std::to_string(st.s.p_W.size()) +
+                          " robots; the model '" + pm.m->scenario.name + "' has " +
+                          std::to_string(pm.m->formation.n) + "): step a State with the Model it was made from");
   }
 }
 
@@ -233,11 +289,18 @@ RunResult run_model(const PyModel& pm, const std::string& out, bool force) {
     }
   };
   bfsim::Summary s;
+  std::optional<py::error_already_set> in_law;  // a KeyboardInterrupt the law raised
   {
     py::gil_scoped_release nogil;
-    s = bfsim::run_scenario(m, ro, observer);
+    const KeepLawInterrupt keep(in_law);
+    try {
+      s = bfsim::run_scenario(m, ro, observer);
+    } catch (const bfsim::Interrupted&) {
+      if (!in_law) throw;  // at tick 0 no tick stands, so nothing was written: only raised below
+    }
   }
   if (interrupted) throw *interrupted;
+  if (in_law) throw *in_law;
   r.summary_json = bfsim::summary_json(m, s);
   return r;
 }
@@ -362,11 +425,12 @@ PYBIND11_MODULE(_bfsim, mod) {
       "step",
       [](const PyModel& pm, PyState& st, long n) {
         check_fits(pm, st);
+        st.refuse_own_step("bfsim.step");
         if (n < 0) throw py::value_error("bfsim.step: n must be >= 0");
         std::optional<py::error_already_set> interrupted;
         {
           py::gil_scoped_release nogil;
-          std::lock_guard<std::mutex> lock(*st.mu);
+          const Stepping lock(*st.lock);
           for (long k = 0; k < n; ++k) {
             bfsim::step(*pm.m, st.s);
             if ((k + 1) % 8192 == 0 && (interrupted = poll_signals())) break;  // whole steps only

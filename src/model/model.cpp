@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <algorithm>
+#include <atomic>
 #include <future>
 #include <sstream>
 #include <stdexcept>
@@ -76,6 +77,8 @@ Model make_model_alongside(Scenario sc, const ModelOptions& opt, const std::func
   m.tick_at_T = kT <= m.ticks ? kT : -1;
   if (side.valid()) side.get();
   m.scenario = std::move(sc);
+  static std::atomic<std::uint64_t> last_id{0};
+  m.id = ++last_id;
   return m;
 }
 

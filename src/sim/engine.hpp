@@ -14,6 +14,13 @@ namespace bfsim::detail {
 // velocities, and a moving leader's path velocity over the first step (leaders_move).
 void initial_motion(const Scenario& sc, bool leaders_move, std::vector<Vec3>& p_W, std::vector<Vec3>& v_W);
 
+// Throws std::invalid_argument naming `caller`: `s` was made for another Model than `m`.
+[[noreturn]] void refuse_other_model(const Model& m, const State& s, const char* caller);
+// The check of step(), control_tick(), physics_step() and simulate(): one comparison.
+inline void require_own_model(const Model& m, const State& s, const char* caller) {
+  if (s.model_id() != m.id) [[unlikely]] refuse_other_model(m, s, caller);
+}
+
 struct Engine {
   Engine(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W)
       : world(sc, p_W, v_W), monitor(sc, p_W) {

@@ -124,6 +124,7 @@ Summary simulate(const Model& m, const RunControl& ctl) {
 }
 
 Summary simulate(const Model& m, State& s, const RunControl& ctl) {
+  detail::require_own_model(m, s, "simulate");
   if (s.step != 0 || s.tick != 0) {
     throw std::invalid_argument("simulate: the State has already run (tick " + std::to_string(s.tick) +
                                 "); a run starts from a State at t = 0");
@@ -151,7 +152,13 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
   std::unique_ptr<Worker> worker;
   if (resolve_threads(m, ctl.threads) == 2) worker = std::make_unique<Worker>();
   for (long k = 0; k <= m.ticks; ++k) {
-    detail::Stages::command(m, s, worker.get());  // tick k at t_k = k * tick
+    try {
+      detail::Stages::command(m, s, worker.get());  // tick k at t_k = k * tick
+    } catch (const Interrupted&) {
+      if (k == 0) throw;  // no tick stands: nothing a run could keep
+      sum.status = RunStatus::interrupted;  // ticks 0..k-1 stand; tick k is dropped half-computed
+      break;
+    }
     bool sane = motion_is_sane(m, s);
     const bool overlap = worker && k < m.ticks && sane;
     if (overlap) {

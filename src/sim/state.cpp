@@ -1,5 +1,8 @@
 #include "bfsim/sim/state.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "engine.hpp"
 
 namespace bfsim {
@@ -27,9 +30,15 @@ void initial_motion(const Scenario& sc, bool leaders_move, std::vector<Vec3>& p_
 
 void adopt_engine(State& s, std::shared_ptr<Engine> e) { s.engine_.ptr = std::move(e); }
 
+void refuse_other_model(const Model& m, const State& s, const char* caller) {
+  throw std::invalid_argument(std::string(caller) + ": the State was made for another Model (model " +
+                              std::to_string(s.model_id()) + ", this one is " + std::to_string(m.id) +
+                              "); a State steps only with the Model it was made from");
+}
+
 }  // namespace detail
 
-State::State(const Model& m) : rng(m.scenario.seed) {
+State::State(const Model& m) : rng(m.scenario.seed), model_id_(m.id) {
   const int n = m.formation.n;
   detail::initial_motion(m.scenario, m.moving != nullptr, p_W, v_W);
   p_star_W = m.formation.p_star_W;

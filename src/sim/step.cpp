@@ -29,6 +29,7 @@ std::vector<T> added(const std::vector<T>& now, const std::vector<T>& before) {
 }  // namespace
 
 void control_tick(const Model& m, State& s) {
+  detail::require_own_model(m, s, "control_tick");
   detail::Stages::command(m, s);
   detail::Stages::monitor(m, s);
 }
@@ -184,12 +185,14 @@ void detail::Stages::prepare_sensing(const Model& m, State& s) {
 }
 
 void physics_step(const Model& m, State& s) {
+  detail::require_own_model(m, s, "physics_step");
   detail::Stages::physics(m, s, s.step, s.p_W, s.v_W, s.disturbance_impulse);
   ++s.step;
   s.t = static_cast<double>(s.step) * m.scenario.physics.step;
 }
 
 void step(const Model& m, State& s) {
+  detail::require_own_model(m, s, "step");  // before reading s with m's sizes
   if (s.step % m.steps_per_tick == 0) control_tick(m, s);
   physics_step(m, s);
 }

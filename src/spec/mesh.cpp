@@ -8,11 +8,17 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <string_view>
+
+#include <sys/stat.h>
+#include <time.h>
 
 #include "bfsim/spec/limits.hpp"
 
@@ -67,12 +73,14 @@ std::string read_bounded(const std::string& path) {
   return bytes;
 }
 
-}  // namespace
-
-TriangleMesh load_mesh(const std::string& path) {
+std::string mesh_ext(const std::string& path) {
   const std::string ext = lower_ext(path);
   if (ext != ".obj" && ext != ".stl") throw MeshError("expected an .obj or .stl file, got '" + ext + "'");
-  const std::string bytes = read_bounded(path);
+  return ext;
+}
+
+// The mesh in a file's bytes; `ext` (".obj" or ".stl") says how to read them.
+TriangleMesh parse_mesh(const std::string& bytes, const std::string& ext) {
   if (bytes.empty()) throw MeshError("the file is empty");
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFileFromMemory(
@@ -126,17 +134,71 @@ TriangleMesh load_mesh(const std::string& path) {
   return out;
 }
 
+// What tells a file's content apart without reading it: which file (device, inode), its size,
+// and its modification and change times to the nanosecond.
+struct FileStamp {
+  std::uint64_t device = 0, inode = 0;
+  std::int64_t size = 0, mtime_ns = 0, ctime_ns = 0;
+  bool operator==(const FileStamp&) const = default;
+};
+
+std::optional<FileStamp> stamp_of(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) return std::nullopt;
+  const auto ns = [](const timespec& t) { return std::int64_t{t.tv_sec} * 1'000'000'000 + t.tv_nsec; };
+  return FileStamp{static_cast<std::uint64_t>(st.st_dev), static_cast<std::uint64_t>(st.st_ino),
+                   static_cast<std::int64_t>(st.st_size), ns(st.st_mtim), ns(st.st_ctim)};
+}
+
+// File systems advance mtime and ctime in ticks of the kernel's coarse clock (milliseconds; some
+// file systems by seconds), so a file rewritten within that long of its last change, at the same
+// size, keeps its stamp. A stamp this recent is not trusted: the entry's content is compared.
+bool recent(const FileStamp& st) {
+  constexpr std::int64_t kRacyNs = 2'000'000'000;
+  timespec now{};
+  ::clock_gettime(CLOCK_REALTIME, &now);
+  const std::int64_t now_ns = std::int64_t{now.tv_sec} * 1'000'000'000 + now.tv_nsec;
+  return now_ns - std::max(st.mtime_ns, st.ctime_ns) < kRacyNs;
+}
+
+struct CachedMesh {
+  FileStamp stamp;    // when read (taken before reading: a change during the read changes it)
+  std::size_t hash;   // of the bytes read
+  bool racy;          // the stamp was recent(): check the content at the next lookup
+  std::shared_ptr<const TriangleMesh> mesh;
+};
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::string& path) {
+  const std::string ext = mesh_ext(path);
+  return parse_mesh(read_bounded(path), ext);
+}
+
 std::shared_ptr<const TriangleMesh> load_mesh_cached(const std::string& path) {
   static std::mutex mutex;
-  static std::map<std::string, std::shared_ptr<const TriangleMesh>> cache;
+  static std::map<std::string, CachedMesh> cache;
+  const std::string ext = mesh_ext(path);
+  const std::optional<FileStamp> stamp = stamp_of(path);
+  if (!stamp) return std::make_shared<const TriangleMesh>(load_mesh(path));  // throws its reason
+  std::optional<CachedMesh> known;
   {
     const std::lock_guard<std::mutex> lock(mutex);
     const auto it = cache.find(path);
-    if (it != cache.end()) return it->second;
+    if (it != cache.end()) {
+      if (it->second.stamp == *stamp && !it->second.racy) return it->second.mesh;
+      known = it->second;
+    }
   }
-  auto mesh = std::make_shared<const TriangleMesh>(load_mesh(path));  // outside the lock
+  // Read outside the lock. The same bytes as last time keep the same mesh object.
+  const std::string bytes = read_bounded(path);
+  const std::size_t hash = std::hash<std::string_view>{}(bytes);
+  std::shared_ptr<const TriangleMesh> mesh = known && known->hash == hash
+                                                 ? known->mesh
+                                                 : std::make_shared<const TriangleMesh>(parse_mesh(bytes, ext));
   const std::lock_guard<std::mutex> lock(mutex);
-  return cache.emplace(path, std::move(mesh)).first->second;
+  cache.insert_or_assign(path, CachedMesh{*stamp, hash, recent(*stamp), mesh});
+  return mesh;
 }
 
 }  // namespace bfsim

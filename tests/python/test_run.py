@@ -208,3 +208,49 @@ def test_a_python_finite_time_law_is_the_builtin_law(scenarios, name):
     np.testing.assert_allclose(mine.trajectory, builtin.trajectory, rtol=0, atol=1e-12)
     assert {k: v for k, v in mine.summary.items() if k not in TIMING} == \
         {k: v for k, v in builtin.summary.items() if k not in TIMING}
+
+
+class InterruptAfter:
+    """The finite-time law that gets Ctrl-C at its call number `calls` (0-based): the law raises
+    KeyboardInterrupt itself, or signals the process and Python raises it at the next bytecode."""
+
+    def __init__(self, calls, how):
+        self.law, self.calls, self.how, self.n = FiniteTime(), calls, how, 0
+
+    def bind(self, info):
+        self.law.bind(info)
+
+    def command(self, slot, measurements, t):
+        if self.n == self.calls:
+            if self.how == "raise":
+                raise KeyboardInterrupt
+            import os
+            import signal
+            os.kill(os.getpid(), signal.SIGINT)
+        self.n += 1
+        return self.law.command(slot, measurements, t)
+
+
+@pytest.mark.parametrize("how", ["raise", "signal"])
+def test_regression_ctrl_c_inside_a_python_law_still_writes_the_interrupted_folder(scenarios, tmp_path, how):
+    """regression: KeyboardInterrupt in a Python law during run(out=...) left no run folder."""
+    sc = bfsim.load(scenarios / "paper_square.yaml", set={"duration": 5, "record.every": 1})
+    # 2 followers: calls 2k and 2k + 1 are tick k's. Call 201 is tick 100's second: ticks 0..99 stand.
+    with pytest.raises(KeyboardInterrupt):
+        bfsim.run(sc, out=tmp_path / "r", law=InterruptAfter(201, how))
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["status"] == "interrupted"
+    assert summary["ticks"] == 99
+    assert summary["sim_seconds"] == pytest.approx(0.99)
+    back = bfsim.load_run(tmp_path / "r")
+    assert len(back.metrics["t"]) == 100  # every tick 0..99, none of the tick that was cut
+    assert back.metrics["t"][-1] == pytest.approx(summary["sim_seconds"])
+    assert back.t[-1] == pytest.approx(summary["sim_seconds"])  # record.every 1: the last tick too
+    assert back.p.shape == (100, 4, 3)
+    # The ticks that stand are those of an uninterrupted run.
+    whole = bfsim.run(sc, law=FiniteTime())
+    np.testing.assert_array_equal(back.metrics["error"], whole.metrics["error"][:100])
+    assert summary["error_final"] == whole.metrics["error"][99]
+    assert {"trajectory.csv", "metrics.csv", "events.csv", "scenario.yaml", "summary.json"} <= \
+        {p.name for p in (tmp_path / "r").iterdir()}
+    assert not [p for p in (tmp_path / "r").iterdir() if p.name.endswith(".partial")]

@@ -81,3 +81,50 @@ def test_loads_reports_its_source_in_errors():
     assert info.value.file == "mine.yaml"
     assert info.value.field == "dimension"
     assert info.value.line == 3
+
+
+def cube_obj(h):
+    """An OBJ cube of half-edge h about the body origin."""
+    v = ["v %g %g %g" % (x, y, z) for x in (-h, h) for y in (-h, h) for z in (-h, h)]
+    quads = [(1, 2, 4, 3), (5, 7, 8, 6), (1, 5, 6, 2), (3, 4, 8, 7), (1, 3, 7, 5), (2, 6, 8, 4)]
+    return "\n".join(v + ["f %d %d %d %d" % q for q in quads]) + "\n"
+
+
+def test_regression_a_mesh_rewritten_on_disk_is_read_again(tmp_path):
+    """regression: a mesh file changed between two loads was not re-read (cached by path)."""
+    mesh = tmp_path / "cube.obj"
+    text = GOOD
+    for name in ("L1", "L2", "F1", "F2"):
+        text = text.replace("{name: %s," % name, "{name: %s, shape: mesh, mesh: '%s'," % (name, mesh))
+    path = tmp_path / "cubes.yaml"
+    path.write_text(text.replace("duration: 1", "duration: 0.01"))
+
+    def first_clearance():
+        # Surface to surface at t = 0: the nearest boxes are L2 (5, 0) and F2 (7.5, -1.5), axis-aligned
+        # cubes of half-edge h: sqrt((2.5 - 2h)^2 + (1.5 - 2h)^2).
+        return bfsim.run(bfsim.load(path)).metrics["min_clearance"][0]
+
+    mesh.write_text(cube_obj(0.2))
+    assert first_clearance() == pytest.approx((2.1 ** 2 + 1.1 ** 2) ** 0.5, rel=1e-6)
+    mesh.write_text(cube_obj(0.5))  # a bigger cube, written in place (same inode)
+    assert first_clearance() == pytest.approx((1.5 ** 2 + 0.5 ** 2) ** 0.5, rel=1e-6)
+    mesh.write_text(cube_obj(0.3))  # same size in bytes as 0.2's, at once: same length, maybe same mtime
+    assert len(cube_obj(0.3)) == len(cube_obj(0.2))
+    assert first_clearance() == pytest.approx((1.9 ** 2 + 0.9 ** 2) ** 0.5, rel=1e-6)
+
+
+@pytest.mark.parametrize("text, field, line", [
+    (GOOD.replace("duration: 1", "duration: [1"), None, 5),            # an unclosed list: seen on the next line
+    (GOOD.replace("duration: 1", "duration: abc"), "duration", 4),     # a number that is not one
+    (GOOD.replace("graph: complete", "graph: complete\ngraph: ring"), None, 8),  # a key twice
+    (GOOD.replace("T: 0.5", "T: 0.5, T2: 1"), "controller.T2", 5),     # an unknown key
+])
+def test_loads_of_malformed_text_raises_a_located_input_error(text, field, line):
+    """Malformed YAML text given to loads raises InputError with its line, as the CLI reports it."""
+    with pytest.raises(bfsim.InputError) as info:
+        bfsim.loads(text, source="bad.yaml")
+    e = info.value
+    assert e.file == "bad.yaml" and e.line == line and e.column > 0
+    if field is not None:
+        assert e.field == field
+    assert str(e).startswith("bad.yaml:%d:%d: " % (line, e.column)) and "\n" not in str(e)

@@ -86,12 +86,53 @@ def test_stepping_matches_a_run(scenarios):
     assert s.error == run.metrics["error"][-1]
 
 
-def test_step_refuses_a_state_of_another_model(model, scenarios):
-    other = bfsim.Model(bfsim.load(scenarios / "tetra_3d.yaml"))
-    if other.n == model.n:
-        pytest.skip("same size")
-    with pytest.raises(ValueError):
-        bfsim.step(model, bfsim.State(other))
+def test_regression_step_refuses_a_state_of_another_model_of_the_same_size(model, scenarios):
+    """regression: a State made for another Model of as many robots was stepped (and could crash)."""
+    # Same file, same robot count; only a gain differs: still another Model.
+    other = bfsim.Model(bfsim.load(scenarios / "paper_square.yaml", set={"controller.T": 30}))
+    assert other.n == model.n
+    s = bfsim.State(other)
+    with pytest.raises(ValueError, match="made for another model"):
+        bfsim.step(model, s)
+    assert s.steps == 0 and s.tick == 0  # refused before anything moved
+    # A model built twice from one scenario is two models too; its own model steps it.
+    twin = bfsim.Model(bfsim.load(scenarios / "paper_square.yaml"))
+    with pytest.raises(ValueError, match="made for another model"):
+        bfsim.step(twin, bfsim.State(model))
+    # A copy belongs to the original's model.
+    c = bfsim.State(model).copy()
+    bfsim.step(model, c, n=3)
+    assert c.steps == 3
+    with pytest.raises(ValueError, match="made for another model"):
+        bfsim.step(other, c)
+
+
+def test_regression_a_state_of_a_model_with_other_followers_is_refused_not_a_crash(scenarios):
+    """regression: stepping a State of a model whose followers differ (same robot count) crashed."""
+    import subprocess
+    import sys
+    # The same four robots, but F1 made a leader: one follower instead of two, so the law's
+    # slots, the commands and the sensors' memory all differ in size. In a child process, so a
+    # crash fails the test instead of killing pytest.
+    code = """
+import bfsim, sys
+path = sys.argv[1]
+a = bfsim.Model(bfsim.load(path))
+f1 = "{name: F1, role: follower, start: [-1.5, -2],  target: [1, -4], S: [1, 1]}"
+text = open(path).read()
+assert f1 in text
+text = text.replace(f1, "{name: F1, role: leader, start: [-1.5, -2]}")
+b = bfsim.Model(bfsim.loads(text, source=path))
+assert (a.n, len(a.followers), b.n, len(b.followers)) == (4, 2, 4, 1), (a.followers, b.followers)
+try:
+    bfsim.step(a, bfsim.State(b), n=10)
+except ValueError as e:
+    print("refused:", e)
+"""
+    r = subprocess.run([sys.executable, "-c", code, str(scenarios / "paper_square.yaml")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "refused: bfsim.step: the state was made for another model" in r.stdout
 
 
 def test_step_releases_the_gil(model):
@@ -159,3 +200,50 @@ def test_ctrl_c_interrupts_stepping(model):
         bfsim.step(model, s, n=10**9)
     timer.join()
     assert 0 < s.steps < 10**9 and s.steps % 8192 == 0
+
+
+# A law that reaches for the State being stepped (its copy() or another step of it): in a child
+# process with a timeout, so a deadlock fails the test instead of hanging the suite.
+REENTRANT = """
+import sys, bfsim
+path, what = sys.argv[1], sys.argv[2]
+
+class Law:
+    state = None
+    calls = 0
+    def command(self, slot, measurements, t):
+        self.calls += 1
+        if self.calls == 3:
+            if what == "copy":
+                self.state.copy()
+            else:
+                bfsim.step(model, self.state)
+        return (0.0, 0.0)
+
+law = Law()
+model = bfsim.Model(bfsim.load(path), law=law)
+law.state = s = bfsim.State(model)
+try:
+    bfsim.step(model, s, n=10)
+except RuntimeError as e:
+    print("raised:", e)
+print("steps", s.steps)
+c = s.copy()  # after the step the State is free again
+bfsim.step(model, c, n=2)
+print("copy steps", c.steps)
+"""
+
+
+@pytest.mark.parametrize("what", ["copy", "step"])
+def test_regression_a_law_reaching_for_its_own_state_raises_instead_of_deadlocking(scenarios, what):
+    """regression: a Python law calling state.copy() (or step) on the State being stepped deadlocked."""
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, "-c", REENTRANT, str(scenarios / "paper_square.yaml"), what],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    lines = r.stdout.splitlines()
+    prefix = {"copy": "raised: bfsim.State.copy: ", "step": "raised: bfsim.step: "}[what]
+    assert lines[0].startswith(prefix) and "being stepped" in lines[0], lines
+    # The third call is tick 1's second follower, at physics step 2: the step that raised is not counted.
+    assert lines[1:] == ["steps 2", "copy steps 4"]

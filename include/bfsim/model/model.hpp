@@ -4,6 +4,7 @@
 // or reference into it.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct Model {
   // Moving leaders (robots[].motion or a maneuver): p*(t) every tick; null when no leader moves.
   std::shared_ptr<const MovingTargets> moving;
   bool g_star_rotates = false;    // a rotating maneuver: the laws get g*(t) = R(t) g*(0)
+  // Which model this is: unique per make_model() in the process, kept by copies and moves (a copy
+  // is the same model). A State records it, as a value, and step() refuses a State of another.
+  std::uint64_t id = 0;
 
   double tick_time(long k) const { return static_cast<double>(k) * scenario.controller.tick; }
 };

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <atomic>
+#include <exception>
 #include <functional>
 
 #include "bfsim/model/model.hpp"
@@ -32,9 +33,19 @@ int resolve_threads(const Model& m, int threads);
 // The cores this process may run on.
 int usable_cores();
 
+// Thrown by a control law (e.g. one written in Python that got Ctrl-C) to stop a run at once:
+// simulate() ends it `interrupted` at the last whole tick, as a stop request would, and discards
+// the tick the law was computing. Thrown at tick 0, when no tick stands, it propagates; outside
+// simulate() (step(), control_tick()) it propagates like any exception.
+class Interrupted : public std::exception {
+ public:
+  const char* what() const noexcept override { return "interrupted"; }
+};
+
 Summary simulate(const Model& m, const RunControl& ctl = {});
 // The same run from `s`, a State at t = 0 made from `m` (State(m), or prepare()'s): throws
-// std::invalid_argument if it has already stepped. `s` is left at the run's last tick.
+// std::invalid_argument if it has already stepped or was made from another Model. `s` is left at
+// the run's last tick (within the next tick when a law threw Interrupted).
 Summary simulate(const Model& m, State& s, const RunControl& ctl = {});
 
 }  // namespace bfsim

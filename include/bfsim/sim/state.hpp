@@ -5,6 +5,7 @@
 // starts without one), so they never make a State depend on where a Model lives.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -69,6 +70,10 @@ class State {
   // Whether this State's physics world exists yet: built at its first tick or step, or already by
   // prepare() (sim/prepare.hpp); a copy has none (values only) and builds its own.
   bool world_built() const { return engine_.ptr != nullptr; }
+  // Model::id of the Model this State was made from (0 for State()): step(), control_tick(),
+  // physics_step() and simulate() throw std::invalid_argument for a State of another Model, whose
+  // vectors may not even fit it.
+  std::uint64_t model_id() const { return model_id_; }
 
  private:
   friend struct detail::Stages;
@@ -85,6 +90,7 @@ class State {
   std::vector<Vec3> leader_p_;        // scratch: the leaders' path positions of the next step
   std::vector<Measurement> rotated_;  // scratch: one follower's measurements with g*(t) (rotating maneuver)
   detail::EngineSlot engine_;
+  std::uint64_t model_id_ = 0;
 };
 
 }  // namespace bfsim

@@ -41,8 +41,10 @@ class MeshError : public std::runtime_error {
 // dropped. Throws MeshError.
 TriangleMesh load_mesh(const std::string& path);
 
-// load_mesh() once per path and process (thread-safe): a team of 1000 robots with one mesh
-// reads the file once. Errors are not cached. The file is not re-read if it changes.
+// load_mesh() once per file version and process (thread-safe): a team of 1000 robots with one
+// mesh reads the file once. A file changed on disk (another inode, size, mtime or ctime, or, for
+// a file changed in the last 2 s, whose stamps may not have moved yet, other bytes) is read
+// again; the same bytes give the same object. Errors are not cached.
 std::shared_ptr<const TriangleMesh> load_mesh_cached(const std::string& path);
 
 }  // namespace bfsim
