@@ -1,13 +1,16 @@
 // The simulation loop end to end: agreement with an ideal kinematic integration of the same law,
 // finite-time against asymptotic, heterogeneous plants, collisions, events and determinism.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
 #include "bfsim/app/generate.hpp"
+#include "bfsim/control/registry.hpp"
 #include "bfsim/sim/simulate.hpp"
 #include "observe.hpp"
 #include "support.hpp"
@@ -359,4 +362,54 @@ TEST_CASE("threads = 0 runs Bullet beside the monitor only for large teams", "[s
   const Model large = make_model(parse_scenario(generate_scenario(g), "lattice.yaml"));
   CHECK(resolve_threads(large, 0) == (usable_cores() >= 2 ? 2 : 1));
   CHECK(resolve_threads(large, 1) == 1);
+}
+
+namespace {
+
+// The paper's finite-time law, which throws Interrupted at its call number `at` (0-based).
+class InterruptingLaw final : public ControlLaw {
+ public:
+  InterruptingLaw(const Scenario& sc, long at)
+      : law_(make_law("finite_time", law_design(sc, build_formation(sc)))), at_(at) {}
+  Vec3 command(int slot, std::span<const Measurement> measured, double t) const override {
+    if (calls_++ == at_) throw Interrupted();
+    return law_->command(slot, measured, t);
+  }
+
+ private:
+  std::unique_ptr<ControlLaw> law_;
+  long at_;
+  mutable long calls_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("regression: a law that throws Interrupted ends the run interrupted at the last whole tick",
+          "[simulation][threads]") {
+  const Scenario sc = paper({{"duration=2"}});
+  std::vector<double> whole;  // the error of every tick of the uninterrupted run
+  RunControl plain;
+  plain.on_tick = [&whole](const Model&, const State& s) { whole.push_back(s.error); };
+  simulate(make_model(sc), plain);
+  for (const int threads : {1, 2}) {
+    INFO("threads " << threads);
+    ModelOptions opt;
+    opt.law = std::make_shared<InterruptingLaw>(sc, 2 * 57 + 1);  // 2 followers: tick 57's second call
+    const Model m = make_model(sc, opt);
+    RunControl ctl;
+    ctl.threads = threads;
+    std::vector<double> seen;
+    ctl.on_tick = [&seen](const Model&, const State& s) { seen.push_back(s.error); };
+    const Summary s = simulate(m, ctl);
+    CHECK(s.status == RunStatus::interrupted);
+    CHECK(s.ticks == 56);  // ticks 0..56 stand; tick 57 is dropped half-computed
+    CHECK(s.sim_seconds == Approx(0.56));
+    REQUIRE(seen.size() == 57);
+    CHECK(std::equal(seen.begin(), seen.end(), whole.begin()));
+    CHECK(s.error_final == whole[56]);
+  }
+  // At tick 0 no tick stands: the exception reaches the caller.
+  ModelOptions opt;
+  opt.law = std::make_shared<InterruptingLaw>(sc, 1);
+  CHECK_THROWS_AS(simulate(make_model(sc, opt)), Interrupted);
 }

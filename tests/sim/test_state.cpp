@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "bfsim/sim/simulate.hpp"
 #include "support.hpp"
@@ -125,4 +127,34 @@ TEST_CASE("two States of one Model step independently", "[state]") {
   run_steps(m, b, 100);
   run_steps(m, b, 200);
   CHECK(same(a, b));
+}
+
+TEST_CASE("regression: a State of another Model is refused, also of as many robots", "[state]") {
+  const Model m = paper();
+  const Model other = paper({{"controller.T=30"}});  // the same four robots, another Model
+  State s(other);
+  CHECK_THROWS_AS(step(m, s), std::invalid_argument);
+  CHECK_THROWS_WITH(step(m, s), Catch::Contains("step: the State was made for another Model"));
+  CHECK_THROWS_AS(control_tick(m, s), std::invalid_argument);
+  CHECK_THROWS_AS(physics_step(m, s), std::invalid_argument);
+  CHECK_THROWS_AS(simulate(m, s), std::invalid_argument);
+  State of_m(m);
+  CHECK_THROWS_AS(step(paper(), of_m), std::invalid_argument);  // built twice: two models
+  CHECK(s.step == 0);
+  // A model whose F1 is a leader: 4 robots, one follower (stepping its State with m crashed).
+  std::string text = test::read_text(test::source_path("scenarios/paper_square.yaml"));
+  const std::string f1 = "{name: F1, role: follower, start: [-1.5, -2],  target: [1, -4], S: [1, 1]}";
+  REQUIRE(text.find(f1) != std::string::npos);
+  text.replace(text.find(f1), f1.size(), "{name: F1, role: leader, start: [-1.5, -2]}");
+  const Model one_follower = make_model(parse_scenario(text, "one_follower.yaml"));
+  REQUIRE(one_follower.formation.n == m.formation.n);
+  State t(one_follower);
+  CHECK_THROWS_AS(step(m, t), std::invalid_argument);
+  // A copy of the Model is the same model; a copy of the State belongs to it too.
+  const Model copy = m;
+  State mine(m);
+  step(copy, mine);
+  State snapshot = mine;
+  step(m, snapshot);
+  CHECK(snapshot.step == 2);
 }

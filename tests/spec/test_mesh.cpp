@@ -2,6 +2,9 @@
 // `shape: mesh` field of a scenario (path resolution, located errors).
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <fstream>
+
 #include "bfsim/spec/mesh.hpp"
 #include "bfsim/spec/scenario.hpp"
 #include "support.hpp"
@@ -132,4 +135,44 @@ TEST_CASE("mesh starts closer than their bounding radii are refused", "[mesh][sc
   y = test::edit(y, "{name: L1, role: leader, start: [0, 0]}", "{name: L1, role: leader, start: [0.5, -3.5], shape: mesh, mesh: " + m + "}");
   y = test::edit(y, "start: [0.5, -3.5], target", "start: [0.5, -3.0], target");
   CHECK_THAT(error_of(y), Catch::Contains("robots.F1.start") && Catch::Contains("sum of their bounding radii, 0.5517245"));
+}
+
+namespace {
+
+// An OBJ cube of half-edge h about the body origin.
+std::string cube_obj(const std::string& h) {
+  std::string s;
+  for (const char* x : {"-", ""}) {
+    for (const char* y : {"-", ""}) {
+      for (const char* z : {"-", ""}) s += std::string("v ") + x + h + " " + y + h + " " + z + h + "\n";
+    }
+  }
+  return s + "f 1 2 4 3\nf 5 7 8 6\nf 1 5 6 2\nf 3 4 8 7\nf 1 3 7 5\nf 2 6 8 4\n";
+}
+
+}  // namespace
+
+TEST_CASE("regression: a mesh file rewritten on disk is read again", "[mesh]") {
+  test::TempDir dir;
+  const std::string path = dir.write("cube.obj", cube_obj("0.2")).string();
+  const auto first = load_mesh_cached(path);
+  CHECK(first->upper().x() == Approx(0.2));
+  CHECK(load_mesh_cached(path) == first);  // unchanged: the same object
+  // Written in place (same inode), another size: read again.
+  { std::ofstream(path, std::ios::trunc) << cube_obj("0.55"); }
+  const auto bigger = load_mesh_cached(path);
+  CHECK(bigger->upper().x() == Approx(0.55));
+  // Rewritten at once with as many bytes: the stamps may not have moved, the content did.
+  REQUIRE(cube_obj("0.3").size() == cube_obj("0.2").size());
+  { std::ofstream(path, std::ios::trunc) << cube_obj("0.2"); }
+  CHECK(load_mesh_cached(path)->upper().x() == Approx(0.2));
+  { std::ofstream(path, std::ios::trunc) << cube_obj("0.3"); }
+  CHECK(load_mesh_cached(path)->upper().x() == Approx(0.3));
+  // Through a scenario: the body's size is the new file's.
+  const std::string yaml = with_f1("shape: mesh, mesh: '" + path + "'");
+  CHECK(parse_scenario(yaml, "s.yaml").bounding_radius(2)  /* F1 */ == Approx(0.3 * std::sqrt(2.0)));
+  // A file replaced by another (a new inode, as editors save) at the same path: read again.
+  fs::remove(path);
+  dir.write("cube.obj", cube_obj("0.4"));
+  CHECK(load_mesh_cached(path)->upper().x() == Approx(0.4));
 }
