@@ -68,7 +68,7 @@ thread_local std::optional<py::error_already_set>* law_interrupt = nullptr;
 
 class KeepLawInterrupt {
  public:
-  explicit KeepLawInterrupt(std::optional<py::error_already_set>& slot) : outer_(std::exchange(law_interrupt, &slot)) {}
+  explicit KeepLawInterrupt(std::optional<py::error_already_set>* slot) : outer_(std::exchange(law_interrupt, slot)) {}
   ~KeepLawInterrupt() { law_interrupt = outer_; }
   KeepLawInterrupt(const KeepLawInterrupt&) = delete;
   KeepLawInterrupt& operator=(const KeepLawInterrupt&) = delete;
@@ -232,9 +232,9 @@ std::optional<py::error_already_set> poll_signals() {
 // fit either), checked here for a Python error before bfsim::step's own check.
 void check_fits(const PyModel& pm, const PyState& st) {
   if (st.s.model_id() != pm.m->id) {
-    throw py::value_error("bfsim.step: the state was made for another model (" + std::to_string(st.s.p_W.size()) +
-                          " robots; the model '" + pm.m->scenario.name + "' has " +
-                          std::to_string(pm.m->formation.n) + "): step a State with the Model it was made from");
+    throw py::value_error("bfsim.step: the state was made for another model than this one ('" +
+                          pm.m->scenario.name + "', " + std::to_string(pm.m->formation.n) +
+                          " robots): step a State with the Model it was made from");
   }
 }
 
@@ -292,7 +292,7 @@ RunResult run_model(const PyModel& pm, const std::string& out, bool force) {
   std::optional<py::error_already_set> in_law;  // a KeyboardInterrupt the law raised
   {
     py::gil_scoped_release nogil;
-    const KeepLawInterrupt keep(in_law);
+    const KeepLawInterrupt keep(&in_law);
     try {
       s = bfsim::run_scenario(m, ro, observer);
     } catch (const bfsim::Interrupted&) {
@@ -431,6 +431,7 @@ PYBIND11_MODULE(_bfsim, mod) {
         {
           py::gil_scoped_release nogil;
           const Stepping lock(*st.lock);
+          const KeepLawInterrupt not_a_run(nullptr);  // (a step inside a law inside a run)
           for (long k = 0; k < n; ++k) {
             bfsim::step(*pm.m, st.s);
             if ((k + 1) % 8192 == 0 && (interrupted = poll_signals())) break;  // whole steps only
