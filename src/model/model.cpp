@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <algorithm>
+#include <atomic>
 #include <future>
 #include <sstream>
 #include <stdexcept>
@@ -107,6 +108,8 @@ Model make_model_alongside(Scenario sc, const ModelOptions& opt, const std::func
   }
   if (side.valid()) side.get();
   m.scenario = std::move(sc);
+  static std::atomic<std::uint64_t> last_id{0};
+  m.id = ++last_id;
   return m;
 }
 
