@@ -28,6 +28,7 @@ add_executable(bfsim_tests
   sim/test_state.cpp
   sim/test_prepare.cpp
   sim/test_moving_leaders.cpp
+  sim/test_step.cpp
   io/test_formats.cpp
   io/test_recorder.cpp
   io/test_run_folder.cpp
@@ -37,12 +38,15 @@ add_executable(bfsim_tests
   app/test_heap.cpp
   app/test_generate.cpp
   app/test_sweep.cpp
+  render/test_layer.cpp
   render/test_renderer.cpp
+  render/test_scene.cpp
   render/test_video.cpp
   cli/test_cli.cpp
   cli/test_hardening.cpp
   cli/test_sensing_cli.cpp
   cli/test_reliability.cpp
+  cli/test_reliability3.cpp
   cli/test_sweep_cli.cpp
   cli/test_bodies_cli.cpp
   cli/test_motion_cli.cpp

@@ -20,7 +20,9 @@
 #include "bfsim/io/files.hpp"
 #include "bfsim/model/model.hpp"
 #include "bfsim/core/random.hpp"
+#include "bfsim/scenario/limits.hpp"
 #include "bfsim/version.hpp"
+#include "scenario/yaml_doc.hpp"
 #include "sweep_internal.hpp"
 
 namespace bfsim {
@@ -124,6 +126,7 @@ SweepSpec load_sweep(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::Load(buf.str());
+    yaml_doc::check_aliases(root, limits::kMaxYamlExpandedValues);  // flow_text() and the reader recurse
   } catch (const YAML::Exception& e) {
     const Location at = e.mark.is_null() ? Location{path, 0, 0}
                                          : Location{path, e.mark.line + 1, e.mark.column + 1};
@@ -660,7 +663,7 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
     status = std::string(to_string(s.status));
     const double gamma = m.scenario.collision.gamma;
     metrics = {s.error_at_T ? num10(*s.error_at_T) : "",
-               num10(s.error_final),
+               s.error_final ? num10(*s.error_final) : "",
                s.convergence_time ? num10(*s.convergence_time) : "",
                s.convergence_time ? "1" : "0",
                num10(s.min_separation),

@@ -21,8 +21,19 @@ namespace omni {
 Vec3 command(const Plant& p, const Vec3& u) {
   Vec3 v = p.S.cwiseProduct(u);
   const double cap = p.max_speed;
-  if (cap < std::numeric_limits<double>::infinity() && v.norm() > cap) {
-    v *= cap / v.norm();  // the motor cannot be commanded faster
+  if (cap < std::numeric_limits<double>::infinity()) {
+    const double speed = v.norm();
+    if (speed > cap && std::isfinite(speed)) {
+      v *= cap / speed;  // the motor cannot be commanded faster
+    } else if (speed > cap) {
+      // The squares overflowed (a command of 1e200 m/s): the direction from the vector scaled
+      // by its largest component, whose norm is in [1, sqrt(3)], else cap / inf stops the robot.
+      const double big = v.cwiseAbs().maxCoeff();
+      if (std::isfinite(big)) {
+        const Vec3 dir = v / big;
+        v = dir * (cap / dir.norm());
+      }
+    }
   }
   return v;
 }

@@ -34,6 +34,13 @@ bool clearance_is_sane(const State& s) {
   return std::isfinite(s.clearance.min_separation) && std::isfinite(s.clearance.min_clearance);
 }
 
+// ||x||, also when the sum of squares overflows (a law commanding 1e200 m/s): the same bits as
+// norm() whenever that is finite.
+double overflow_safe_norm(const Eigen::VectorXd& x) {
+  const double n = x.norm();
+  return std::isfinite(n) ? n : x.stableNorm();
+}
+
 Eigen::VectorXd stacked_u(const Model& m, const State& s) {
   const auto& fl = m.formation.followers;
   Eigen::VectorXd u(3 * fl.size());
@@ -124,6 +131,7 @@ Summary simulate(const Model& m, const RunControl& ctl) {
 }
 
 Summary simulate(const Model& m, State& s, const RunControl& ctl) {
+  detail::require_own_model(m, s, "simulate");
   if (s.step != 0 || s.tick != 0) {
     throw std::invalid_argument("simulate: the State has already run (tick " + std::to_string(s.tick) +
                                 "); a run starts from a State at t = 0");
@@ -141,6 +149,7 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
   long last_above_tol = -1;  // last tick whose error exceeded the tolerance
   Eigen::VectorXd u_prev;
   double error = 0;
+  bool recorded = false;  // a tick passed the checks: `error` is its (finite) error
   // Two threads (detail::Stages): the physics steps of the next control period run on `worker`
   // into `next` while this thread finishes tick k; `next` becomes the State's once both are done.
   detail::PhysicsFrame next;
@@ -151,7 +160,13 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
   std::unique_ptr<Worker> worker;
   if (resolve_threads(m, ctl.threads) == 2) worker = std::make_unique<Worker>();
   for (long k = 0; k <= m.ticks; ++k) {
-    detail::Stages::command(m, s, worker.get());  // tick k at t_k = k * tick
+    try {
+      detail::Stages::command(m, s, worker.get());  // tick k at t_k = k * tick
+    } catch (const Interrupted&) {
+      if (k == 0) throw;  // no tick stands: nothing a run could keep
+      sum.status = RunStatus::interrupted;  // ticks 0..k-1 stand; tick k is dropped half-computed
+      break;
+    }
     bool sane = motion_is_sane(m, s);
     const bool overlap = worker && k < m.ticks && sane;
     if (overlap) {
@@ -169,8 +184,9 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
     }
     const double t = m.tick_time(k);
     error = s.error;
+    recorded = true;
     const Eigen::VectorXd u = stacked_u(m, s);
-    const double u_norm = u.norm();
+    const double u_norm = overflow_safe_norm(u);
 
     if (k == 0) sum.error_initial = error;
     if (error > tol) last_above_tol = k;
@@ -195,7 +211,7 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
       sum.max_control_norm_time = t;
     }
     if (k > 0) {
-      const double jump = (u - u_prev).norm();
+      const double jump = overflow_safe_norm(u - u_prev);
       if (k == m.tick_at_T) {
         sum.control_jump_at_T = jump;
       } else {
@@ -204,8 +220,8 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
     }
     if (k == m.tick_at_T) sum.error_at_T = error;
     if (m.tick_at_T > 0 && k == m.tick_at_T - 1) sum.control_norm_T_minus_tick = u_norm;
-    if (std::abs(t - (c.T - 1.0)) < 0.5 * c.tick) sum.control_norm_T_minus_1 = u_norm;
-    if (finite_time && k > 0 && t < c.T - 1e-9 * c.T && delta0 > 0) {
+    if (k == m.tick_at_T_minus_1) sum.control_norm_T_minus_1 = u_norm;
+    if (finite_time && k > 0 && (m.tick_at_T < 0 || k < m.tick_at_T) && delta0 > 0) {
       // Bound (21) as printed and with the square roots the proof gives.
       const double mu_t = mu(c, t);
       const double printed = std::exp(-m.formation.a_bar * t) * std::pow(mu_t, -m.formation.b_bar) * delta0;
@@ -256,9 +272,12 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
   sum.steps = s.step;
   sum.disturbance_impulse_total = s.disturbance_impulse;
   sum.sim_seconds = m.tick_time(sum.ticks);
-  sum.error_final = error;
+  // The last finite error; none when the very first tick failed (nothing was recorded).
+  if (recorded) sum.error_final = error;
   if (last_above_tol < sum.ticks) sum.convergence_time = m.tick_time(last_above_tol + 1);
   if (sum.status == RunStatus::interrupted && last_above_tol == sum.ticks) sum.convergence_time.reset();
+  // A run that broke down never converged, however small its last finite error was.
+  if (sum.status == RunStatus::numerical_failure) sum.convergence_time.reset();
   sum.wall_seconds = std::chrono::duration<double>(clock::now() - wall0).count();
   sum.real_time_factor = sum.wall_seconds > 0 ? sum.sim_seconds / sum.wall_seconds : 0;
   return sum;

@@ -1,13 +1,17 @@
 // The simulation loop end to end: agreement with an ideal kinematic integration of the same law,
 // finite-time against asymptotic, heterogeneous plants, collisions, events and determinism.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 
 #include "bfsim/app/generate.hpp"
+#include "bfsim/control/registry.hpp"
 #include "bfsim/sim/simulate.hpp"
 #include "observe.hpp"
 #include "support.hpp"
@@ -181,7 +185,7 @@ TEST_CASE("robots are bodies: a follower steered through a leader collides and g
   CHECK(r.summary.min_clearance <= contact_tolerance(0.2));  // touching, per FCL
   CHECK(r.summary.min_clearance > -0.02);    // Bullet keeps penetration small
   CHECK(r.summary.min_separation > 0.38);
-  CHECK(r.summary.error_final < 1e-3);  // it still got there
+  CHECK(r.summary.error_final.value() < 1e-3);  // it still got there
 }
 
 TEST_CASE("the same scenario gives the identical trajectory twice", "[simulation]") {
@@ -359,4 +363,114 @@ TEST_CASE("threads = 0 runs Bullet beside the monitor only for large teams", "[s
   const Model large = make_model(parse_scenario(generate_scenario(g), "lattice.yaml"));
   CHECK(resolve_threads(large, 0) == (usable_cores() >= 2 ? 2 : 1));
   CHECK(resolve_threads(large, 1) == 1);
+}
+
+// ---- Issue #23: commands at the edge of the double range, laws that return NaN ----------------
+
+namespace {
+// A law of a test's own: every follower gets `u` from `from` on (zero before).
+class FixedLaw final : public ControlLaw {
+ public:
+  FixedLaw(Vec3 u, double from) : u_(u), from_(from) {}
+  Vec3 command(int, std::span<const Measurement>, double t) const override { return t >= from_ ? u_ : Vec3::Zero(); }
+
+ private:
+  Vec3 u_;
+  double from_;
+};
+
+Model fixed_law_model(const Vec3& u, double from, std::vector<Override> sets) {
+  static int laws = 0;
+  const std::string name = "test_fixed_" + std::to_string(++laws);
+  register_law(name, [u, from](const LawDesign&) { return std::make_unique<FixedLaw>(u, from); });
+  sets.push_back({"controller.law=" + name});
+  return make_model(load_scenario(test::source_path("scenarios/paper_square.yaml"), sets));
+}
+}  // namespace
+
+TEST_CASE("regression: a 1e200 m/s command with max_speed moves the robot at max_speed in its direction",
+          "[simulation][numerics]") {
+  // ||(1e200, -1e200)|| overflows to inf: the cap's scale cap / inf was 0 and the robots stopped.
+  const Model m = fixed_law_model(Vec3(1e200, -1e200, 0), 0, {{"duration=1"}, {"robots.F1.max_speed=0.5"},
+                                                             {"robots.F2.max_speed=0.5"}});
+  State st(m);
+  for (int k = 0; k < 200; ++k) step(m, st);  // 1 s
+  for (int i : {2, 3}) {
+    INFO(m.scenario.robots[i].name);
+    const Vec3 moved = st.p_W[i] - m.scenario.robots[i].start_W;
+    CHECK(moved.norm() == Approx(0.5).margin(0.02));        // 1 s at 0.5 m/s, less the motor's lag
+    CHECK(moved.x() == Approx(-moved.y()).epsilon(1e-6));   // along (1, -1)
+    CHECK(st.v_cmd_W[i].norm() == Approx(0.5).epsilon(1e-12));
+  }
+  const Summary s = simulate(m);
+  CHECK(s.status == RunStatus::completed);
+  // ||u|| stacked over both followers: 2e200, not inf (nor null in summary.json).
+  CHECK(s.max_control_norm == Approx(2e200).epsilon(1e-12));
+}
+
+TEST_CASE("regression: a numerical failure never reports convergence", "[simulation][numerics]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  SECTION("NaN from the first tick: no finite error at all") {
+    const Summary s = simulate(fixed_law_model(Vec3(nan, 0, 0), 0, {{"duration=1"}}));
+    CHECK(s.status == RunStatus::numerical_failure);
+    CHECK_FALSE(s.convergence_time.has_value());  // was 0.0
+    CHECK_FALSE(s.error_final.has_value());       // was 0.0
+  }
+  SECTION("at the targets (error 0 <= tolerance) until the law returns NaN at t = 0.5 s") {
+    const Summary s = simulate(fixed_law_model(Vec3(nan, 1, 0), 0.5,
+                                               {{"duration=1"}, {"robots.F1.start=[1, -4]"}, {"robots.F2.start=[5, -4]"}}));
+    CHECK(s.status == RunStatus::numerical_failure);
+    CHECK(s.sim_seconds == Approx(0.49));
+    CHECK_FALSE(s.convergence_time.has_value());  // was 0.0: "converged" from the start
+    REQUIRE(s.error_final.has_value());
+    CHECK(*s.error_final == Approx(0).margin(1e-9));  // the last finite error, at t = 0.49 s
+  }
+namespace {
+
+// The paper's finite-time law, which throws Interrupted at its call number `at` (0-based).
+class InterruptingLaw final : public ControlLaw {
+ public:
+  InterruptingLaw(const Scenario& sc, long at)
+      : law_(make_law("finite_time", law_design(sc, build_formation(sc)))), at_(at) {}
+  Vec3 command(int slot, std::span<const Measurement> measured, double t) const override {
+    if (calls_++ == at_) throw Interrupted();
+    return law_->command(slot, measured, t);
+  }
+
+ private:
+  std::unique_ptr<ControlLaw> law_;
+  long at_;
+  mutable long calls_ = 0;
+};
+
+}  // namespace
+
+TEST_CASE("regression: a law that throws Interrupted ends the run interrupted at the last whole tick",
+          "[simulation][threads]") {
+  const Scenario sc = paper({{"duration=2"}});
+  std::vector<double> whole;  // the error of every tick of the uninterrupted run
+  RunControl plain;
+  plain.on_tick = [&whole](const Model&, const State& s) { whole.push_back(s.error); };
+  simulate(make_model(sc), plain);
+  for (const int threads : {1, 2}) {
+    INFO("threads " << threads);
+    ModelOptions opt;
+    opt.law = std::make_shared<InterruptingLaw>(sc, 2 * 57 + 1);  // 2 followers: tick 57's second call
+    const Model m = make_model(sc, opt);
+    RunControl ctl;
+    ctl.threads = threads;
+    std::vector<double> seen;
+    ctl.on_tick = [&seen](const Model&, const State& s) { seen.push_back(s.error); };
+    const Summary s = simulate(m, ctl);
+    CHECK(s.status == RunStatus::interrupted);
+    CHECK(s.ticks == 56);  // ticks 0..56 stand; tick 57 is dropped half-computed
+    CHECK(s.sim_seconds == Approx(0.56));
+    REQUIRE(seen.size() == 57);
+    CHECK(std::equal(seen.begin(), seen.end(), whole.begin()));
+    CHECK(s.error_final == whole[56]);
+  }
+  // At tick 0 no tick stands: the exception reaches the caller.
+  ModelOptions opt;
+  opt.law = std::make_shared<InterruptingLaw>(sc, 1);
+  CHECK_THROWS_AS(simulate(make_model(sc, opt)), Interrupted);
 }

@@ -5,6 +5,7 @@
 // starts without one), so they never make a State depend on where a Model lives.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -62,7 +63,8 @@ class State {
   SensorState sensor;           // the sensor model's memory
   RandomStreams rng;            // seeded by the scenario's seed, one stream per purpose
 
-  double disturbance_impulse = 0;  // [N s] sum of |external force| dt over robots and steps
+  // [N s] sum of |external force| dt over robots and steps; an impulse J adds |J| itself.
+  double disturbance_impulse = 0;
 
   // Per follower slot, what its sensors gave its law at the last tick.
   const std::vector<std::vector<Measurement>>& measured() const { return sensed_.measured; }
@@ -71,6 +73,10 @@ class State {
   // Whether this State's physics world exists yet: built at its first tick or step, or already by
   // prepare() (sim/prepare.hpp); a copy has none (values only) and builds its own.
   bool world_built() const { return engine_.ptr != nullptr; }
+  // Model::id of the Model this State was made from (0 for State()): step(), control_tick(),
+  // physics_step() and simulate() throw std::invalid_argument for a State of another Model, whose
+  // vectors may not even fit it.
+  std::uint64_t model_id() const { return model_id_; }
 
  private:
   friend struct detail::Stages;
@@ -87,6 +93,7 @@ class State {
   std::vector<Vec3> leader_p_;        // scratch: the leaders' path positions of the next step
   std::vector<Measurement> rotated_;  // scratch: one follower's measurements with g*(t) (rotating maneuver)
   detail::EngineSlot engine_;
+  std::uint64_t model_id_ = 0;
 };
 
 }  // namespace bfsim
