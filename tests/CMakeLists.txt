@@ -43,6 +43,7 @@ add_executable(bfsim_tests
   cli/test_sensing_cli.cpp
   cli/test_reliability.cpp
   cli/test_sweep_cli.cpp
+  cli/test_sweep_reliability.cpp
   cli/test_bodies_cli.cpp
   cli/test_motion_cli.cpp
   cli/test_diag_cli.cpp

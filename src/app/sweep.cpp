@@ -16,9 +16,13 @@
 #include <sstream>
 #include <thread>
 
+#include <sys/stat.h>
+
 #include "bfsim/app/run.hpp"
 #include "bfsim/io/files.hpp"
+#include "bfsim/io/recorder.hpp"
 #include "bfsim/model/model.hpp"
+#include "bfsim/spec/limits.hpp"
 #include "bfsim/sim/random.hpp"
 #include "bfsim/version.hpp"
 #include "sweep_internal.hpp"
@@ -94,6 +98,15 @@ std::string dotted_path(const std::string& file, const YAML::Node& key, const st
   return p;
 }
 
+// The run's seed is the sweep's (sweep_run_seed): a scenario path `seed` in set, grid or random
+// would be replaced by it silently (and give results.csv two columns named seed).
+void refuse_seed_path(const std::string& p, const Location& at, const std::string& field) {
+  if (p != "seed") return;
+  throw InputError(at, field,
+                   "the runs' seeds derive from random.seed (run i: sweep_run_seed(seed, i)); set "
+                   "random.seed, and random.replicates for several seeds per grid point");
+}
+
 std::string num17(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.17g", v);
@@ -117,13 +130,13 @@ int SweepSpec::points() const {
 SweepSpec load_sweep(const std::string& path) {
   SweepSpec s;
   s.source = path;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError({path, 0, 0}, "", "cannot read the sweep file");
-  std::stringstream buf;
-  buf << in.rdbuf();
+  // A regular file of at most 64 MiB (a FIFO or /dev/zero as the sweep file neither hangs nor
+  // fills the memory).
+  const std::string text = read_bounded(path, limits::kMaxFileBytes, false);
+  s.sha256 = sha256_hex(text);
   YAML::Node root;
   try {
-    root = YAML::Load(buf.str());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     const Location at = e.mark.is_null() ? Location{path, 0, 0}
                                          : Location{path, e.mark.line + 1, e.mark.column + 1};
@@ -164,13 +177,12 @@ SweepSpec load_sweep(const std::string& path) {
       fs::path sp = fnode.Scalar();
       if (sp.is_relative()) sp = fs::path(path).parent_path() / sp;
       s.scenario_paths.push_back(sp.lexically_normal().string());
-      std::ifstream sin(s.scenario_paths.back(), std::ios::binary);
-      if (!sin)
+      try {
+        s.scenario_texts.push_back(read_bounded(sp, limits::kMaxFileBytes, false));
+      } catch (const InputError& e) {
         throw InputError(loc(path, fnode), "scenario",
-                         "cannot read '" + s.scenario_paths.back() + "'");
-      std::stringstream sbuf;
-      sbuf << sin.rdbuf();
-      s.scenario_texts.push_back(sbuf.str());
+                         "cannot read '" + s.scenario_paths.back() + "': " + e.problem());
+      }
       files_axis.values.push_back({"scenario", fnode.Scalar(), loc(path, fnode)});
     }
     if (sc.IsSequence()) s.grid.push_back(std::move(files_axis));
@@ -181,11 +193,13 @@ SweepSpec load_sweep(const std::string& path) {
                          "expected a map of scenario paths to values, e.g. {duration: 60}");
       for (auto it = set.begin(); it != set.end(); ++it) {
         const std::string p = dotted_path(path, it->first, "set");
+        refuse_seed_path(p, loc(path, it->first), "set." + p);
         s.set.push_back({p, flow_text(it->second), loc(path, it->second)});
       }
     }
 
     std::set<std::string> axis_paths = {"scenario"};
+    std::uint64_t points = s.grid.empty() ? 1 : s.grid.front().values.size();  // <= 2^32 each step
     if (const YAML::Node grid = root["grid"]) {
       if (!grid.IsMap())
         throw InputError(loc(path, grid), "grid",
@@ -193,6 +207,7 @@ SweepSpec load_sweep(const std::string& path) {
       for (auto it = grid.begin(); it != grid.end(); ++it) {
         const std::string p = dotted_path(path, it->first, "grid");
         const std::string field = "grid." + p;
+        refuse_seed_path(p, loc(path, it->first), field);
         if (!axis_paths.insert(p).second)
           throw InputError(loc(path, it->first), field, "this path is already an axis");
         const YAML::Node vals = it->second;
@@ -200,14 +215,19 @@ SweepSpec load_sweep(const std::string& path) {
           throw InputError(loc(path, vals), field, "expected a list of values, e.g. [20, 30]");
         if (vals.size() == 0)
           throw InputError(loc(path, vals), field, "empty list: an axis needs at least one value");
+        // Counted before the values are kept: 4 axes of 256 values are 2^32 points.
+        points *= vals.size();
+        if (points > static_cast<std::uint64_t>(kMaxSweepRuns)) {
+          throw InputError(loc(path, it->first), "grid",
+                           "the grid has more than " + std::to_string(kMaxSweepRuns) +
+                               " points (the most runs one sweep may have) with this axis");
+        }
         SweepAxis ax;
         ax.path = p;
         for (std::size_t k = 0; k < vals.size(); ++k)
           ax.values.push_back({p, flow_text(vals[k]), loc(path, vals[k])});
         s.grid.push_back(std::move(ax));
       }
-      if (s.points() > 1000000)
-        throw InputError(loc(path, grid), "grid", "more than a million grid points");
     }
 
     if (const YAML::Node r = root["random"]) {
@@ -217,9 +237,15 @@ SweepSpec load_sweep(const std::string& path) {
       check_keys(path, r, "random", {"replicates", "seed", "perturb_starts", "fields"});
       if (const YAML::Node n = r["replicates"]) {
         const long v = as_integer(path, n, "random.replicates");
-        if (v < 1 || v > 1000000)
+        if (v < 1 || v > kMaxSweepRuns)
           throw InputError(loc(path, n), "random.replicates", "must be between 1 and 1000000");
         s.replicates = static_cast<int>(v);
+        if (points * static_cast<std::uint64_t>(v) > static_cast<std::uint64_t>(kMaxSweepRuns)) {
+          throw InputError(loc(path, n), "random.replicates",
+                           std::to_string(points) + " grid points x " + std::to_string(v) +
+                               " replicates are more than " + std::to_string(kMaxSweepRuns) +
+                               " runs (the most one sweep may have)");
+        }
       }
       if (const YAML::Node n = r["seed"]) {
         const long v = as_integer(path, n, "random.seed");
@@ -245,6 +271,7 @@ SweepSpec load_sweep(const std::string& path) {
           d.path = dotted_path(path, it->first, "random.fields");
           const std::string field = "random.fields." + d.path;
           d.at = loc(path, it->first);
+          refuse_seed_path(d.path, d.at, field);
           if (axis_paths.count(d.path))
             throw InputError(d.at, field, "this path is also a grid axis");
           const YAML::Node spec = it->second;
@@ -288,6 +315,7 @@ SweepSpec load_sweep(const std::string& path) {
                          "expected summary (only the row) or full (every run folder)");
       }
       s.keep_full = k.Scalar() == "full";
+      s.keep_at = loc(path, k);
     }
   } catch (const YAML::Exception& e) {
     throw InputError(
@@ -357,7 +385,9 @@ std::vector<std::string> sweep_draw_columns(const SweepSpec& spec) {
   return cols;
 }
 
-std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs) {
+std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs,
+                                   std::vector<std::string>* mesh_files) {
+  std::set<std::string> meshes;
   std::vector<Site> sites;
   std::vector<Override> set_ov;
   for (const auto& ax : spec.grid) {
@@ -425,15 +455,19 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs) {
         spec.grid.empty() ? "" : "grid point " + std::to_string(p) + " (" + point_desc + ") ";
     const Location* first = vals.empty() ? nullptr : &vals.front()->at;
     Scenario point_sc;
+    std::uint64_t point_bytes = 0;
     try {
       point_sc = parse_scenario(spec.scenario_texts[file], spec.scenario_paths[file], point_ov);
-      make_model(point_sc);
+      point_bytes = estimate_run_bytes(make_model(point_sc));
     } catch (const InputError& e) {
       // A combination of values: at the value the scenario reader blamed, else at the point's
       // first value; the message names the whole point.
       relocate(e, sites, first, "grid", context);
     }
     const std::vector<int> fol = followers(point_sc);
+    for (const auto& r : point_sc.robots) {
+      if (r.mesh) meshes.insert(*r.mesh);
+    }
 
     for (int r = 0; r < spec.replicates; ++r) {
       SweepRun run;
@@ -442,6 +476,7 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs) {
       run.replicate = r;
       run.scenario = file;
       run.seed = sweep_run_seed(spec.seed, run.id);
+      run.kept_bytes = point_bytes;
       for (const auto* v : vals) run.grid_values.push_back(v->value);
       run.overrides = point_ov;
       std::mt19937_64 eng(splitmix64(run.seed ^ 0x5eed000000000000ULL));
@@ -515,7 +550,8 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs) {
   auto worker = [&] {
     for (std::size_t k = next++; k < checks.size(); k = next++) {
       try {
-        make_model(sweep_scenario(spec, runs[checks[k].run]));
+        SweepRun& run = runs[checks[k].run];
+        run.kept_bytes = estimate_run_bytes(make_model(sweep_scenario(spec, run)));
       } catch (...) {
         errors[k] = std::current_exception();
       }
@@ -536,6 +572,7 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs) {
   if (!runs.empty() && runs.front().drawn.size() != draw_cols.size()) {
     throw std::logic_error("sweep: draw columns do not match the draws");
   }
+  if (mesh_files) mesh_files->assign(meshes.begin(), meshes.end());
   return runs;
 }
 
@@ -614,17 +651,18 @@ std::string manifest_csv(const SweepSpec& spec, const std::vector<SweepRun>& run
   return o;
 }
 
+const char* const kResultColumns[19] = {
+    "seed",           "status",           "error_at_T",     "error_final",
+    "convergence_time", "converged",      "min_separation", "gamma",
+    "min_separation_over_gamma", "min_clearance", "contacts", "gamma_violations",
+    "condition13_holds", "condition14_holds", "max_control_norm", "wall_seconds",
+    "scenario_sha256", "bfsim_version",   "message"};
+
 std::vector<std::string> results_header(const SweepSpec& spec) {
   std::vector<std::string> h = {"run_id", "point", "replicate"};
   for (const auto& a : spec.grid) h.push_back(a.path);
   for (const auto& c : sweep_draw_columns(spec)) h.push_back("draw:" + c);
-  for (const char* c :
-       {"seed", "status", "error_at_T", "error_final", "convergence_time", "converged",
-        "min_separation", "gamma", "min_separation_over_gamma", "min_clearance", "contacts",
-        "gamma_violations", "condition13_holds", "condition14_holds", "max_control_norm",
-        "wall_seconds", "scenario_sha256", "bfsim_version", "message"}) {
-    h.push_back(c);
-  }
+  for (const char* c : kResultColumns) h.push_back(c);
   return h;
 }
 
@@ -672,6 +710,8 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
                m.formation.condition13.holds ? "1" : "0",
                m.formation.condition14.holds ? "1" : "0",
                num10(s.max_control_norm)};
+  } catch (const OutputError&) {
+    throw;  // the disk: not the run's failure, and the next runs would fail the same way
   } catch (const std::exception& e) {
     if (opt.stop && opt.stop->load()) return std::nullopt;
     status = "error";
@@ -706,9 +746,10 @@ void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs,
     for (std::size_t k = next++; k < todo.size() && !abort; k = next++) {
       if (opt.stop && opt.stop->load()) return;
       const SweepRun& run = runs.at(static_cast<std::size_t>(todo[k]));
-      const auto row = run_row(spec, run, opt);
-      if (!row) return;  // interrupted
+      std::optional<std::vector<std::string>> row;
       try {
+        row = run_row(spec, run, opt);
+        if (!row) return;  // interrupted
         write_file_atomically(row_path(opt.out, run.id), csv_line(*row));
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
@@ -730,49 +771,177 @@ void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs,
   if (error) std::rethrow_exception(error);
 }
 
-std::vector<int> missing_runs(const fs::path& out, int total) {
+std::vector<int> missing_runs(const fs::path& out, int total, std::vector<std::string>* redo) {
+  const SweepFolder folder = read_sweep_folder(out);
   std::vector<int> m;
   for (int i = 0; i < total; ++i) {
-    std::error_code ec;
-    if (!fs::exists(row_path(out, i), ec)) m.push_back(i);
+    const fs::path p = row_path(out, i);
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0) {
+      m.push_back(i);
+      continue;
+    }
+    // Its rerun could not replace it (io/files.hpp): refused now, before anything runs.
+    check_output_file(p, "rows");
+    std::string why;
+    if (i < folder.total && !read_row(folder, out, i, why).empty()) continue;
+    if (i >= folder.total) why = "not in the manifest";
+    m.push_back(i);
+    if (redo) redo->push_back(p.string() + ": " + why);
   }
   return m;
 }
 
-void prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs,
-                       const fs::path& out, bool resume) {
+const std::vector<std::string>& sweep_folder_names() {
+  static const std::vector<std::string> names = {
+      "manifest.csv", "inputs.csv", "columns.csv", "sweep.json", "results.csv", "aggregate.csv",
+      "aggregate.md", "plots",      "runs",        "slurm"};
+  return names;
+}
+
+std::string sweep_inputs_csv(const SweepSpec& spec, const std::vector<std::string>& mesh_files) {
+  auto abs = [](const std::string& p) {
+    std::error_code ec;
+    const fs::path a = fs::absolute(p, ec);
+    return (ec ? fs::path(p) : a).lexically_normal().string();
+  };
+  std::string o = csv_line({"file", "sha256"});
+  o += csv_line({abs(spec.source), spec.sha256});
+  for (std::size_t k = 0; k < spec.scenario_paths.size(); ++k)
+    o += csv_line({abs(spec.scenario_paths[k]), sha256_hex(spec.scenario_texts[k])});
+  for (const auto& m : mesh_files)
+    o += csv_line({abs(m), sha256_hex(read_bounded(m, limits::kMaxMeshFileBytes, false))});
+  return o;
+}
+
+namespace {
+
+// The sweep's inputs against the ones recorded when it started: the first file that changed
+// (or that the sweep did not read then) is named.
+void check_inputs(const fs::path& out, const std::string& now) {
+  const fs::path ipath = out / "inputs.csv";
+  const std::string then = read_bounded(ipath, 64u << 20, true, "--resume");
+  std::map<std::string, std::string> recorded;
+  std::istringstream in(then);
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    const auto f = split_csv_line(line);
+    if (f.size() != 2 || (line_no == 1 && (f[0] != "file" || f[1] != "sha256")))
+      throw InputError({ipath.string(), line_no, 1}, "", "not a list of file,sha256 (edited?)");
+    if (line_no > 1) recorded[f[0]] = f[1];
+  }
+  std::istringstream cur(now);
+  std::string line;
+  std::getline(cur, line);
+  while (std::getline(cur, line)) {
+    const auto f = split_csv_line(line);
+    const auto it = recorded.find(f[0]);
+    if (it == recorded.end()) {
+      throw InputError({f[0], 0, 0}, "--resume",
+                       "was not an input when the sweep in " + out.string() +
+                           " started; start a new sweep in another --out");
+    }
+    if (it->second != f[1]) {
+      throw InputError({f[0], 0, 0}, "--resume",
+                       "changed since the sweep in " + out.string() +
+                           " started (its SHA-256 differs from inputs.csv); restore it, or "
+                           "start a new sweep in another --out");
+    }
+    recorded.erase(it);
+  }
+  if (!recorded.empty()) {
+    throw InputError({recorded.begin()->first, 0, 0}, "--resume",
+                     "was an input of the sweep in " + out.string() +
+                         " but is no longer read; start a new sweep in another --out");
+  }
+}
+
+// A file of the folder holding exactly `text` (bfsim's own, from an interrupted start).
+bool holds(const fs::path& p, const std::string& text) {
+  try {
+    return read_bounded(p, text.size() + 1, true) == text;
+  } catch (const InputError&) {
+    return false;
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> prepare_sweep_dir(const SweepSpec& spec,
+                                           const std::vector<SweepRun>& runs,
+                                           const fs::path& out, bool resume,
+                                           const std::vector<std::string>& mesh_files) {
+  std::vector<std::string> notes;
   const std::string manifest = manifest_csv(spec, runs);
+  const std::string inputs = sweep_inputs_csv(spec, mesh_files);
+  const std::string columns = csv_line(results_header(spec));
+  const std::string info = "{\n  \"name\": \"" + spec.name +
+                           "\",\n  \"runs\": " + std::to_string(runs.size()) +
+                           ",\n  \"axes\": " + std::to_string(spec.grid.size()) +
+                           ",\n  \"replicates\": " + std::to_string(spec.replicates) +
+                           ",\n  \"bfsim_version\": \"" + kVersion + "\"\n}\n";
   const fs::path mpath = out / "manifest.csv";
-  std::error_code ec;
-  if (fs::exists(mpath, ec)) {
+  create_output_folder(out, "--out");  // refuses a link, a file, the root
+  check_output_folder(out / "rows", "--out");
+  struct stat st {};
+  if (::lstat(mpath.c_str(), &st) == 0) {
     if (!resume) {
       throw InputError({out.string(), 0, 0}, "--out",
                        "holds a sweep already: continue it with --resume, or choose another --out");
     }
-    std::ifstream in(mpath, std::ios::binary);
-    std::stringstream b;
-    b << in.rdbuf();
-    if (b.str() != manifest) {
+    // Inputs first: an edited scenario or mesh leaves the manifest as it was.
+    struct stat ist {};
+    if (::lstat((out / "inputs.csv").c_str(), &ist) == 0) {
+      check_inputs(out, inputs);
+    } else {
+      notes.push_back(out.string() +
+                      ": no inputs.csv (a sweep of an older bfsim): the inputs are not checked");
+    }
+    if (!holds(mpath, manifest)) {
       throw InputError(
           {out.string(), 0, 0}, "--out",
           "holds a different sweep (the sweep file or its scenario changed since it started); "
           "use another --out");
     }
-  } else if (fs::exists(out / "rows", ec) && !fs::is_empty(out / "rows", ec)) {
+    // Derived from the sweep: rewritten when edited (gather reads them).
+    const std::pair<const char*, const std::string*> derived[] = {{"columns.csv", &columns},
+                                                                   {"sweep.json", &info}};
+    for (const auto& [name, text] : derived) {
+      if (holds(out / name, *text)) continue;
+      write_file_atomically(out / name, *text, "--out");
+      notes.push_back((out / name).string() + ": did not match the sweep; rewritten");
+    }
+    fs::create_directories(out / "rows");
+    return notes;  // resumed (or an array task): its files are in place
+  }
+  // A new sweep: the folder must not hold anything a sweep writes (the user's own results.csv),
+  // except the files of a start killed before its manifest, when they are exactly this sweep's.
+  std::string present;
+  for (const auto& n : sweep_folder_names()) {
+    if (::lstat((out / n).c_str(), &st) != 0) continue;
+    if ((n == "inputs.csv" && holds(out / n, inputs)) ||
+        (n == "columns.csv" && holds(out / n, columns)) ||
+        (n == "sweep.json" && holds(out / n, info)))
+      continue;
+    present += (present.empty() ? "" : ", ") + n;
+  }
+  std::error_code ec;
+  if (::lstat((out / "rows").c_str(), &st) == 0 && !fs::is_empty(out / "rows", ec))
+    present += std::string(present.empty() ? "" : ", ") + "rows/";
+  if (!present.empty()) {
     throw InputError({out.string(), 0, 0}, "--out",
-                     "has rows/ but no manifest.csv; use another --out");
+                     "holds files a sweep writes (" + present +
+                         ") but no sweep (no manifest.csv); bfsim does not replace them: choose "
+                         "another --out");
   }
   fs::create_directories(out / "rows");
-  if (fs::exists(mpath, ec)) return;  // resumed (or an array task): its files are in place
   // The manifest last: once it exists, the other files do (array tasks only read them).
-  write_file_atomically(out / "columns.csv", csv_line(results_header(spec)));
-  std::string info = "{\n  \"name\": \"" + spec.name +
-                     "\",\n  \"runs\": " + std::to_string(runs.size()) +
-                     ",\n  \"axes\": " + std::to_string(spec.grid.size()) +
-                     ",\n  \"replicates\": " + std::to_string(spec.replicates) +
-                     ",\n  \"bfsim_version\": \"" + kVersion + "\"\n}\n";
-  write_file_atomically(out / "sweep.json", info);
-  write_file_atomically(mpath, manifest);
+  write_file_atomically(out / "inputs.csv", inputs, "--out");
+  write_file_atomically(out / "columns.csv", columns, "--out");
+  write_file_atomically(out / "sweep.json", info, "--out");
+  write_file_atomically(mpath, manifest, "--out");
+  return notes;
 }
 
 }  // namespace bfsim

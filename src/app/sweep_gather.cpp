@@ -1,7 +1,13 @@
 // The rows of a sweep folder merged into results.csv, and per grid point into aggregate.csv and
 // aggregate.md; SHA-256 for the scenario fingerprints; Student's t for the intervals.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -84,14 +90,178 @@ double student_t975(int dof) {
          (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * n * n);
 }
 
+// ---- reading a sweep folder --------------------------------------------------------------
+
+std::string read_bounded(const fs::path& p, std::size_t limit, bool no_links,
+                         const std::string& field) {
+  auto refuse = [&](const std::string& problem) -> std::string {
+    throw InputError({p.string(), 0, 0}, field, problem);
+  };
+  struct stat st {};
+  if ((no_links ? ::lstat(p.c_str(), &st) : ::stat(p.c_str(), &st)) != 0)
+    return refuse(std::string("cannot read the file: ") + std::strerror(errno));
+  if (S_ISLNK(st.st_mode)) return refuse("is a symbolic link; bfsim reads only its own files here");
+  if (!S_ISREG(st.st_mode))
+    return refuse(S_ISDIR(st.st_mode) ? "is a folder, not a file"
+                                      : "is not a regular file (a FIFO, device or socket)");
+  const int fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | (no_links ? O_NOFOLLOW : 0));
+  if (fd < 0) return refuse(std::string("cannot read the file: ") + std::strerror(errno));
+  std::string text;
+  struct stat fst {};
+  if (::fstat(fd, &fst) != 0 || !S_ISREG(fst.st_mode)) {  // swapped since the stat
+    ::close(fd);
+    return refuse("is not a regular file (a FIFO, device or socket)");
+  }
+  text.reserve(static_cast<std::size_t>(std::min<off_t>(fst.st_size, static_cast<off_t>(limit))));
+  char buf[1 << 16];
+  int err = 0;
+  while (text.size() <= limit) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) err = errno;
+    if (n <= 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  if (err != 0) return refuse(std::string("cannot read the file: ") + std::strerror(err));
+  if (text.size() > limit)
+    return refuse("is larger than " + std::to_string(limit) + " bytes, the limit for this file");
+  return text;
+}
+
 namespace {
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream b;
-  b << in.rdbuf();
-  return b.str();
+constexpr std::size_t kMaxRowBytes = 1u << 20;  // one row: its message is at most a few kB
+
+bool all_digits(const std::string& s) {
+  return !s.empty() && s.size() <= 9 && std::all_of(s.begin(), s.end(), [](unsigned char c) {
+           return std::isdigit(c) != 0;
+         });
 }
+
+}  // namespace
+
+SweepFolder read_sweep_folder(const fs::path& out) {
+  SweepFolder f;
+  const fs::path jpath = out / "sweep.json", cpath = out / "columns.csv",
+                 mpath = out / "manifest.csv";
+  for (const fs::path& p : {jpath, cpath, mpath}) {
+    struct stat st {};
+    if (::lstat(p.c_str(), &st) != 0) {
+      throw InputError({out.string(), 0, 0}, "DIR",
+                       "not a sweep folder (no " + p.filename().string() + ")");
+    }
+  }
+  // sweep.json: the sweep's name and size.
+  {
+    nlohmann::json info;
+    try {
+      info = nlohmann::json::parse(read_bounded(jpath, 1u << 20, true));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError({jpath.string(), 0, 0}, "", std::string("not valid JSON: ") + e.what());
+    }
+    if (!info.is_object()) throw InputError({jpath.string(), 0, 0}, "", "expected a JSON object");
+    auto count = [&](const char* key, long max) {
+      const auto it = info.find(key);
+      if (it == info.end() || !it->is_number_integer() || it->get<long>() < 0 ||
+          it->get<long>() > max) {
+        throw InputError({jpath.string(), 0, 0}, key,
+                         "expected an integer from 0 to " + std::to_string(max) + " (edited?)");
+      }
+      return static_cast<int>(it->get<long>());
+    };
+    f.total = count("runs", kMaxSweepRuns);
+    f.axes = count("axes", 1000);
+    const auto n = info.find("name");
+    f.name = n != info.end() && n->is_string() ? n->get<std::string>() : "sweep";
+  }
+  // columns.csv: run_id, point, replicate, the axes, draw:..., then kResultColumns.
+  f.header_line = read_bounded(cpath, 16u << 20, true);
+  f.header = split_csv_line(f.header_line);
+  const std::size_t fixed = std::size(kResultColumns), first = 3 + static_cast<std::size_t>(f.axes);
+  bool ok = f.header_line.find('\n') + 1 == f.header_line.size() &&
+            f.header.size() >= first + fixed && f.header[0] == "run_id" &&
+            f.header[1] == "point" && f.header[2] == "replicate";
+  for (std::size_t k = 0; ok && k < fixed; ++k)
+    ok = f.header[f.header.size() - fixed + k] == kResultColumns[k];
+  for (std::size_t k = first; ok && k < f.header.size() - fixed; ++k)
+    ok = f.header[k].rfind("draw:", 0) == 0;
+  if (!ok) {
+    throw InputError({cpath.string(), 1, 1}, "",
+                     "not the column list of a sweep with " + std::to_string(f.axes) +
+                         " axes (edited?)");
+  }
+  f.seed_col = f.header.size() - fixed;
+  f.status_col = f.seed_col + 1;
+  // manifest.csv: a line per run, in id order; what a row must repeat is kept.
+  const std::string manifest = read_bounded(mpath, std::size_t{1} << 30, true);
+  std::size_t pos = 0;
+  int line_no = 0;
+  f.manifest.reserve(static_cast<std::size_t>(f.total));
+  while (pos < manifest.size()) {
+    const std::size_t nl = manifest.find('\n', pos);
+    ++line_no;
+    auto bad = [&](const std::string& why) {
+      throw InputError({mpath.string(), line_no, 1}, "", why + " (edited?)");
+    };
+    if (nl == std::string::npos) bad("the last line is torn");
+    std::vector<std::string> r = split_csv_line(manifest.substr(pos, nl - pos));
+    pos = nl + 1;
+    if (r.size() != first + 2) bad("expected " + std::to_string(first + 2) + " fields");
+    if (line_no == 1) {
+      for (std::size_t k = 0; k < first; ++k) {
+        if (r[k] != f.header[k]) bad("the header does not match columns.csv");
+      }
+      continue;
+    }
+    const int id = line_no - 2;
+    if (id >= f.total) bad("more runs than sweep.json's " + std::to_string(f.total));
+    if (r[0] != std::to_string(id) || !all_digits(r[1]) || !all_digits(r[2]))
+      bad("expected run " + std::to_string(id) + " with its point and replicate");
+    const int point = std::stoi(r[1]);  // all digits, at most 9
+    if (point > id) bad("point " + r[1] + " is beyond run " + std::to_string(id));
+    r.resize(first + 1);  // the seed follows the axis values
+    f.manifest.push_back(std::move(r));
+    f.point.push_back(point);
+  }
+  if (static_cast<int>(f.manifest.size()) != f.total) {
+    throw InputError({mpath.string(), line_no, 1}, "",
+                     std::to_string(f.manifest.size()) + " runs, sweep.json says " +
+                         std::to_string(f.total) + " (edited?)");
+  }
+  return f;
+}
+
+std::vector<std::string> read_row(const SweepFolder& f, const fs::path& out, int id,
+                                  std::string& why) {
+  std::string text;
+  try {
+    text = read_bounded(out / "rows" / (std::to_string(id) + ".csv"), kMaxRowBytes, true);
+  } catch (const InputError& e) {
+    why = e.problem();
+    return {};
+  }
+  if (text.empty() || text.find('\n') + 1 != text.size()) {
+    why = "torn (not one whole line)";
+    return {};
+  }
+  std::vector<std::string> r = split_csv_line(text);
+  const std::vector<std::string>& m = f.manifest.at(static_cast<std::size_t>(id));
+  if (r.size() != f.header.size()) {
+    why = std::to_string(r.size()) + " fields where columns.csv has " +
+          std::to_string(f.header.size());
+  } else if (!std::equal(m.begin(), m.end() - 1, r.begin()) || r[f.seed_col] != m.back()) {
+    why = "does not match its run in manifest.csv";
+  } else if (r[f.status_col] != "completed" && r[f.status_col] != "numerical_failure" &&
+             r[f.status_col] != "error") {
+    why = "unknown status '" + r[f.status_col].substr(0, 40) + "'";
+  } else {
+    return r;
+  }
+  return {};
+}
+
+namespace {
 
 std::string num(double v) {
   char b[40];
@@ -148,38 +318,32 @@ const char* const kMetrics[] = {"error_at_T",
 GatherResult gather_sweep(const fs::path& out) {
   GatherResult g;
   std::error_code ec;
-  if (!fs::exists(out / "columns.csv", ec) || !fs::exists(out / "sweep.json", ec)) {
-    throw InputError({out.string(), 0, 0}, "DIR",
-                     "not a sweep folder (no columns.csv / sweep.json)");
-  }
-  std::string header_line = read_all(out / "columns.csv");
-  const std::vector<std::string> header = split_csv_line(header_line);
-  nlohmann::json info;
-  try {
-    info = nlohmann::json::parse(read_all(out / "sweep.json"));
-  } catch (const std::exception& e) {
-    throw InputError({(out / "sweep.json").string(), 0, 0}, "",
-                     std::string("unreadable: ") + e.what());
-  }
-  g.total = info.value("runs", 0);
-  const int axes = info.value("axes", 0);
-  const std::string name = info.value("name", std::string("sweep"));
+  check_output_folder(out / "rows", "DIR");  // not a link
+  const SweepFolder folder = read_sweep_folder(out);
+  const std::string& header_line = folder.header_line;
+  const std::vector<std::string>& header = folder.header;
+  g.total = folder.total;
+  const int axes = folder.axes;
+  const std::string& name = folder.name;
 
-  // Rows: whole files written atomically; anything else (a torn or foreign file) is dropped.
+  // Rows: whole files written atomically and matching the manifest; anything else (a torn,
+  // edited or foreign file, a link, a FIFO: never opened) is dropped, and named.
   std::map<int, std::vector<std::string>> rows;
   for (const auto& e : fs::directory_iterator(out / "rows", ec)) {
     const fs::path p = e.path();
     if (p.extension() != ".csv") continue;
     const std::string stem = p.stem().string();
-    if (stem.empty() || !std::all_of(stem.begin(), stem.end(), ::isdigit) || stem.size() > 9)
-      continue;
-    const int id = std::stoi(stem);
-    const std::string text = read_all(p);
-    const auto nl = text.find('\n');
+    if (!all_digits(stem)) continue;
+    const int id = std::stoi(stem);  // all digits, at most 9
+    std::string why;
     std::vector<std::string> f;
-    if (nl != std::string::npos && nl + 1 == text.size()) f = split_csv_line(text.substr(0, nl));
-    if (f.size() != header.size() || f[0] != stem || id >= g.total) {
-      g.dropped.push_back(p.string());
+    if (stem != std::to_string(id) || id >= g.total) {
+      why = "not a run of the manifest";
+    } else {
+      f = read_row(folder, out, id, why);
+    }
+    if (f.empty()) {
+      g.dropped.push_back(p.string() + ": " + why);
       continue;
     }
     rows[id] = std::move(f);
@@ -201,7 +365,7 @@ GatherResult gather_sweep(const fs::path& out) {
 
   // Per grid point.
   std::map<int, std::vector<const std::vector<std::string>*>> by_point;
-  for (const auto& [id, f] : rows) by_point[std::stoi(f[1])].push_back(&f);
+  for (const auto& [id, f] : rows) by_point[folder.point[static_cast<std::size_t>(id)]].push_back(&f);
   std::vector<std::string> ah = {"point"};
   for (int a = 0; a < axes; ++a) ah.push_back(header[3 + a]);
   for (const char* c : {"runs", "completed", "failed", "converged_fraction", "condition13_fraction",

@@ -1,6 +1,8 @@
-// Shared by the sweep sources: CSV fields and lines.
+// Shared by the sweep sources: CSV fields and lines; reading the files of a sweep folder.
 #pragma once
 
+#include <cstddef>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -8,5 +10,33 @@ namespace bfsim {
 
 std::string csv_field(const std::string& s);              // quoted when it holds , or "
 std::string csv_line(const std::vector<std::string>& f);  // fields joined, with a newline
+
+// The columns of results.csv after the grid axes and the draws (results_header()).
+extern const char* const kResultColumns[19];
+
+// The bytes of a file bfsim reads, bounded: it must be a regular file (a FIFO or a device is
+// refused before it is opened, so it can neither hang nor fill the memory) of at most `limit`
+// bytes. With `no_links` a symbolic link is refused too (lstat): the files of a sweep folder are
+// bfsim's own and never links. InputError naming the file (and `field`) otherwise.
+std::string read_bounded(const std::filesystem::path& p, std::size_t limit, bool no_links,
+                         const std::string& field = "");
+
+// The validated bookkeeping of a sweep folder: sweep.json, columns.csv and manifest.csv, each
+// checked against the others. Anything malformed is an InputError naming the file (and line).
+struct SweepFolder {
+  std::string name;
+  int total = 0, axes = 0;
+  std::string header_line;          // columns.csv as written
+  std::vector<std::string> header;  // its fields
+  std::size_t seed_col = 0, status_col = 0;
+  // Per run id: the manifest's run_id, point, replicate, axis values, then its seed.
+  std::vector<std::vector<std::string>> manifest;
+  std::vector<int> point;  // per run id
+};
+SweepFolder read_sweep_folder(const std::filesystem::path& out);
+
+// rows/<id>.csv as a row of `f`, or empty with `why` set (torn, edited, foreign, not a file).
+std::vector<std::string> read_row(const SweepFolder& f, const std::filesystem::path& out, int id,
+                                  std::string& why);
 
 }  // namespace bfsim

@@ -7,15 +7,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <optional>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 
 #include "bfsim/io/files.hpp"
+#include "bfsim/io/recorder.hpp"
 #include "common.hpp"
+#include "spec/text.hpp"
 
 extern char** environ;
 
@@ -23,6 +27,7 @@ namespace bfsim::cli {
 
 namespace {
 namespace fs = std::filesystem;
+using spec_text::printable;
 
 struct SweepArgs {
   std::string file;
@@ -30,6 +35,7 @@ struct SweepArgs {
   int jobs = 1;
   bool resume = false;
   bool no_plots = false;
+  bool force_size = false;
   // Slurm
   bool slurm = false;
   bool dry_run = false;
@@ -99,6 +105,7 @@ void sweep_plots(const fs::path& dir) {
 }
 
 int gather(const fs::path& dir, bool plots) {
+  check_output_folder(dir, "DIR");  // not a link, not a file
   const GatherResult g = gather_sweep(dir);
   for (const auto& d : g.dropped)
     std::cerr << "bfsim sweep: ignored an unreadable row file: " << d << "\n";
@@ -116,12 +123,81 @@ std::string quote_sh(const std::string& s) {
   return o + "'";
 }
 
+// Values written into the sbatch scripts. Inside single quotes (quote_sh) the shell takes every
+// byte literally; a control character (a newline above all) would still end an #SBATCH line and
+// start a command, so none is accepted anywhere. #SBATCH lines are read by sbatch, not the
+// shell: their values are refused unless plain.
+bool has_control(const std::string& s) {
+  return std::any_of(s.begin(), s.end(),
+                     [](unsigned char c) { return c < 0x20 || c == 0x7f; });
+}
+
+void check_script_path(const std::string& p, const std::string& field, bool sbatch_line) {
+  if (has_control(p)) {
+    throw InputError({printable(p), 0, 0}, field,
+                     "holds a control character (a newline, a tab, ...): it cannot go into the "
+                     "Slurm scripts; choose another name");
+  }
+  if (sbatch_line && p.find_first_of(" \"'\\%") != std::string::npos) {
+    throw InputError({p, 0, 0}, field,
+                     "holds a space, a quote, a backslash or '%', which sbatch's #SBATCH "
+                     "--output line cannot hold; choose another folder for --slurm");
+  }
+}
+
+// Slurm's --time formats: M, M:S, H:M:S, D-H, D-H:M, D-H:M:S (or UNLIMITED / INFINITE).
+bool slurm_time(const std::string& t) {
+  if (t == "UNLIMITED" || t == "INFINITE" || t == "unlimited" || t == "infinite") return true;
+  auto digits = [](const std::string& s) {
+    return !s.empty() && s.size() <= 6 &&
+           std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+  };
+  std::string rest = t;
+  const auto dash = t.find('-');
+  if (dash != std::string::npos) {
+    if (!digits(t.substr(0, dash))) return false;
+    rest = t.substr(dash + 1);
+  }
+  int groups = 0;
+  for (std::size_t pos = 0;; ++groups) {
+    const auto colon = rest.find(':', pos);
+    if (!digits(rest.substr(pos, colon - pos))) return false;
+    if (colon == std::string::npos) break;
+    pos = colon + 1;
+  }
+  return groups <= 2;
+}
+
+void check_slurm_options(const SweepArgs& a) {
+  const Location here{"bfsim sweep", 0, 0};
+  if (!a.partition.empty() &&
+      (a.partition.size() > 256 ||
+       !std::all_of(a.partition.begin(), a.partition.end(), [](unsigned char c) {
+         return std::isalnum(c) || c == '_' || c == '-' || c == '.' || c == ',';
+       }))) {
+    throw InputError(here, "--partition",
+                     "'" + printable(a.partition) +
+                         "' is not a Slurm partition name (letters, digits, _ - ., and , "
+                         "between names)");
+  }
+  if (!a.time.empty() && !slurm_time(a.time)) {
+    throw InputError(here, "--time",
+                     "'" + printable(a.time) +
+                         "' is not a Slurm time limit (MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or "
+                         "D-HH:MM:SS)");
+  }
+}
+
 int submit(const SweepArgs& a, const SweepSpec& spec, int total, const fs::path& out) {
   std::error_code ec;
   const fs::path exe = program_path();
   const fs::path file = fs::absolute(a.file).lexically_normal();
   const fs::path dir = fs::absolute(out).lexically_normal();
   const fs::path sdir = dir / "slurm";
+  check_script_path(exe.string(), "bfsim", false);
+  check_script_path(file.string(), "FILE", false);
+  check_script_path(dir.string(), "--out", true);
+  check_output_folder(sdir, "--out");
   fs::create_directories(sdir);
   const int tasks = std::max(1, std::min(total, a.array_max));
   std::string head = "#!/bin/bash\n";
@@ -182,14 +258,40 @@ int cmd_sweep(const SweepArgs& a) {
     std::cerr << "bfsim sweep: --task K needs --of N with 0 <= K < N\n";
     return kExitBadInput;
   }
+  if (a.slurm) check_slurm_options(a);
   const SweepSpec spec = load_sweep(a.file);
-  const std::vector<SweepRun> runs = expand_sweep(spec, a.jobs);
+  std::vector<std::string> meshes;
+  const std::vector<SweepRun> runs = expand_sweep(spec, a.jobs, &meshes);
   const fs::path out = a.out.empty() ? fs::path("sweeps") / spec.name : fs::path(a.out);
   const int total = static_cast<int>(runs.size());
-  prepare_sweep_dir(spec, runs, out, a.resume || task || a.slurm);
+  if (a.slurm) {  // the values the scripts will hold, before anything is written
+    check_script_path(fs::absolute(out).lexically_normal().string(), "--out", true);
+    check_script_path(fs::absolute(a.file).lexically_normal().string(), "FILE", false);
+  }
+  if (spec.keep_full && !a.force_size && !task) {  // array tasks: checked when submitted
+    // As bfsim run's 2 GiB guard, for all the run folders together, before anything runs.
+    std::uint64_t sum = 0;
+    for (const auto& r : runs) sum = r.kept_bytes > UINT64_MAX - sum ? UINT64_MAX : sum + r.kept_bytes;
+    if (sum > kMaxRunBytes) {
+      throw InputError(spec.keep_at, "keep",
+                       "full would keep about " + human_bytes(sum) + " of run folders (" +
+                           std::to_string(total) +
+                           " runs; limit 2 GiB): use keep: summary, raise record.every, or "
+                           "pass --force-size");
+    }
+  }
+  StopScope scope;  // from here on a signal stops the sweep cleanly
+  create_output_folder(out, "--out");
+  // One sweep at a time in a folder; array tasks share theirs (disjoint chunks of the manifest).
+  std::optional<FolderLock> lock;
+  if (!task) lock.emplace(out, "--out");
+  for (const auto& note : prepare_sweep_dir(spec, runs, out, a.resume || task || a.slurm, meshes))
+    std::fprintf(stderr, "bfsim sweep: %s\n", note.c_str());
   if (a.slurm) return submit(a, spec, total, out);
 
-  std::vector<int> todo = missing_runs(out, total);
+  std::vector<std::string> redo;
+  std::vector<int> todo = missing_runs(out, total, &redo);
+  for (const auto& r : redo) std::fprintf(stderr, "bfsim sweep: %s: run again\n", r.c_str());
   if (task) {
     const long lo = static_cast<long>(a.task) * total / a.of,
                hi = static_cast<long>(a.task + 1) * total / a.of;
@@ -218,9 +320,15 @@ int cmd_sweep(const SweepArgs& a) {
   });
   if (tty) std::fprintf(stderr, "\r\033[K");
   if (g_stop.load()) {
-    std::fprintf(stderr, "bfsim sweep: interrupted after %d of %d runs; continue with --resume\n",
-                 done_now, n);
-    if (!task) gather_sweep(out);
+    // What is complete is gathered (results.csv of the done rows); the rest comes with --resume.
+    int finished = done_now, of = n;
+    if (!task) {
+      const GatherResult g = gather_sweep(out);
+      finished = g.finished;
+      of = g.total;
+    }
+    std::fprintf(stderr, "bfsim sweep: interrupted after %d of %d runs; rerun with --resume\n",
+                 finished, of);
     return interrupted_exit_code();
   }
   if (task) {
@@ -241,6 +349,8 @@ void add_sweep(CLI::App& app, Action& action) {
   s->add_flag("--resume", a->resume,
               "Continue an interrupted sweep in --out (runs with a row are skipped)");
   s->add_flag("--no-plots", a->no_plots, "Skip the matplotlib plots");
+  s->add_flag("--force-size", a->force_size,
+              "With keep: full, allow run folders above 2 GiB in all (estimated up front)");
   s->add_flag("--slurm", a->slurm,
               "Submit as a Slurm job array plus a gather job (sbatch on PATH)");
   s->add_option("--partition", a->partition, "Slurm partition");

@@ -166,6 +166,7 @@ TEST_CASE("sweep gather: results in run order, aggregates checked by hand, torn 
     r[1] = std::to_string(point);
     r[2] = std::to_string(id % 3);
     r[3] = point == 0 ? "20" : "30";
+    r[col("seed")] = std::to_string(runs[static_cast<std::size_t>(id)].seed);  // as the manifest
     r[col("status")] = status;
     r[col("convergence_time")] = conv;
     r[col("converged")] = conv.empty() ? "0" : "1";
@@ -190,7 +191,11 @@ TEST_CASE("sweep gather: results in run order, aggregates checked by hand, torn 
   row(3, 1, "numerical_failure", "");
   row(4, 1, "completed", "");
   std::ofstream(out / "rows" / "5.csv") << "5,1,2,30,0,com";  // torn: no newline, too few fields
-  CHECK(bfsim::missing_runs(out, 6) == std::vector<int>{});
+  // The torn row is not done: --resume runs it again (it counted as done before #23).
+  std::vector<std::string> redo;
+  CHECK(bfsim::missing_runs(out, 6, &redo) == std::vector<int>{5});
+  REQUIRE(redo.size() == 1u);
+  CHECK(redo[0].find("5.csv: torn (not one whole line)") != std::string::npos);
 
   const auto g = bfsim::gather_sweep(out);
   CHECK(g.total == 6);

@@ -54,8 +54,13 @@ struct SweepSpec {
   Location perturb_at;
   std::vector<SweepDraw> draws;
   bool keep_full = false;  // keep: full -> every run's folder under runs/
+  Location keep_at;        // the keep field (where a too large keep: full is reported)
+  std::string sha256;      // of the sweep file's bytes as read (inputs.csv)
   int points() const;      // product of the grid's sizes (1 without a grid)
 };
+
+// The most runs (grid points x replicates) one sweep may have; load_sweep refuses more.
+inline constexpr long kMaxSweepRuns = 1'000'000;
 
 struct SweepRun {
   int id = 0;
@@ -67,6 +72,7 @@ struct SweepRun {
   std::vector<std::string> drawn;        // per draw column (sweep_draw_columns), YAML text
   std::vector<Override> overrides;       // set + grid + draws, in that order
   int redraws = 0;                       // perturbed starts redrawn because bodies overlapped
+  std::uint64_t kept_bytes = 0;          // estimate_run_bytes of its model (keep: full)
 };
 
 // Reads and checks a sweep file. Throws InputError (FILE:LINE:COL: FIELD: problem).
@@ -82,8 +88,10 @@ std::vector<std::string> sweep_draw_columns(const SweepSpec& spec);
 // model (validation, Assumption 1) before returning: a value that makes a scenario invalid is an
 // InputError located at that value in the sweep file. Perturbed starts that would make bodies
 // overlap are redrawn from the run's own random stream (deterministic; up to 1000 tries).
-// The runs' checks use `jobs` threads (the result does not depend on it).
-std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs = 1);
+// The runs' checks use `jobs` threads (the result does not depend on it). `mesh_files`, when
+// given, receives every mesh file the runs read (absolute paths, sorted, once each).
+std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs = 1,
+                                   std::vector<std::string>* mesh_files = nullptr);
 
 // The run's scenario (overrides applied, seed = run seed), validated.
 Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run);
@@ -98,18 +106,35 @@ struct SweepRunOptions {
 };
 
 // Runs `todo` (ids into `runs`), writing rows/<id>.csv atomically as each finishes (an
-// interrupted run writes nothing). on_done(done, total, failed) is called serialised.
+// interrupted run writes nothing). on_done(done, total, failed) is called serialised. A write the
+// disk refuses (a row, or a kept run folder) stops the sweep: OutputError.
 void run_sweep_runs(const SweepSpec& spec, const std::vector<SweepRun>& runs,
                     const std::vector<int>& todo, const SweepRunOptions& opt,
                     const std::function<void(int done, int failed)>& on_done = {});
 
-// Ids of runs without a row file in `out`.
-std::vector<int> missing_runs(const std::filesystem::path& out, int total);
+// Ids of runs without a valid row in `out`. A row file that is torn, edited or foreign counts as
+// missing (the run is done again) and is named in `redo`; one that is not a regular file (a
+// FIFO, a symbolic link) is an InputError.
+std::vector<int> missing_runs(const std::filesystem::path& out, int total,
+                              std::vector<std::string>* redo = nullptr);
 
-// Prepares the sweep folder: writes manifest.csv, sweep.json and columns.csv, or, when they
-// exist, requires `resume` and the same manifest (InputError naming --out otherwise).
-void prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs,
-                       const std::filesystem::path& out, bool resume);
+// The files bfsim sweep writes in its folder: a new sweep refuses a folder holding any of them.
+const std::vector<std::string>& sweep_folder_names();
+
+// inputs.csv: the SHA-256 of every file the runs read (the sweep file, its scenario files, the
+// meshes they use), so that --resume can refuse inputs changed since the sweep started.
+std::string sweep_inputs_csv(const SweepSpec& spec, const std::vector<std::string>& mesh_files);
+
+// Prepares the sweep folder (created if missing; not a link, not a file): writes inputs.csv,
+// columns.csv, sweep.json and manifest.csv (last). When a manifest exists it requires `resume`,
+// unchanged inputs (InputError naming the file that changed) and the same manifest; a columns.csv
+// or sweep.json that does not match the sweep is rewritten, with a line in the returned notes.
+// A folder without a manifest holding files a sweep writes (the user's results.csv, say) is
+// refused. InputError naming --out otherwise.
+std::vector<std::string> prepare_sweep_dir(const SweepSpec& spec,
+                                           const std::vector<SweepRun>& runs,
+                                           const std::filesystem::path& out, bool resume,
+                                           const std::vector<std::string>& mesh_files = {});
 
 struct GatherResult {
   int total = 0;                     // runs in the manifest
@@ -118,7 +143,8 @@ struct GatherResult {
   std::vector<std::string> dropped;  // unreadable row files (ignored)
 };
 
-// Rebuilds results.csv, aggregate.csv and aggregate.md from whatever rows exist.
+// Rebuilds results.csv, aggregate.csv and aggregate.md from whatever rows exist. A malformed
+// sweep.json, columns.csv or manifest.csv is an InputError naming it; a malformed row is dropped.
 GatherResult gather_sweep(const std::filesystem::path& out);
 
 // Helpers exposed for tests.
