@@ -2,6 +2,7 @@
 #include "support.hpp"
 
 #include <fcntl.h>
+#include <csignal>
 #include <cstdlib>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +11,8 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+
+#include "bfsim/app/sweep.hpp"
 
 namespace test {
 
@@ -61,15 +64,16 @@ ProcessResult run_program(const std::string& exe, const std::vector<std::string>
 
 ProcessResult run_bfsim(const std::vector<std::string>& args) { return run_program(BFSIM_EXE, args); }
 
-int spawn_bfsim(const std::vector<std::string>& args) {
+int spawn_bfsim(const std::vector<std::string>& args, const std::string& err, bool ignore_sigint) {
   std::vector<std::string> storage;
   std::vector<char*> argv = argv_of(BFSIM_EXE, args, storage);
   const pid_t pid = fork();
   if (pid == 0) {
+    if (ignore_sigint) signal(SIGINT, SIG_IGN);
     const int devnull = open("/dev/null", O_RDWR);
     dup2(devnull, 0);
     dup2(devnull, 1);
-    dup2(devnull, 2);
+    dup2(err.empty() ? devnull : open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
     execv(argv[0], argv.data());
     _exit(127);
   }
@@ -148,6 +152,21 @@ std::string edit(std::string s, const std::string& from, const std::string& to) 
   REQUIRE(at != std::string::npos);
   s.replace(at, from.size(), to);
   return s;
+}
+
+std::vector<std::vector<std::string>> sweep_results_without_wall(const fs::path& dir) {
+  std::ifstream in(dir / "results.csv");
+  std::vector<std::vector<std::string>> rows;
+  std::size_t wall = 0;
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> f = bfsim::split_csv_line(line);
+    if (rows.empty())
+      wall = static_cast<std::size_t>(std::find(f.begin(), f.end(), "wall_seconds") - f.begin());
+    REQUIRE(wall < f.size());
+    f.erase(f.begin() + static_cast<long>(wall));
+    rows.push_back(f);
+  }
+  return rows;
 }
 
 }  // namespace test

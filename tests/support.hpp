@@ -19,8 +19,11 @@ ProcessResult run_bfsim(const std::vector<std::string>& args);
 ProcessResult run_program(const std::string& exe, const std::vector<std::string>& args,
                           const std::vector<std::pair<std::string, std::string>>& env = {},
                           const std::string& cwd = "");
-// Starts build/bfsim in the background (stdout/stderr discarded); returns its pid.
-int spawn_bfsim(const std::vector<std::string>& args);
+// Starts build/bfsim in the background (stdout discarded; stderr too, or into the file `err`);
+// returns its pid. With `ignore_sigint` SIGINT starts ignored, as bash leaves it for a job a
+// script starts with &.
+int spawn_bfsim(const std::vector<std::string>& args, const std::string& err = "",
+                bool ignore_sigint = false);
 // Waits for a pid; returns the exit code (128 + signal if killed).
 int wait_exit(int pid);
 
@@ -39,6 +42,9 @@ class TempDir {
 };
 
 std::string read_text(const std::filesystem::path& p);
+// A sweep folder's results.csv, split, without its wall_seconds column (the rest is
+// deterministic).
+std::vector<std::vector<std::string>> sweep_results_without_wall(const std::filesystem::path& dir);
 
 // A valid 3-robot scenario whose line numbers (in the comments) the bad-input tests assert.
 extern const std::string kBase;

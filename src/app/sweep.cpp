@@ -1,6 +1,7 @@
 // Sweep files, their expansion into runs, running them and writing one row per run.
 #include "bfsim/app/sweep.hpp"
 
+#include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -16,14 +17,12 @@
 #include <sstream>
 #include <thread>
 
-#include <sys/stat.h>
-
 #include "bfsim/app/run.hpp"
 #include "bfsim/io/files.hpp"
 #include "bfsim/io/recorder.hpp"
 #include "bfsim/model/model.hpp"
-#include "bfsim/spec/limits.hpp"
 #include "bfsim/sim/random.hpp"
+#include "bfsim/spec/limits.hpp"
 #include "bfsim/version.hpp"
 #include "sweep_internal.hpp"
 
@@ -651,12 +650,25 @@ std::string manifest_csv(const SweepSpec& spec, const std::vector<SweepRun>& run
   return o;
 }
 
-const char* const kResultColumns[19] = {
-    "seed",           "status",           "error_at_T",     "error_final",
-    "convergence_time", "converged",      "min_separation", "gamma",
-    "min_separation_over_gamma", "min_clearance", "contacts", "gamma_violations",
-    "condition13_holds", "condition14_holds", "max_control_norm", "wall_seconds",
-    "scenario_sha256", "bfsim_version",   "message"};
+const char* const kResultColumns[19] = {"seed",
+                                        "status",
+                                        "error_at_T",
+                                        "error_final",
+                                        "convergence_time",
+                                        "converged",
+                                        "min_separation",
+                                        "gamma",
+                                        "min_separation_over_gamma",
+                                        "min_clearance",
+                                        "contacts",
+                                        "gamma_violations",
+                                        "condition13_holds",
+                                        "condition14_holds",
+                                        "max_control_norm",
+                                        "wall_seconds",
+                                        "scenario_sha256",
+                                        "bfsim_version",
+                                        "message"};
 
 std::vector<std::string> results_header(const SweepSpec& spec) {
   std::vector<std::string> h = {"run_id", "point", "replicate"};
@@ -794,8 +806,8 @@ std::vector<int> missing_runs(const fs::path& out, int total, std::vector<std::s
 
 const std::vector<std::string>& sweep_folder_names() {
   static const std::vector<std::string> names = {
-      "manifest.csv", "inputs.csv", "columns.csv", "sweep.json", "results.csv", "aggregate.csv",
-      "aggregate.md", "plots",      "runs",        "slurm"};
+      "manifest.csv",  "inputs.csv",   "columns.csv", "sweep.json", "results.csv",
+      "aggregate.csv", "aggregate.md", "plots",       "runs",       "slurm"};
   return names;
 }
 
@@ -868,8 +880,7 @@ bool holds(const fs::path& p, const std::string& text) {
 
 }  // namespace
 
-std::vector<std::string> prepare_sweep_dir(const SweepSpec& spec,
-                                           const std::vector<SweepRun>& runs,
+std::vector<std::string> prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs,
                                            const fs::path& out, bool resume,
                                            const std::vector<std::string>& mesh_files) {
   std::vector<std::string> notes;
@@ -906,7 +917,7 @@ std::vector<std::string> prepare_sweep_dir(const SweepSpec& spec,
     }
     // Derived from the sweep: rewritten when edited (gather reads them).
     const std::pair<const char*, const std::string*> derived[] = {{"columns.csv", &columns},
-                                                                   {"sweep.json", &info}};
+                                                                  {"sweep.json", &info}};
     for (const auto& [name, text] : derived) {
       if (holds(out / name, *text)) continue;
       write_file_atomically(out / name, *text, "--out");

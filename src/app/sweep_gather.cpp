@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
-#include <cstring>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -134,9 +134,8 @@ namespace {
 constexpr std::size_t kMaxRowBytes = 1u << 20;  // one row: its message is at most a few kB
 
 bool all_digits(const std::string& s) {
-  return !s.empty() && s.size() <= 9 && std::all_of(s.begin(), s.end(), [](unsigned char c) {
-           return std::isdigit(c) != 0;
-         });
+  return !s.empty() && s.size() <= 9 &&
+         std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
 }
 
 }  // namespace
@@ -180,16 +179,16 @@ SweepFolder read_sweep_folder(const fs::path& out) {
   f.header = split_csv_line(f.header_line);
   const std::size_t fixed = std::size(kResultColumns), first = 3 + static_cast<std::size_t>(f.axes);
   bool ok = f.header_line.find('\n') + 1 == f.header_line.size() &&
-            f.header.size() >= first + fixed && f.header[0] == "run_id" &&
-            f.header[1] == "point" && f.header[2] == "replicate";
+            f.header.size() >= first + fixed && f.header[0] == "run_id" && f.header[1] == "point" &&
+            f.header[2] == "replicate";
   for (std::size_t k = 0; ok && k < fixed; ++k)
     ok = f.header[f.header.size() - fixed + k] == kResultColumns[k];
   for (std::size_t k = first; ok && k < f.header.size() - fixed; ++k)
     ok = f.header[k].rfind("draw:", 0) == 0;
   if (!ok) {
-    throw InputError({cpath.string(), 1, 1}, "",
-                     "not the column list of a sweep with " + std::to_string(f.axes) +
-                         " axes (edited?)");
+    throw InputError(
+        {cpath.string(), 1, 1}, "",
+        "not the column list of a sweep with " + std::to_string(f.axes) + " axes (edited?)");
   }
   f.seed_col = f.header.size() - fixed;
   f.status_col = f.seed_col + 1;
@@ -365,7 +364,8 @@ GatherResult gather_sweep(const fs::path& out) {
 
   // Per grid point.
   std::map<int, std::vector<const std::vector<std::string>*>> by_point;
-  for (const auto& [id, f] : rows) by_point[folder.point[static_cast<std::size_t>(id)]].push_back(&f);
+  for (const auto& [id, f] : rows)
+    by_point[folder.point[static_cast<std::size_t>(id)]].push_back(&f);
   std::vector<std::string> ah = {"point"};
   for (int a = 0; a < axes; ++a) ah.push_back(header[3 + a]);
   for (const char* c : {"runs", "completed", "failed", "converged_fraction", "condition13_fraction",

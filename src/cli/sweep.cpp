@@ -10,11 +10,11 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-#include <optional>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "bfsim/io/files.hpp"
 #include "bfsim/io/recorder.hpp"
@@ -128,8 +128,7 @@ std::string quote_sh(const std::string& s) {
 // start a command, so none is accepted anywhere. #SBATCH lines are read by sbatch, not the
 // shell: their values are refused unless plain.
 bool has_control(const std::string& s) {
-  return std::any_of(s.begin(), s.end(),
-                     [](unsigned char c) { return c < 0x20 || c == 0x7f; });
+  return std::any_of(s.begin(), s.end(), [](unsigned char c) { return c < 0x20 || c == 0x7f; });
 }
 
 void check_script_path(const std::string& p, const std::string& field, bool sbatch_line) {
@@ -271,7 +270,8 @@ int cmd_sweep(const SweepArgs& a) {
   if (spec.keep_full && !a.force_size && !task) {  // array tasks: checked when submitted
     // As bfsim run's 2 GiB guard, for all the run folders together, before anything runs.
     std::uint64_t sum = 0;
-    for (const auto& r : runs) sum = r.kept_bytes > UINT64_MAX - sum ? UINT64_MAX : sum + r.kept_bytes;
+    for (const auto& r : runs)
+      sum = r.kept_bytes > UINT64_MAX - sum ? UINT64_MAX : sum + r.kept_bytes;
     if (sum > kMaxRunBytes) {
       throw InputError(spec.keep_at, "keep",
                        "full would keep about " + human_bytes(sum) + " of run folders (" +

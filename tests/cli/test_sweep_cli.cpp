@@ -31,21 +31,7 @@ std::string sweep_text(const std::string& name, int replicates, double duration)
          "\n  seed: 11\n  perturb_starts: 0.3\n  fields: {controller.a: {uniform: [1, 3]}}\n";
 }
 
-// results.csv without its wall_seconds column.
-std::vector<std::vector<std::string>> results_without_wall(const fs::path& dir) {
-  std::ifstream in(dir / "results.csv");
-  std::vector<std::vector<std::string>> rows;
-  std::size_t wall = 0;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> f = bfsim::split_csv_line(line);
-    if (rows.empty())
-      wall = static_cast<std::size_t>(std::find(f.begin(), f.end(), "wall_seconds") - f.begin());
-    REQUIRE(wall < f.size());
-    f.erase(f.begin() + static_cast<long>(wall));
-    rows.push_back(f);
-  }
-  return rows;
-}
+const auto results_without_wall = test::sweep_results_without_wall;
 
 int count_lines(const fs::path& p) {
   std::ifstream in(p);

@@ -42,21 +42,7 @@ std::string sweep_text(const std::string& scenario, int replicates, double durat
          std::to_string(replicates) + "\n  seed: 3\n  fields: {controller.a: {uniform: [1, 3]}}\n";
 }
 
-// results.csv without its wall_seconds column.
-std::vector<std::vector<std::string>> results_without_wall(const fs::path& dir) {
-  std::ifstream in(dir / "results.csv");
-  std::vector<std::vector<std::string>> rows;
-  std::size_t wall = 0;
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> f = bfsim::split_csv_line(line);
-    if (rows.empty())
-      wall = static_cast<std::size_t>(std::find(f.begin(), f.end(), "wall_seconds") - f.begin());
-    REQUIRE(wall < f.size());
-    f.erase(f.begin() + static_cast<long>(wall));
-    rows.push_back(f);
-  }
-  return rows;
-}
+const auto results_without_wall = test::sweep_results_without_wall;
 
 int row_files(const fs::path& out) {
   std::error_code ec;
@@ -66,41 +52,17 @@ int row_files(const fs::path& out) {
   return n;
 }
 
-// build/bfsim in the background, stderr into `err`; with `ignore_sigint` SIGINT starts ignored
-// (as bash leaves it for a job started with & in a script).
-int spawn_logged(const std::vector<std::string>& args, const fs::path& err, bool ignore_sigint) {
-  std::vector<std::string> storage = {BFSIM_EXE};
-  storage.insert(storage.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& s : storage) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    if (ignore_sigint) signal(SIGINT, SIG_IGN);
-    const int devnull = open("/dev/null", O_RDWR);
-    const int efd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(devnull, 0);
-    dup2(devnull, 1);
-    dup2(efd, 2);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
 // Waits up to `seconds` for pid; kills it (and returns -1) if it is still running.
-int wait_exit_within(int pid, double seconds) {
-  const auto t0 = std::chrono::steady_clock::now();
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > seconds) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      return -1;
-    }
+int exit_within(int pid, double seconds) {
+  for (int k = 0; k < seconds * 100; ++k) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid)
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  kill(pid, SIGKILL);
+  test::wait_exit(pid);
+  return -1;
 }
 
 void append(const fs::path& p, const std::string& text) {
@@ -109,8 +71,9 @@ void append(const fs::path& p, const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("regression: --resume refuses a sweep file, scenario or mesh edited since the start",
-          "[cli][sweep][reliability]") {
+TEST_CASE(
+    "regression: sweep: --resume refuses a sweep file, scenario or mesh edited since the start",
+    "[cli][sweep][reliability]") {
   test::TempDir dir;
   // A copy of the mixed team (meshes) beside its meshes, and of the paper scenario.
   fs::create_directories(dir.path() / "scenarios");
@@ -122,18 +85,20 @@ TEST_CASE("regression: --resume refuses a sweep file, scenario or mesh edited si
   const fs::path mixed = dir.write("scenarios/mixed.yaml",
                                    test::read_text(test::source_path("scenarios/mixed_team.yaml")));
   const fs::path square = dir.write("scenarios/square.yaml", test::read_text(paper));
-  const fs::path file = dir.write(
-      "s.yaml", "sweep: inputs\nscenario: [scenarios/square.yaml, scenarios/mixed.yaml]\n"
+  const fs::path file =
+      dir.write("s.yaml",
+                "sweep: inputs\nscenario: [scenarios/square.yaml, scenarios/mixed.yaml]\n"
                 "set: {duration: 0.2}\n");
   const fs::path out = dir.path() / "o";
-  REQUIRE(test::run_bfsim({"sweep", file.string(), "--out", out.string(), "--no-plots"})
-              .exit_code == 0);
+  REQUIRE(
+      test::run_bfsim({"sweep", file.string(), "--out", out.string(), "--no-plots"}).exit_code ==
+      0);
   const std::string inputs = test::read_text(out / "inputs.csv");
   CHECK(contains(inputs, fs::canonical(dir.path() / "assets/meshes/quadrotor.obj").string()));
   CHECK(std::count(inputs.begin(), inputs.end(), '\n') == 1 + 1 + 2 + 3);  // header, 1 + 2 + 3
 
-  const std::vector<std::string> resume = {"sweep", file.string(), "--out", out.string(),
-                                           "--no-plots", "--resume"};
+  const std::vector<std::string> resume = {"sweep",      file.string(), "--out",
+                                           out.string(), "--no-plots",  "--resume"};
   struct Edit {
     fs::path file;
     std::string text;
@@ -156,7 +121,7 @@ TEST_CASE("regression: --resume refuses a sweep file, scenario or mesh edited si
   CHECK(contains(r.err, "2 of 2 runs already done"));
 }
 
-TEST_CASE("regression: a torn or edited row is run again on --resume, dropped by gather",
+TEST_CASE("regression: sweep: a torn or edited row is run again on --resume, dropped by gather",
           "[cli][sweep][reliability]") {
   test::TempDir dir;
   const auto file = dir.write("s.yaml", sweep_text(paper, 2, 0.5)).string();
@@ -187,8 +152,9 @@ TEST_CASE("regression: a torn or edited row is run again on --resume, dropped by
   CHECK(results_without_wall(out) == expected);
 }
 
-TEST_CASE("regression: an edited sweep.json, columns.csv or manifest.csv is exit 2 naming it",
-          "[cli][sweep][reliability]") {
+TEST_CASE(
+    "regression: sweep: an edited sweep.json, columns.csv or manifest.csv is exit 2 naming it",
+    "[cli][sweep][reliability]") {
   test::TempDir dir;
   const auto file = dir.write("s.yaml", sweep_text(paper, 1, 0.5)).string();
   const fs::path out = dir.path() / "o";
@@ -230,7 +196,7 @@ TEST_CASE("regression: an edited sweep.json, columns.csv or manifest.csv is exit
   CHECK(results_without_wall(out) == expected);
 }
 
-TEST_CASE("regression: a FIFO or a link to /dev/zero in a sweep neither hangs nor fills memory",
+TEST_CASE("regression: sweep: a FIFO or a link to /dev/zero neither hangs nor fills memory",
           "[cli][sweep][reliability]") {
   test::TempDir dir;
   const auto file = dir.write("s.yaml", sweep_text(paper, 1, 0.5)).string();
@@ -241,29 +207,29 @@ TEST_CASE("regression: a FIFO or a link to /dev/zero in a sweep neither hangs no
   REQUIRE(mkfifo((out / "rows/0.csv").c_str(), 0644) == 0);
   fs::create_symlink("/dev/zero", out / "rows/1.csv");
   const fs::path err = dir.path() / "err.txt";
-  int pid = spawn_logged({"sweep", "gather", out.string(), "--no-plots"}, err, false);
-  CHECK(wait_exit_within(pid, 20) == 0);
+  int pid = test::spawn_bfsim({"sweep", "gather", out.string(), "--no-plots"}, err);
+  CHECK(exit_within(pid, 20) == 0);
   const std::string e = test::read_text(err);
   CHECK(contains(e, "rows/0.csv: is not a regular file"));
   CHECK(contains(e, "rows/1.csv: is a symbolic link"));
   CHECK(contains(test::read_text(out / "aggregate.md"), "0 of 2 runs finished"));
   // --resume could not replace them: refused before anything runs.
-  pid = spawn_logged({"sweep", file, "--out", out.string(), "--no-plots", "--resume"}, err, false);
-  CHECK(wait_exit_within(pid, 20) == 2);
+  pid = test::spawn_bfsim({"sweep", file, "--out", out.string(), "--no-plots", "--resume"}, err);
+  CHECK(exit_within(pid, 20) == 2);
   CHECK(contains(test::read_text(err), "rows/0.csv: rows: exists and is a FIFO"));
   // The sweep file and its scenario: a FIFO and /dev/zero.
   const fs::path fifo = dir.path() / "fifo.yaml";
   REQUIRE(mkfifo(fifo.c_str(), 0644) == 0);
-  pid = spawn_logged({"sweep", fifo.string(), "--out", (dir.path() / "o2").string()}, err, false);
-  CHECK(wait_exit_within(pid, 20) == 2);
+  pid = test::spawn_bfsim({"sweep", fifo.string(), "--out", (dir.path() / "o2").string()}, err);
+  CHECK(exit_within(pid, 20) == 2);
   CHECK(contains(test::read_text(err), "fifo.yaml: is not a regular file"));
   const auto zero = dir.write("z.yaml", "sweep: z\nscenario: /dev/zero\n").string();
-  pid = spawn_logged({"sweep", zero, "--out", (dir.path() / "o3").string()}, err, false);
-  CHECK(wait_exit_within(pid, 20) == 2);
+  pid = test::spawn_bfsim({"sweep", zero, "--out", (dir.path() / "o3").string()}, err);
+  CHECK(exit_within(pid, 20) == 2);
   CHECK(contains(test::read_text(err), "z.yaml:2:11: scenario: cannot read '/dev/zero'"));
 }
 
-TEST_CASE("regression: 4 axes of 256 values are refused at grid, not wrapped to 0 runs",
+TEST_CASE("regression: sweep: 4 axes of 256 values are refused at grid, not wrapped to 0 runs",
           "[cli][sweep][reliability]") {
   test::TempDir dir;
   auto values = [](double from) {
@@ -271,12 +237,12 @@ TEST_CASE("regression: 4 axes of 256 values are refused at grid, not wrapped to 
     for (int k = 0; k < 256; ++k) v += (k ? ", " : "") + std::to_string(from + 0.01 * k);
     return v + "]";
   };
-  const auto file = dir.write("big.yaml", "sweep: big\nscenario: " + paper +
-                                              "\ngrid:\n  controller.T: " + values(1) +
-                                              "\n  controller.a: " + values(1) +
-                                              "\n  controller.b: " + values(1) +
-                                              "\n  duration: " + values(2) + "\n")
-                        .string();
+  const auto file =
+      dir.write("big.yaml",
+                "sweep: big\nscenario: " + paper + "\ngrid:\n  controller.T: " + values(1) +
+                    "\n  controller.a: " + values(1) + "\n  controller.b: " + values(1) +
+                    "\n  duration: " + values(2) + "\n")
+          .string();
   auto r = test::run_bfsim({"sweep", file, "--out", (dir.path() / "o").string()});
   CHECK(r.exit_code == 2);
   CHECK(contains(r.err, "big.yaml:6:3: grid: the grid has more than 1000000 points"));
@@ -295,7 +261,7 @@ TEST_CASE("regression: 4 axes of 256 values are refused at grid, not wrapped to 
   one_line(r);
 }
 
-TEST_CASE("regression: a seed in grid, set or random.fields is refused at its key",
+TEST_CASE("regression: sweep: a seed in grid, set or random.fields is refused at its key",
           "[cli][sweep][reliability]") {
   test::TempDir dir;
   const std::string head = "sweep: s\nscenario: " + paper + "\n";
@@ -313,8 +279,9 @@ TEST_CASE("regression: a seed in grid, set or random.fields is refused at its ke
   }
 }
 
-TEST_CASE("regression: --out holding the user's results, or a file, is refused; one sweep at a time",
-          "[cli][sweep][reliability]") {
+TEST_CASE(
+    "regression: sweep: --out holding the user's results or a file is refused, one sweep at a time",
+    "[cli][sweep][reliability]") {
   test::TempDir dir;
   const auto file = dir.write("s.yaml", sweep_text(paper, 1, 0.5)).string();
   // The user's own results.csv and aggregate.md are not replaced.
@@ -324,8 +291,8 @@ TEST_CASE("regression: --out holding the user's results, or a file, is refused; 
   std::ofstream(mine / "aggregate.md") << "# my notes\n";
   auto r = test::run_bfsim({"sweep", file, "--out", mine.string(), "--no-plots"});
   CHECK(r.exit_code == 2);
-  CHECK(contains(r.err, mine.string() +
-                            ": --out: holds files a sweep writes (results.csv, aggregate.md)"));
+  CHECK(contains(
+      r.err, mine.string() + ": --out: holds files a sweep writes (results.csv, aggregate.md)"));
   one_line(r);
   CHECK(test::read_text(mine / "results.csv") == "my results\n");
   CHECK_FALSE(fs::exists(mine / "manifest.csv"));
@@ -339,8 +306,8 @@ TEST_CASE("regression: --out holding the user's results, or a file, is refused; 
   // A second sweep into a folder a sweep is writing.
   const auto slow = dir.write("slow.yaml", sweep_text(paper, 3, 300)).string();
   const fs::path out = dir.path() / "o";
-  const int pid = spawn_logged({"sweep", slow, "--out", out.string(), "--no-plots"},
-                               dir.path() / "err.txt", false);
+  const int pid = test::spawn_bfsim({"sweep", slow, "--out", out.string(), "--no-plots"},
+                                    dir.path() / "err.txt", false);
   for (int k = 0; k < 3000 && !fs::exists(out / "manifest.csv"); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   REQUIRE(fs::exists(out / "manifest.csv"));
@@ -349,12 +316,13 @@ TEST_CASE("regression: --out holding the user's results, or a file, is refused; 
   CHECK(contains(r.err, out.string() + ": --out: is being written by another bfsim process"));
   one_line(r);
   kill(pid, SIGINT);
-  CHECK(wait_exit_within(pid, 30) == 130);
+  CHECK(exit_within(pid, 30) == 130);
   CHECK_FALSE(fs::exists(out / ".bfsim.lock"));
 }
 
-TEST_CASE("regression: keep: full above 2 GiB is refused up front, a full disk ends with exit 1",
-          "[cli][sweep][reliability]") {
+TEST_CASE(
+    "regression: sweep: keep: full above 2 GiB is refused up front, a full disk ends with exit 1",
+    "[cli][sweep][reliability]") {
   test::TempDir dir;
   const auto big = dir.write("big.yaml", sweep_text(paper, 2, 100000) + "keep: full\n").string();
   auto r = test::run_bfsim({"sweep", big, "--out", (dir.path() / "o").string(), "--no-plots"});
@@ -381,12 +349,12 @@ TEST_CASE("regression: keep: full above 2 GiB is refused up front, a full disk e
   one_line(r);
 }
 
-TEST_CASE("regression: the Slurm scripts hold no unquoted value; a newline or $(...) never runs",
-          "[cli][sweep][reliability][slurm]") {
+TEST_CASE(
+    "regression: sweep: --slurm scripts hold no unquoted value: a newline or $(...) never runs",
+    "[cli][sweep][reliability][slurm]") {
   test::TempDir dir;
-  const auto file = dir.write("s.yaml", "sweep: sl\nscenario: " + paper +
-                                            "\nset: {duration: 0.3}\n")
-                        .string();
+  const auto file =
+      dir.write("s.yaml", "sweep: sl\nscenario: " + paper + "\nset: {duration: 0.3}\n").string();
   // A newline in --out, --partition or --time: refused before anything is written.
   const fs::path nl = dir.path() / "a\n$(touch X)";
   for (const std::vector<std::string>& extra :
@@ -405,10 +373,11 @@ TEST_CASE("regression: the Slurm scripts hold no unquoted value; a newline or $(
   CHECK_FALSE(fs::exists(dir.path() / "o" / "slurm"));
   // $(...) without spaces is a valid folder name: written into the scripts, never run.
   const fs::path out = dir.path() / "sw$(touch${IFS}X)`touch${IFS}Y`";
-  auto r = test::run_program(BFSIM_EXE,
-                             {"sweep", file, "--out", out.string(), "--slurm", "--dry-run",
-                              "--array-max", "1", "--no-plots", "--partition", "debug,long", "--time", "1-00:05"},
-                             {}, dir.path().string());
+  auto r = test::run_program(
+      BFSIM_EXE,
+      {"sweep", file, "--out", out.string(), "--slurm", "--dry-run", "--array-max", "1",
+       "--no-plots", "--partition", "debug,long", "--time", "1-00:05"},
+      {}, dir.path().string());
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   for (const char* script : {"array.sbatch", "gather.sbatch"}) {
@@ -423,8 +392,8 @@ TEST_CASE("regression: the Slurm scripts hold no unquoted value; a newline or $(
                         {{"SLURM_ARRAY_TASK_ID", "0"}}, dir.path().string());
   INFO(r.err);
   CHECK(r.exit_code == 0);
-  r = test::run_program("/bin/bash", {(out / "slurm" / "gather.sbatch").string()},
-                        {}, dir.path().string());
+  r = test::run_program("/bin/bash", {(out / "slurm" / "gather.sbatch").string()}, {},
+                        dir.path().string());
   CHECK(r.exit_code == 0);
   CHECK(contains(r.out, "1 of 1 runs finished (0 failed, 0 missing)"));
   CHECK_FALSE(fs::exists(dir.path() / "X"));
@@ -432,7 +401,7 @@ TEST_CASE("regression: the Slurm scripts hold no unquoted value; a newline or $(
   CHECK_FALSE(fs::exists(out / "slurm" / "X"));
 }
 
-TEST_CASE("regression: Ctrl-C stops a sweep, gathers the done rows, and --resume completes it",
+TEST_CASE("regression: sweep: Ctrl-C stops it, gathers the done rows, and --resume completes it",
           "[cli][sweep][reliability][interrupt]") {
   test::TempDir dir;
   const auto file = dir.write("s.yaml", sweep_text(paper, 3, 600)).string();
@@ -450,14 +419,14 @@ TEST_CASE("regression: Ctrl-C stops a sweep, gathers the done rows, and --resume
     INFO("signal " << c.sig << (c.background ? " (background)" : ""));
     const fs::path out = dir.path() / ("o" + std::to_string(c.sig) + (c.background ? "b" : ""));
     const fs::path err = dir.path() / "err.txt";
-    const int pid = spawn_logged({"sweep", file, "--out", out.string(), "--no-plots"}, err,
-                                 c.background);
+    const int pid =
+        test::spawn_bfsim({"sweep", file, "--out", out.string(), "--no-plots"}, err, c.background);
     const auto t0 = std::chrono::steady_clock::now();
     while (row_files(out) < 1 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     REQUIRE(row_files(out) >= 1);
     kill(pid, c.sig);
-    CHECK(wait_exit_within(pid, 30) == 128 + c.sig);
+    CHECK(exit_within(pid, 30) == 128 + c.sig);
     const int done = row_files(out);
     CHECK(done < 6);
     const std::string e = test::read_text(err);
@@ -472,8 +441,8 @@ TEST_CASE("regression: Ctrl-C stops a sweep, gathers the done rows, and --resume
       CHECK(*want == partial[k]);
     }
     CHECK_FALSE(fs::exists(out / ".bfsim.lock"));
-    const auto r = test::run_bfsim({"sweep", file, "--out", out.string(), "--no-plots", "--resume",
-                                    "--jobs", "2"});
+    const auto r = test::run_bfsim(
+        {"sweep", file, "--out", out.string(), "--no-plots", "--resume", "--jobs", "2"});
     CHECK(r.exit_code == 0);
     CHECK(results_without_wall(out) == expected);
   }

@@ -131,8 +131,7 @@ std::string sweep_inputs_csv(const SweepSpec& spec, const std::vector<std::strin
 // or sweep.json that does not match the sweep is rewritten, with a line in the returned notes.
 // A folder without a manifest holding files a sweep writes (the user's results.csv, say) is
 // refused. InputError naming --out otherwise.
-std::vector<std::string> prepare_sweep_dir(const SweepSpec& spec,
-                                           const std::vector<SweepRun>& runs,
+std::vector<std::string> prepare_sweep_dir(const SweepSpec& spec, const std::vector<SweepRun>& runs,
                                            const std::filesystem::path& out, bool resume,
                                            const std::vector<std::string>& mesh_files = {});
 
