@@ -44,6 +44,14 @@ std::string sweep_text(const std::string& scenario, int replicates, double durat
 
 const auto results_without_wall = test::sweep_results_without_wall;
 
+// A finished sweep of `replicates` per point (0.5 s runs) in dir/o: its file and folder.
+std::pair<std::string, fs::path> finished_sweep(const test::TempDir& dir, int replicates) {
+  const auto file = dir.write("s.yaml", sweep_text(paper, replicates, 0.5)).string();
+  const fs::path out = dir.path() / "o";
+  REQUIRE(test::run_bfsim({"sweep", file, "--out", out.string(), "--no-plots"}).exit_code == 0);
+  return {file, out};
+}
+
 int row_files(const fs::path& out) {
   std::error_code ec;
   int n = 0;
@@ -124,9 +132,7 @@ TEST_CASE(
 TEST_CASE("regression: sweep: a torn or edited row is run again on --resume, dropped by gather",
           "[cli][sweep][reliability]") {
   test::TempDir dir;
-  const auto file = dir.write("s.yaml", sweep_text(paper, 2, 0.5)).string();
-  const fs::path out = dir.path() / "o";
-  REQUIRE(test::run_bfsim({"sweep", file, "--out", out.string(), "--no-plots"}).exit_code == 0);
+  const auto [file, out] = finished_sweep(dir, 2);
   const auto expected = results_without_wall(out);
   REQUIRE(expected.size() == 5u);
   // Torn: half of row 1. Edited: row 2's point is not a number (gather's stoi threw).
@@ -156,9 +162,7 @@ TEST_CASE(
     "regression: sweep: an edited sweep.json, columns.csv or manifest.csv is exit 2 naming it",
     "[cli][sweep][reliability]") {
   test::TempDir dir;
-  const auto file = dir.write("s.yaml", sweep_text(paper, 1, 0.5)).string();
-  const fs::path out = dir.path() / "o";
-  REQUIRE(test::run_bfsim({"sweep", file, "--out", out.string(), "--no-plots"}).exit_code == 0);
+  const auto [file, out] = finished_sweep(dir, 1);
   const auto expected = results_without_wall(out);
   struct Case {
     std::string name, text, located;
@@ -199,9 +203,7 @@ TEST_CASE(
 TEST_CASE("regression: sweep: a FIFO or a link to /dev/zero neither hangs nor fills memory",
           "[cli][sweep][reliability]") {
   test::TempDir dir;
-  const auto file = dir.write("s.yaml", sweep_text(paper, 1, 0.5)).string();
-  const fs::path out = dir.path() / "o";
-  REQUIRE(test::run_bfsim({"sweep", file, "--out", out.string(), "--no-plots"}).exit_code == 0);
+  const auto [file, out] = finished_sweep(dir, 1);
   fs::remove(out / "rows/0.csv");
   fs::remove(out / "rows/1.csv");
   REQUIRE(mkfifo((out / "rows/0.csv").c_str(), 0644) == 0);
