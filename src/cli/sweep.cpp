@@ -19,7 +19,7 @@
 #include "bfsim/io/files.hpp"
 #include "bfsim/io/recorder.hpp"
 #include "common.hpp"
-#include "spec/text.hpp"
+#include "scenario/text.hpp"
 
 extern char** environ;
 
