@@ -48,7 +48,9 @@ def target_of(root, path, quote, name):
         cand = os.path.normpath(os.path.join(base, name))
         if os.path.isfile(cand):
             return folder_of(root, cand)
-    return None
+    # A quoted path with a folder that names no file of ours: a folder that was renamed or
+    # removed (it would compile only through a stale include path). Reported, never skipped.
+    return "(missing)" if "/" in name else None
 
 
 def check(root):
@@ -74,6 +76,10 @@ def check(root):
                         there = target_of(root, path, m.group(1), m.group(2))
                         if there in (None, "(top)", here):
                             continue
+                        if there == "(missing)":
+                            problems.append(f"{os.path.relpath(path, root)}:{lineno}: includes "
+                                            f"{m.group(2)}: no such file in the project")
+                            continue
                         if there not in rank:
                             problems.append(f"{os.path.relpath(path, root)}:{lineno}: includes "
                                             f"{m.group(2)}: folder '{there}' is not in BFSIM_LAYERS")
@@ -98,9 +104,15 @@ def self_test():
         put("src/model/local.hpp", "\n")
         put("src/sim/engine.hpp", '#include "../model/local.hpp"\n')
         put("src/sim/step.cpp", '#include "bfsim/model/model.hpp"\n#include "bfsim/version.hpp"\n')
-        _, problems = check(d)
         expected = ["src/model/model.cpp:3: includes sim/engine.hpp: 'sim' is above 'model' "
                     "(order: core < model < sim)"]
+        _, problems = check(d)
+        if problems != expected:
+            print("check_layers --self-test: expected", expected, "got", problems)
+            return 1
+        put("src/sim/old.cpp", '#include "spec/text.hpp"\n')  # a folder that no longer exists
+        expected.append("src/sim/old.cpp:1: includes spec/text.hpp: no such file in the project")
+        _, problems = check(d)
         if problems != expected:
             print("check_layers --self-test: expected", expected, "got", problems)
             return 1
@@ -109,7 +121,7 @@ def self_test():
         if not any(p.startswith("src/extra: folder not in BFSIM_LAYERS") for p in problems):
             print("check_layers --self-test: an unlisted folder was not reported:", problems)
             return 1
-    print("check_layers --self-test: 2 passed, 0 failed")
+    print("check_layers --self-test: 3 passed, 0 failed")
     return 0
 
 
