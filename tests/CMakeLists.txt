@@ -32,6 +32,7 @@ add_executable(bfsim_tests
   io/test_formats.cpp
   io/test_recorder.cpp
   io/test_run_folder.cpp
+  io/test_run_files.cpp
   app/test_expect.cpp
   app/test_report.cpp
   app/test_run.cpp

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "bfsim/io/files.hpp"
+#include "bfsim/io/run_files.hpp"
 #include "bfsim/io/run_folder.hpp"
 #include "common.hpp"
 
@@ -25,10 +26,11 @@ void add_plot(CLI::App& app, Action& action) {
     action = [a] {
       check_run_folder_files(a->dir);  // symbolic links in a run folder are not followed
       (void)load_run(a->dir);  // a clear error for a folder that is not a run
-      for (const char* f : {"fig1_trajectories", "fig2_controls", "fig3_error", "fig4_separation"}) {
-        check_output_file(std::filesystem::path(a->dir) / (std::string(f) + "." + a->format));
+      for (const RunFileEntry& e : kRunFiles) {  // what plot.py writes
+        if (e.writer != RunFileWriter::plot) continue;
+        const bool figure = e.file != RunFile::plots_json;
+        check_output_file(std::filesystem::path(a->dir) / (std::string(e.name) + (figure ? "." + a->format : "")));
       }
-      check_output_file(std::filesystem::path(a->dir) / "plots.json");
       FolderLock lock(a->dir, "run_dir");
       if (plot_run_folder(a->dir, a->format) == kExitBadInput) return kExitBadInput;  // plot.py's line said why
       std::cout << "plots written to " << a->dir << "/fig{1_trajectories,2_controls,3_error,4_separation}." << a->format

@@ -16,6 +16,7 @@
 #include "bfsim/app/run.hpp"
 #include "bfsim/io/files.hpp"
 #include "bfsim/io/recorder.hpp"
+#include "bfsim/io/run_files.hpp"
 #include "bfsim/io/run_folder.hpp"
 #include "bfsim/render/renderer.hpp"
 #include "bfsim/render/video.hpp"
@@ -97,7 +98,7 @@ int render_one(const std::string& input, const RenderArgs& a, bool many, int fd)
       if (!fs::equivalent(out_dir, run_dir, ec)) {
         write_lock.emplace(out_dir, "--out");
         // A folder that is not a run folder may hold the user's own video.mp4 or frames/.
-        const fs::path mine = out_dir / (a.frames ? "frames" : "video.mp4");
+        const fs::path mine = out_dir / file_name(a.frames ? RunFile::frames : RunFile::video);
         if (!a.force && fs::exists(fs::symlink_status(mine)) && !fs::exists(out_dir / "summary.json", ec)) {
           throw InputError({out_dir.string(), 0, 0}, "--out",
                            "holds a " + mine.filename().string() + " that is not a run's; pass --force to replace it");

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "bfsim/core/error.hpp"
+#include "bfsim/io/run_files.hpp"
 
 namespace bfsim {
 
@@ -41,11 +42,15 @@ std::atomic<unsigned> g_counter{0};
 }  // namespace
 
 const std::vector<std::string>& run_folder_names() {
-  static const std::vector<std::string> names = {
-      "trajectory.csv", "trajectory.bin", "metrics.csv", "events.csv", "sensing.csv", "targets.csv", "summary.json",
-      "scenario.yaml",
-      "video.mp4", "fig1_trajectories.png", "fig2_controls.png", "fig3_error.png", "fig4_separation.png",
-      "frames"};
+  // From the table of run files (io/run_files.hpp); a figure counts in its default format, png.
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const RunFileEntry& e : kRunFiles) {
+      const bool figure = e.writer == RunFileWriter::plot && e.file != RunFile::plots_json;
+      v.push_back(std::string(e.name) + (figure ? ".png" : ""));
+    }
+    return v;
+  }();
   return names;
 }
 
@@ -161,9 +166,8 @@ void write_file_atomically(const fs::path& path, const std::string& text, const 
 
 void check_run_folder_files(const fs::path& dir) {
   check_output_folder(dir, "");
-  for (const char* f : {"scenario.yaml", "trajectory.csv", "trajectory.bin", "metrics.csv", "events.csv",
-                        "summary.json"}) {
-    check_output_file(dir / f, "");
+  for (const RunFileEntry& e : kRunFiles) {
+    if (e.writer == RunFileWriter::run) check_output_file(dir / e.name, "");
   }
 }
 
@@ -233,7 +237,7 @@ OutputDir::OutputDir(const fs::path& dir, bool force, const std::string& field) 
         struct stat st {};
         if (lstat_of(dir_ / n, st) == 0) {
           present.push_back(n);
-          has_summary = has_summary || n == "summary.json";
+          has_summary = has_summary || n == file_name(RunFile::summary);
         }
       }
     }

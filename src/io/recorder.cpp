@@ -12,6 +12,7 @@
 #include "bfsim/io/formats.hpp"
 #include "bfsim/io/summary.hpp"
 #include "bfsim/core/error.hpp"
+#include "bfsim/io/run_files.hpp"
 
 namespace bfsim {
 
@@ -64,23 +65,23 @@ Recorder::Recorder(const Model& m, fs::path dir, int threads) : dir_(std::move(d
   binary_ = m.scenario.record_binary;
   try {
     if (binary_) {
-      traj_ = open_csv("trajectory.bin", "");
+      traj_ = open_csv(file_name(RunFile::trajectory_bin), "");
       const std::string head = trajectory_bin_header(m.formation.n);
       put(traj_, head.data(), head.size());
     } else {
-      traj_ = open_csv("trajectory.csv", std::string(kTrajectoryHeader) + "\n");
+      traj_ = open_csv(file_name(RunFile::trajectory_csv), std::string(kTrajectoryHeader) + "\n");
     }
     sensed_ = m.scenario.sensing.present;
-    metrics_ = open_csv("metrics.csv", std::string(sensed_ ? kMetricsSensingHeader : kMetricsHeader) + "\n");
-    events_ = open_csv("events.csv", std::string(kEventsHeader) + "\n");
-    if (sensed_) sensing_ = open_csv("sensing.csv", std::string(kSensingHeader) + "\n");
+    metrics_ = open_csv(file_name(RunFile::metrics), std::string(sensed_ ? kMetricsSensingHeader : kMetricsHeader) + "\n");
+    events_ = open_csv(file_name(RunFile::events), std::string(kEventsHeader) + "\n");
+    if (sensed_) sensing_ = open_csv(file_name(RunFile::sensing), std::string(kSensingHeader) + "\n");
     moving_ = static_cast<bool>(m.moving);
-    if (moving_) targets_ = open_csv("targets.csv", std::string(kTargetsHeader) + "\n");
+    if (moving_) targets_ = open_csv(file_name(RunFile::targets), std::string(kTargetsHeader) + "\n");
     if (threads == 2 || (threads == 0 && m.formation.n >= kAutoThreadsRobots && usable_cores() >= 2)) {
       // Emitted beside the run (the Model outlives the Recorder), written by finish().
       scenario_text_ = std::async(std::launch::async, [&sc = m.scenario] { return scenario_yaml(sc); });
     } else {
-      write_file_atomically(dir_ / "scenario.yaml", scenario_yaml(m.scenario), "--out");
+      write_file_atomically(dir_ / file_name(RunFile::scenario), scenario_yaml(m.scenario), "--out");
     }
   } catch (...) {
     close_all(false);  // the destructor does not run for a constructor that throws
@@ -226,8 +227,8 @@ void Recorder::finish(const Model& m, const Summary& s) {
     if (c->final_path.empty()) continue;  // a file this run does not write
     rename_into_place(c->final_path.string() + ".partial", c->final_path, "--out");
   }
-  if (scenario_text_.valid()) write_file_atomically(dir_ / "scenario.yaml", scenario_text_.get(), "--out");
-  write_file_atomically(dir_ / "summary.json", summary_json(m, s), "--out");
+  if (scenario_text_.valid()) write_file_atomically(dir_ / file_name(RunFile::scenario), scenario_text_.get(), "--out");
+  write_file_atomically(dir_ / file_name(RunFile::summary), summary_json(m, s), "--out");
 }
 
 }  // namespace bfsim

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bfsim/io/formats.hpp"
+#include "bfsim/io/run_files.hpp"
 #include "bfsim/core/error.hpp"
 
 namespace bfsim {
@@ -33,7 +34,7 @@ void check_same_end(const fs::path& dir, const fs::path& traj, const RecordedRun
   const double tick = sc.controller.tick;
   const double metrics_end = me.t.back();
   double run_end = metrics_end;
-  std::ifstream in(dir / "summary.json");
+  std::ifstream in(dir / file_name(RunFile::summary));
   const nlohmann::json summary = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
   if (summary.is_object() && summary.contains("sim_seconds") && summary["sim_seconds"].is_number()) {
     run_end = summary["sim_seconds"].get<double>();
@@ -56,10 +57,10 @@ void check_same_end(const fs::path& dir, const fs::path& traj, const RecordedRun
 RecordedRun load_run(const fs::path& dir) {
   RecordedRun run;
   run.dir = dir;
-  const fs::path scen = dir / "scenario.yaml";
-  const bool binary = fs::exists(dir / "trajectory.bin");
-  const fs::path traj = dir / (binary ? "trajectory.bin" : "trajectory.csv");
-  const fs::path metr = dir / "metrics.csv";
+  const fs::path scen = dir / file_name(RunFile::scenario);
+  const bool binary = fs::exists(dir / file_name(RunFile::trajectory_bin));
+  const fs::path traj = dir / file_name(binary ? RunFile::trajectory_bin : RunFile::trajectory_csv);
+  const fs::path metr = dir / file_name(RunFile::metrics);
   for (const fs::path& f : {scen, traj, metr}) {
     if (!fs::exists(f)) {
       throw InputError({dir.string(), 0, 0}, "",
@@ -70,10 +71,10 @@ RecordedRun load_run(const fs::path& dir) {
   TrajectoryData tr = read_trajectory(traj, run.scenario);
   run.t = std::move(tr.t);
   run.p_W = std::move(tr.p_W);
-  if (fs::exists(dir / "targets.csv")) {
-    TrajectoryData ta = read_targets(dir / "targets.csv", run.scenario);
+  if (fs::exists(dir / file_name(RunFile::targets))) {
+    TrajectoryData ta = read_targets(dir / file_name(RunFile::targets), run.scenario);
     if (ta.t != run.t) {
-      throw InputError({(dir / "targets.csv").string(), 0, 0}, "t", "times differ from the trajectory's");
+      throw InputError({(dir / file_name(RunFile::targets)).string(), 0, 0}, "t", "times differ from the trajectory's");
     }
     run.p_star_W = std::move(ta.p_W);
   }

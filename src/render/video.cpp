@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bfsim/io/files.hpp"
+#include "bfsim/io/run_files.hpp"
 #include "bfsim/core/error.hpp"
 
 extern char** environ;
@@ -267,7 +268,7 @@ VideoResult render_video(const RecordedRun& run, const VideoOptions& opt, const 
   VideoResult res;
   auto frame_time = [&](int k) { return std::min(k * speed / opt.fps, run.end_time()); };
   if (opt.frames) {
-    res.output = dir / "frames";
+    res.output = dir / file_name(RunFile::frames);
     check_output_folder(res.output, "--out");
     const fs::path staging = dir / (".frames.new." + std::to_string(::getpid()));
     std::error_code ec;
@@ -322,8 +323,8 @@ VideoResult render_video(const RecordedRun& run, const VideoOptions& opt, const 
       throw;
     }
   } else {
-    res.output = opt.file.empty() ? dir / "video.mp4" : opt.file;
-    const fs::path partial = opt.file.empty() ? dir / "video.mp4.partial" : temporary_name(opt.file);
+    res.output = opt.file.empty() ? dir / file_name(RunFile::video) : opt.file;
+    const fs::path partial = opt.file.empty() ? dir / (std::string(file_name(RunFile::video)) + ".partial") : temporary_name(opt.file);
     check_output_file(res.output, "--out");
     check_output_file(partial, "--out");
     {

@@ -978,13 +978,15 @@ RobotSpec read_robot(const Context& ctx, const YNode& n, std::size_t idx, int d)
     const YNode k = dm.required("kind");
     const std::string kind = as_string(ctx, k, dm.path("kind"));
     bool known = false;
-    for (const DynamicsKind dk : {DynamicsKind::omni}) {
+    std::string names;
+    for (const DynamicsKind dk : kDynamicsKinds) {
+      names += (names.empty() ? "" : ", ") + std::string(to_string(dk));
       if (kind == to_string(dk)) {
         r.dynamics = dk;
         known = true;
       }
     }
-    if (!known) ctx.fail(k, dm.path("kind"), "unknown dynamics kind " + quoted(kind) + "; expected one of: omni");
+    if (!known) ctx.fail(k, dm.path("kind"), "unknown dynamics kind " + quoted(kind) + "; expected one of: " + names);
   }
   if (const YNode me = m.optional("mesh")) {
     ctx.note(me, m.path("mesh"));

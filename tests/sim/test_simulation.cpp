@@ -425,6 +425,8 @@ TEST_CASE("regression: a numerical failure never reports convergence", "[simulat
     REQUIRE(s.error_final.has_value());
     CHECK(*s.error_final == Approx(0).margin(1e-9));  // the last finite error, at t = 0.49 s
   }
+}
+
 namespace {
 
 // The paper's finite-time law, which throws Interrupted at its call number `at` (0-based).

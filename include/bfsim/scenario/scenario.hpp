@@ -28,7 +28,10 @@ enum class BodyKind { static_body, kinematic, dynamic };
 enum class Shape { sphere, cylinder, box, mesh };
 // A follower's dynamics (its plant, physics/dynamics.hpp): how its drive turns u_i into motion.
 // omni: the paper's p_i' = S_i u_i on a force-limited omnidirectional velocity motor (default).
+// A new kind: its enumerator here and in kDynamicsKinds (the names the reader accepts), its two
+// cases in physics/dynamics.hpp, and its own file src/physics/<kind>.cpp.
 enum class DynamicsKind { omni };
+inline constexpr DynamicsKind kDynamicsKinds[] = {DynamicsKind::omni};
 
 const char* to_string(Role r);
 const char* to_string(BodyKind k);  // static | kinematic | dynamic
