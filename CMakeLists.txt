@@ -112,6 +112,8 @@ add_library(bfsim_core STATIC
   src/formation/motion.cpp
   src/formation/diagnose.cpp
   src/physics/motor.cpp
+  src/physics/line_of_sight.cpp
+  src/physics/shapes.cpp
   src/physics/world.cpp
   src/sensing/sensor.cpp
   src/sensing/camera.cpp

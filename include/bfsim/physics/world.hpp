@@ -71,8 +71,6 @@ class World final : public WorldQuery {
 
  private:
   struct Impl;
-  static void track_motion(Impl& w);
-  static void fresh_ray_grid(Impl& w);
   std::unique_ptr<Impl> impl_;
 };
 
