@@ -10,13 +10,14 @@
 
 namespace bfsim::detail {
 
-std::unique_ptr<btCollisionShape> bullet_shape(const Scenario& sc, int i) {
-  const Shape kind = sc.shape_of(i);
-  const double r = sc.radius_of(i);
-  if (kind == Shape::mesh) return hull_shape(*sc.mesh_of(i), sc.bounding_radius(i));
-  if (kind == Shape::cylinder) return std::make_unique<btCylinderShapeZ>(btVector3(r, r, sc.cylinder_height_of(i) / 2));
-  if (kind == Shape::box) return std::make_unique<btBoxShape>(bt(sc.box_size_of(i) / 2));
-  return std::make_unique<btSphereShape>(r);
+std::unique_ptr<btCollisionShape> bullet_shape(const BodyShape& s, int dimension) {
+  switch (s.kind) {
+    case Shape::sphere: return std::make_unique<btSphereShape>(s.radius);
+    case Shape::cylinder: return std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, s.height / 2));
+    case Shape::box: return std::make_unique<btBoxShape>(bt(s.size / 2));
+    case Shape::mesh: return hull_shape(*s.mesh, s.bounding_radius(dimension));
+  }
+  return nullptr;  // not reached: every Shape is a case
 }
 
 std::unique_ptr<btCollisionShape> hull_shape(const TriangleMesh& mesh, double bound) {

@@ -5,13 +5,13 @@
 
 #include <memory>
 
-#include "bfsim/scenario/scenario.hpp"
+#include "bfsim/scenario/body_shape.hpp"
 
 namespace bfsim::detail {
 
-// Robot i's collision shape: a sphere, an upright cylinder (axis z), an axis-aligned box, or a
-// mesh's convex hull (hull_shape).
-std::unique_ptr<btCollisionShape> bullet_shape(const Scenario& sc, int i);
+// A body's collision shape: a sphere, an upright cylinder (axis z), a box (axes the body's), or a
+// mesh's convex hull (hull_shape). `dimension`: the scenario's (a mesh's bounding radius).
+std::unique_ptr<btCollisionShape> bullet_shape(const BodyShape& s, int dimension);
 
 // A mesh body in Bullet: the convex hull of its vertices (btConvexHullComputer), shrunk by the
 // collision margin and then given that margin back, so the body Bullet collides is the hull itself

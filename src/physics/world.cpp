@@ -71,19 +71,17 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
   w.block = btAlignedAlloc(sizeof(btRigidBody) * std::max<std::size_t>(1, sc.robots.size()), 16);
   w.bodies.reserve(sc.robots.size());
   const bool planar = sc.dimension == 2;
-  std::map<std::tuple<int, double, double, double>, btCollisionShape*> shared;
-  std::map<std::string, btCollisionShape*> shared_mesh;  // by mesh file
+  // Bodies with the same shape share one (a mesh: by file).
+  std::map<std::tuple<int, double, double, Vec3::Scalar, Vec3::Scalar, Vec3::Scalar, std::string>, btCollisionShape*> shared;
   for (int i = 0; i < sc.n(); ++i) {
     const RobotSpec& spec = sc.robots[i];
-    const Shape kind = sc.shape_of(i);
-    const double r = sc.radius_of(i);
-    const Vec3 box = sc.box_size_of(i);
-    const auto key = kind == Shape::box ? std::make_tuple(2, box.x(), box.y(), box.z())
-                     : kind == Shape::cylinder ? std::make_tuple(1, r, sc.cylinder_height_of(i), 0.0)
-                                               : std::make_tuple(0, r, 0.0, 0.0);
-    btCollisionShape*& shape = kind == Shape::mesh ? shared_mesh[*spec.mesh] : shared[key];
+    const BodyShape described = bfsim::body_shape(sc, i);
+    const double bound = described.bounding_radius(sc.dimension);
+    btCollisionShape*& shape =
+        shared[{static_cast<int>(described.kind), described.radius, described.height, described.size.x(),
+                described.size.y(), described.size.z(), described.mesh_file}];
     if (!shape) {
-      w.shapes.push_back(detail::bullet_shape(sc, i));
+      w.shapes.push_back(detail::bullet_shape(described, sc.dimension));
       shape = w.shapes.back().get();
     }
     const BodyKind body_kind = sc.body_of(i);
@@ -106,9 +104,8 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
       body->setLinearFactor(planar ? btVector3(1, 1, 0) : btVector3(1, 1, 1));
       body->setAngularFactor(btVector3(0, 0, 0));
       body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);  // no rotation
-      const double rb = sc.bounding_radius(i);
-      body->setCcdMotionThreshold(rb * 0.5);  // fast motion near T must not tunnel
-      body->setCcdSweptSphereRadius(rb * 0.5);
+      body->setCcdMotionThreshold(bound * 0.5);  // fast motion near T must not tunnel
+      body->setCcdSweptSphereRadius(bound * 0.5);
       if (v_W[i] != Vec3::Zero()) body->setLinearVelocity(bt(v_W[i]));
     } else if (body_kind == BodyKind::kinematic) {
       body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
@@ -118,7 +115,7 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     w.bodies.push_back(body);
     // Line of sight: a radius around the centre that holds everything Bullet's ray test can hit
     // (the bounding radius plus the collision margin, with slack).
-    w.los.add_reach(sc.bounding_radius(i) * 1.01 + 2 * shape->getMargin() + 1e-6);
+    w.los.add_reach(bound * 1.01 + 2 * shape->getMargin() + 1e-6);
   }
   w.world.seal(true);
 }

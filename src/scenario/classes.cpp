@@ -1,5 +1,7 @@
 #include "bfsim/scenario/classes.hpp"
 
+#include "bfsim/scenario/body_shape.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,12 +49,13 @@ RobotClasses robot_classes(const Scenario& sc) {
   std::map<Key, int> index;
   for (int i = 0; i < sc.n(); ++i) {
     RobotClass k;
-    k.shape = sc.shape_of(i);
-    switch (k.shape) {
-      case Shape::sphere: k.dims = Vec3(sc.radius_of(i), 0, 0); break;
-      case Shape::cylinder: k.dims = Vec3(sc.radius_of(i), sc.cylinder_height_of(i), 0); break;
-      case Shape::box: k.dims = sc.box_size_of(i); break;
-      case Shape::mesh: k.mesh = sc.robots[i].mesh.value_or(""); break;
+    const BodyShape body = body_shape(sc, i);
+    k.shape = body.kind;
+    switch (body.kind) {
+      case Shape::sphere: k.dims = Vec3(body.radius, 0, 0); break;
+      case Shape::cylinder: k.dims = Vec3(body.radius, body.height, 0); break;
+      case Shape::box: k.dims = body.size; break;
+      case Shape::mesh: k.mesh = body.mesh_file; break;
     }
     k.color = color_of(sc, i);
     const Key key{static_cast<int>(k.shape), k.dims[0], k.dims[1], k.dims[2], k.mesh,

@@ -4,6 +4,7 @@
 // locations the reader records. Every rejection is one InputError naming the file, line, column
 // and dotted field, so a user can jump straight to the mistake.
 #include "bfsim/scenario/scenario.hpp"
+#include "bfsim/scenario/body_shape.hpp"
 
 #include "bfsim/scenario/limits.hpp"
 #include "bfsim/scenario/validate.hpp"
@@ -121,10 +122,42 @@ double Scenario::cylinder_height_of(int i) const {
 }
 
 double Scenario::bounding_radius(int i) const {
-  if (shape_of(i) == Shape::mesh) return mesh_of(i)->bounding_radius(dimension);
-  if (shape_of(i) != Shape::box) return radius_of(i);
-  const Vec3 half = box_size_of(i) / 2;
-  return dimension == 2 ? half.head<2>().norm() : half.norm();
+  return bfsim::body_shape(*this, i).bounding_radius(dimension);
+}
+
+BodyShape body_shape(const Scenario& sc, int i) {
+  BodyShape s;
+  s.kind = sc.shape_of(i);
+  switch (s.kind) {
+    case Shape::sphere: s.radius = sc.radius_of(i); break;
+    case Shape::cylinder:
+      s.radius = sc.radius_of(i);
+      s.height = sc.cylinder_height_of(i);
+      break;
+    case Shape::box:
+      s.size = sc.box_size_of(i);
+      s.radius = sc.radius_of(i);
+      break;
+    case Shape::mesh:
+      s.mesh = sc.mesh_of(i);
+      s.mesh_file = *sc.robots[i].mesh;
+      s.radius = s.mesh->bounding_radius(sc.dimension);
+      break;
+  }
+  return s;
+}
+
+double BodyShape::bounding_radius(int dimension) const {
+  switch (kind) {
+    case Shape::sphere:
+    case Shape::cylinder: return radius;
+    case Shape::box: {
+      const Vec3 half = size / 2;
+      return dimension == 2 ? half.head<2>().norm() : half.norm();
+    }
+    case Shape::mesh: return mesh ? mesh->bounding_radius(dimension) : radius;
+  }
+  return radius;
 }
 
 bool Scenario::uniform_bodies() const {

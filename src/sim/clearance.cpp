@@ -1,5 +1,7 @@
 #include "bfsim/sim/clearance.hpp"
 
+#include "bfsim/scenario/body_shape.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -23,6 +25,23 @@ namespace bfsim {
 namespace {
 using Obj = fcl::CollisionObjectd;
 using Manager = fcl::DynamicAABBTreeCollisionManagerd;
+
+// Surface clearance between two placed FCL objects, negative when they overlap (see
+// ClearanceMonitor::Impl::clearance).
+double gap(const Obj& a, const Obj& b) {
+  fcl::DistanceRequestd req;
+  fcl::DistanceResultd res;
+  fcl::distance(&a, &b, req, res);
+  if (res.min_distance > 0) return res.min_distance;
+  fcl::CollisionRequestd creq(1, /*enable_contact=*/true);
+  fcl::CollisionResultd cres;
+  fcl::collide(&a, &b, creq, cres);
+  double depth = 0;
+  for (std::size_t k = 0; k < cres.numContacts(); ++k) {
+    depth = std::max(depth, cres.getContact(k).penetration_depth);
+  }
+  return -depth;
+}
 }  // namespace
 
 double contact_tolerance(double radius) { return std::max(1e-6, 1e-4 * radius); }
@@ -91,18 +110,7 @@ struct ClearanceMonitor::Impl {
       body[k]->setTranslation(p[k]);
       body[k]->computeAABB();
     }
-    fcl::DistanceRequestd req;
-    fcl::DistanceResultd res;
-    fcl::distance(body[i].get(), body[j].get(), req, res);
-    if (res.min_distance > 0) return res.min_distance;
-    fcl::CollisionRequestd creq(1, /*enable_contact=*/true);
-    fcl::CollisionResultd cres;
-    fcl::collide(body[i].get(), body[j].get(), creq, cres);
-    double depth = 0;
-    for (std::size_t k = 0; k < cres.numContacts(); ++k) {
-      depth = std::max(depth, cres.getContact(k).penetration_depth);
-    }
-    return -depth;
+    return gap(*body[i], *body[j]);
   }
 
   struct HaloData {
@@ -127,18 +135,14 @@ std::shared_ptr<fcl::CollisionGeometryd> fcl_mesh(const TriangleMesh& mesh) {
   return model;
 }
 
-std::shared_ptr<fcl::CollisionGeometryd> fcl_shape(const Scenario& sc, int i) {
-  switch (sc.shape_of(i)) {
-    case Shape::mesh:
-      return fcl_mesh(*sc.mesh_of(i));
-    case Shape::cylinder:  // axis along z, like the Bullet body
-      return std::make_shared<fcl::Cylinderd>(sc.radius_of(i), sc.cylinder_height_of(i));
-    case Shape::box:
-      return std::make_shared<fcl::Boxd>(sc.box_size_of(i));
-    case Shape::sphere:
-      break;
+std::shared_ptr<fcl::CollisionGeometryd> fcl_shape(const BodyShape& s) {
+  switch (s.kind) {
+    case Shape::sphere: return std::make_shared<fcl::Sphered>(s.radius);
+    case Shape::cylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.height);  // axis z, like Bullet's
+    case Shape::box: return std::make_shared<fcl::Boxd>(s.size);
+    case Shape::mesh: return fcl_mesh(*s.mesh);
   }
-  return std::make_shared<fcl::Sphered>(sc.radius_of(i));
+  return nullptr;  // not reached: every Shape is a case
 }
 
 }  // namespace
@@ -154,14 +158,16 @@ ClearanceMonitor::ClearanceMonitor(const Scenario& sc, const std::vector<Vec3>& 
   Impl& m = *impl_;
   m.gamma = sc.collision.gamma;
   m.uniform = sc.uniform_bodies();
-  const double r = sc.n() > 0 ? sc.radius_of(0) : sc.collision.radius;
+  std::vector<BodyShape> shapes;
+  for (int i = 0; i < sc.n(); ++i) {
+    shapes.push_back(body_shape(sc, i));
+    m.bound.push_back(shapes.back().bounding_radius(sc.dimension));
+    m.mesh.push_back(shapes.back().kind == Shape::mesh);
+  }
+  const double r = sc.n() > 0 ? shapes[0].radius : sc.collision.radius;
   m.radius = r;
   m.contact_tol = contact_tolerance(r);
-  for (int i = 0; i < sc.n(); ++i) {
-    m.bound.push_back(sc.bounding_radius(i));
-    m.mesh.push_back(sc.shape_of(i) == Shape::mesh);
-  }
-  std::shared_ptr<fcl::CollisionGeometryd> shared = m.uniform && sc.n() > 0 ? fcl_shape(sc, 0) : nullptr;
+  std::shared_ptr<fcl::CollisionGeometryd> shared = m.uniform && sc.n() > 0 ? fcl_shape(shapes[0]) : nullptr;
   // A tiny margin keeps pairs exactly at gamma from slipping between AABB tests and the check.
   m.min_halo_radius = std::max(sc.collision.gamma, 2 * r + 2 * m.contact_tol) / 2 * (1 + 1e-9) + 1e-12;
   m.halo_radius = m.min_halo_radius;
@@ -170,12 +176,12 @@ ClearanceMonitor::ClearanceMonitor(const Scenario& sc, const std::vector<Vec3>& 
   std::map<std::string, std::shared_ptr<fcl::CollisionGeometryd>> meshes;  // one BVH per mesh file
   for (int i = 0; i < sc.n(); ++i) {
     std::shared_ptr<fcl::CollisionGeometryd> geom = shared;
-    if (!geom && sc.shape_of(i) == Shape::mesh) {
-      auto& g = meshes[*sc.robots[i].mesh];
-      if (!g) g = fcl_shape(sc, i);
+    if (!geom && m.mesh[i]) {
+      auto& g = meshes[shapes[i].mesh_file];
+      if (!g) g = fcl_shape(shapes[i]);
       geom = g;
     }
-    m.body.push_back(std::make_unique<Obj>(geom ? geom : fcl_shape(sc, i)));
+    m.body.push_back(std::make_unique<Obj>(geom ? geom : fcl_shape(shapes[i])));
     std::shared_ptr<fcl::Sphered> hs = m.halo_shape;
     if (!m.uniform) {
       hs = std::make_shared<fcl::Sphered>(m.bound[i] + std::max(sc.collision.gamma / 2, contact_tolerance(m.bound[i])));

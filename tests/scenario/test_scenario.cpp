@@ -1,10 +1,12 @@
 // Scenario reader: good files parse to the right values; every bad input is exit 2 with one line
 // "FILE:LINE:COL: FIELD: problem".
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <regex>
 #include <sstream>
 
+#include "bfsim/scenario/body_shape.hpp"
 #include "bfsim/scenario/scenario.hpp"
 #include "support.hpp"
 
@@ -383,4 +385,29 @@ TEST_CASE("a long robot list with errors in both halves reports the first in the
     CHECK(std::string(e.what()).rfind("--set 'robots.F2600.mass=-1':1:", 0) == 0);
     CHECK(std::string(e.what()).find("robots.F2600.mass") != std::string::npos);
   }
+}
+
+TEST_CASE("regression: body_shape is the per-field accessors in one description", "[scenario][shape]") {
+  Scenario sc;
+  sc.dimension = 2;
+  sc.collision = {0.5, 0.25};
+  sc.physics.height = 0;
+  for (Shape s : {Shape::sphere, Shape::cylinder, Shape::box}) {
+    RobotSpec r;
+    r.name = std::string("R") + to_string(s);
+    r.shape = s;
+    if (s == Shape::box) r.size = Vec3(0.6, 0.8, 0.2);
+    sc.robots.push_back(r);
+  }
+  for (int i = 0; i < sc.n(); ++i) {
+    const BodyShape b = body_shape(sc, i);
+    CHECK(b.kind == sc.shape_of(i));
+    CHECK(b.radius == sc.radius_of(i));
+    CHECK(b.bounding_radius(sc.dimension) == sc.bounding_radius(i));
+  }
+  CHECK(body_shape(sc, 1).height == 0.5);             // 2 r without physics.height
+  CHECK(body_shape(sc, 2).size == Vec3(0.6, 0.8, 0.2));
+  CHECK(body_shape(sc, 2).bounding_radius(2) == Approx(0.5).epsilon(1e-15));  // half the xy diagonal
+  CHECK(body_shape(sc, 2).bounding_radius(3) == Approx(std::sqrt(0.26)).epsilon(1e-15));
+  CHECK(body_shape(sc, 0).height == 0);
 }

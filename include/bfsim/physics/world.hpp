@@ -11,6 +11,7 @@
 
 #include "bfsim/core/vec.hpp"
 #include "bfsim/physics/query.hpp"
+#include "bfsim/scenario/body_shape.hpp"
 #include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
