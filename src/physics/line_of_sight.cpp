@@ -55,6 +55,10 @@ std::optional<int> LineOfSight::first_hit(const Vec3& from_W, const Vec3& to_W, 
     if (i != ignore_a && i != ignore_b) ray_test(*bodies_[i], from_W, to_W, cb);
     return false;
   });
+  for_statics_near(from_W, to_W, [&](btRigidBody& b) {
+    ray_test(b, from_W, to_W, cb);  // the callback keeps the closest hit of all
+    return false;
+  });
   if (!cb.hasHit() || !cb.m_collisionObject) return std::nullopt;
   return cb.m_collisionObject->getUserIndex();
 }
@@ -87,8 +91,33 @@ constexpr double kMemoGrowCells = 0.9;
 constexpr unsigned kMemoRetryEpochs = 8;
 }  // namespace
 
-bool LineOfSight::blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric,
-                          int lane, int memo) {
+void LineOfSight::add_static(btRigidBody* body) {
+  btVector3 lo, hi;
+  body->getCollisionShape()->getAabb(body->getWorldTransform(), lo, hi);
+  statics_.push_back({body, eig(lo), eig(hi)});
+}
+
+bool LineOfSight::blocked_with_statics(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b,
+                                       bool* symmetric, int lane, int memo) {
+  // An answer Bullet's ray test gave need not hold for the reversed segment: `symmetric` false.
+  bool asked_bullet = false;
+  const bool hit = for_statics_near(from_W, to_W, [&](btRigidBody& b) {
+    asked_bullet = true;
+    btCollisionWorld::ClosestRayResultCallback cb(bt(from_W), bt(to_W));
+    ray_test(b, from_W, to_W, cb);
+    return cb.hasHit();
+  });
+  if (hit) {
+    if (symmetric) *symmetric = false;
+    return true;
+  }
+  const bool robot = blocked_by_robots(from_W, to_W, ignore_a, ignore_b, symmetric, lane, memo);
+  if (symmetric && asked_bullet) *symmetric = false;
+  return robot;
+}
+
+bool LineOfSight::blocked_by_robots(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b,
+                                    bool* symmetric, int lane, int memo) {
   track_motion();
   const RayGrid& grid = ray_grid;
   RayGrid::Stamps& stamps = ray_stamps[lane == 1 ? 1 : 0];

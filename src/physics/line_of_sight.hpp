@@ -298,6 +298,9 @@ class LineOfSight {
 
   // Body i's reach (bounding radius [m] plus margins and slack): in body order, once per body.
   void add_reach(double reach) { ray_reach.push_back(reach); }
+  // A static body (World obstacle): Bullet's ray test whenever the segment's box meets its box.
+  // Not in the grid (a wall's bounding sphere would size every cell), so few obstacles are cheap.
+  void add_static(btRigidBody* body);
   // After a step: positions to be tracked again, the grid to be rebuilt.
   void stepped() {
     tracked = false;
@@ -305,7 +308,10 @@ class LineOfSight {
   }
 
   std::optional<int> first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b);
-  bool blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric, int lane, int memo);
+  bool blocked(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric, int lane, int memo) {
+    if (statics_.empty()) return blocked_by_robots(from_W, to_W, ignore_a, ignore_b, symmetric, lane, memo);
+    return blocked_with_statics(from_W, to_W, ignore_a, ignore_b, symmetric, lane, memo);
+  }
   void memo_keys(std::size_t keys) {
     if (memos.size() != keys) memos.assign(keys, LosMemo{});
   }
@@ -319,6 +325,25 @@ class LineOfSight {
  private:
   void track_motion();
   void fresh_ray_grid();
+  bool blocked_by_robots(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric, int lane,
+                         int memo);
+  bool blocked_with_statics(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b, bool* symmetric,
+                            int lane, int memo);
+  // Calls f(body) for each static body whose box the segment's box meets, until f returns true.
+  template <class F>
+  bool for_statics_near(const Vec3& from_W, const Vec3& to_W, F&& f) const {
+    const Vec3 lo = from_W.cwiseMin(to_W), hi = from_W.cwiseMax(to_W);
+    for (const Static& s : statics_) {
+      if ((lo.array() <= s.hi.array()).all() && (hi.array() >= s.lo.array()).all() && f(*s.body)) return true;
+    }
+    return false;
+  }
+
+  struct Static {
+    btRigidBody* body;
+    Vec3 lo, hi;  // [m] its box (Bullet's, margin included)
+  };
+  std::vector<Static> statics_;
 
   const std::vector<btRigidBody*>& bodies_;
   // Line of sight: per body, a radius around its centre that holds everything Bullet's ray test

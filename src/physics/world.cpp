@@ -50,10 +50,12 @@ struct World::Impl {
   // blocks cost cache misses), constructed in place and destroyed by ~Impl.
   void* block = nullptr;
   std::vector<btRigidBody*> bodies;
+  std::vector<std::unique_ptr<btRigidBody>> statics;  // obstacles, after the robots
   // Line of sight over the bodies (line_of_sight.hpp).
   detail::LineOfSight los{bodies};
 
   ~Impl() {
+    for (auto& b : statics) world.removeRigidBody(b.get());
     for (btRigidBody* b : bodies) {
       world.removeRigidBody(b);
       b->~btRigidBody();
@@ -65,6 +67,10 @@ struct World::Impl {
 World::World(const Scenario& sc) : World(sc, starts(sc), std::vector<Vec3>(sc.robots.size(), Vec3::Zero())) {}
 
 World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W)
+    : World(sc, p_W, v_W, {}) {}
+
+World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W,
+             const std::vector<StaticBody>& obstacles)
     : impl_(std::make_unique<Impl>(sc.robots.size())) {
   Impl& w = *impl_;
   w.world.setGravity(btVector3(0, 0, 0));
@@ -117,6 +123,22 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     // (the bounding radius plus the collision margin, with slack).
     w.los.add_reach(bound * 1.01 + 2 * shape->getMargin() + 1e-6);
   }
+  // Obstacles after the robots (so that a world without any is the same world): static bodies,
+  // each its own shape, numbered robots + k.
+  for (std::size_t k = 0; k < obstacles.size(); ++k) {
+    const StaticBody& o = obstacles[k];
+    w.shapes.push_back(detail::bullet_shape(o.shape, sc.dimension));
+    btTransform pose(btQuaternion(btVector3(0, 0, 1), o.yaw), bt(o.position_W));
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, w.shapes.back().get(), btVector3(0, 0, 0));
+    info.m_startWorldTransform = pose;
+    info.m_friction = 0.0;  // as between robots: a robot slides along a wall
+    info.m_restitution = 0.0;
+    w.statics.push_back(std::make_unique<btRigidBody>(info));
+    btRigidBody* body = w.statics.back().get();
+    body->setUserIndex(sc.n() + static_cast<int>(k));
+    w.world.addRigidBody(body);
+    w.los.add_static(body);
+  }
   w.world.seal(true);
 }
 
@@ -153,6 +175,9 @@ void World::set_kinematic_position(int i, const Vec3& p_W) {
 
 Vec3 World::position(int i) const { return eig(impl_->bodies[i]->getWorldTransform().getOrigin()); }
 Vec3 World::velocity(int i) const { return eig(impl_->bodies[i]->getLinearVelocity()); }
+
+int World::robots() const { return static_cast<int>(impl_->bodies.size()); }
+int World::obstacles() const { return static_cast<int>(impl_->statics.size()); }
 
 std::optional<int> World::first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a, int ignore_b) const {
   return impl_->los.first_hit(from_W, to_W, ignore_a, ignore_b);

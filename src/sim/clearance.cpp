@@ -1,7 +1,9 @@
 #include "bfsim/sim/clearance.hpp"
 
 #include "bfsim/scenario/body_shape.hpp"
+#include "bfsim/sim/obstacle_clearance.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -196,6 +198,67 @@ ClearanceMonitor::ClearanceMonitor(const Scenario& sc, const std::vector<Vec3>& 
   }
   m.halo_tree.registerObjects(h);
   m.halo_tree.setup();
+}
+
+struct ObstacleClearance::Impl {
+  std::vector<std::unique_ptr<Obj>> body;  // per robot: its shape, moved to each reading's position
+  std::vector<double> bound;               // [m] per robot: bounding radius
+  std::vector<std::unique_ptr<Obj>> obstacle;
+  std::vector<double> obstacle_bound;  // [m]
+  bool planar = false;                 // d = 2
+};
+
+ObstacleClearance::ObstacleClearance(const Scenario& sc, const std::vector<StaticBody>& obstacles)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.planar = sc.dimension == 2;
+  if (obstacles.empty()) return;
+  std::map<std::string, std::shared_ptr<fcl::CollisionGeometryd>> meshes;  // one BVH per mesh file
+  for (int i = 0; i < sc.n(); ++i) {
+    const BodyShape shape = body_shape(sc, i);
+    std::shared_ptr<fcl::CollisionGeometryd> geom;
+    if (shape.kind == Shape::mesh) {
+      auto& g = meshes[shape.mesh_file];
+      if (!g) g = fcl_shape(shape);
+      geom = g;
+    }
+    m.body.push_back(std::make_unique<Obj>(geom ? geom : fcl_shape(shape)));
+    m.bound.push_back(shape.bounding_radius(sc.dimension));
+  }
+  for (const StaticBody& o : obstacles) {
+    auto obj = std::make_unique<Obj>(fcl_shape(o.shape));
+    obj->setTransform(Eigen::AngleAxisd(o.yaw, Vec3::UnitZ()).toRotationMatrix(), o.position_W);
+    obj->computeAABB();
+    m.obstacle.push_back(std::move(obj));
+    m.obstacle_bound.push_back(o.shape.bounding_radius(sc.dimension));
+  }
+}
+
+ObstacleClearance::~ObstacleClearance() = default;
+ObstacleClearance::ObstacleClearance(ObstacleClearance&&) noexcept = default;
+ObstacleClearance& ObstacleClearance::operator=(ObstacleClearance&&) noexcept = default;
+
+ObstacleReading ObstacleClearance::measure(const std::vector<Vec3>& p) {
+  Impl& m = *impl_;
+  ObstacleReading out;
+  for (std::size_t k = 0; k < m.obstacle.size(); ++k) {
+    const Vec3 c = m.obstacle[k]->getTranslation();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      // A lower bound of the gap: centre distance less both bounding radii (d = 2: the radii are
+      // of discs in the plane, so the distance is too).
+      const Vec3 d = p[i] - c;
+      const double dist = m.planar ? d.head<2>().norm() : d.norm();
+      if (dist - m.bound[i] - m.obstacle_bound[k] >= out.min_clearance) continue;
+      m.body[i]->setTranslation(p[i]);
+      m.body[i]->computeAABB();
+      const double g = gap(*m.body[i], *m.obstacle[k]);
+      if (g < out.min_clearance) {
+        out.min_clearance = g;
+        out.nearest = {static_cast<int>(i), static_cast<int>(k)};
+      }
+    }
+  }
+  return out;
 }
 
 ClearanceMonitor::~ClearanceMonitor() = default;

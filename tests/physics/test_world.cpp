@@ -529,3 +529,65 @@ TEST_CASE("line of sight: keyed queries of a moving team answer as the exact one
     CHECK(none.memo_hits == 0);
   }
 }
+
+namespace {
+StaticBody box_at(const Vec3& size, const Vec3& p_W, double yaw = 0) {
+  StaticBody o;
+  o.shape.kind = Shape::box;
+  o.shape.size = size;
+  o.shape.radius = size.x() / 2;
+  o.position_W = p_W;
+  o.yaw = yaw;
+  return o;
+}
+World with_obstacles(const Scenario& sc, const std::vector<StaticBody>& obstacles) {
+  std::vector<Vec3> p, v(sc.robots.size(), Vec3::Zero());
+  for (const RobotSpec& r : sc.robots) p.push_back(r.start_W);
+  return World(sc, p, v, obstacles);
+}
+}  // namespace
+
+TEST_CASE("regression: a wall between two robots blocks their line of sight as body robots + 0", "[world][obstacle]") {
+  const Scenario sc = two(3);  // spheres r = 0.2 at x = 0 and x = 3
+  const Vec3 a(0, 0, 0), b(3, 0, 0);
+  World open = with_obstacles(sc, {});
+  CHECK(open.obstacles() == 0);
+  CHECK_FALSE(open.first_hit(a, b, 0, 1).has_value());
+  CHECK_FALSE(open.blocked(a, b, 0, 1));
+  World walled = with_obstacles(sc, {box_at(Vec3(0.2, 4, 4), Vec3(1.5, 0, 0))});
+  REQUIRE(walled.robots() == 2);
+  REQUIRE(walled.obstacles() == 1);
+  const auto hit = walled.first_hit(a, b, 0, 1);
+  REQUIRE(hit.has_value());
+  CHECK(*hit == 2);
+  CHECK(walled.is_obstacle(*hit));
+  bool symmetric = true;
+  CHECK(walled.blocked(a, b, 0, 1, &symmetric));
+  CHECK_FALSE(symmetric);  // Bullet's ray test decided it
+  // Under a memo key too, tick after tick (the memo keeps robot answers only).
+  walled.memo_keys(1);
+  for (int k = 0; k < 3; ++k) {
+    walled.step({Vec3::Zero(), Vec3::Zero()}, 0.005);
+    CHECK(walled.blocked(a, b, 0, 1, nullptr, 0, 0));
+  }
+  // Above the wall's top (z = 2) the line is clear; the wall is nearer than robot 1 behind it.
+  CHECK_FALSE(walled.first_hit(Vec3(0, 0, 2.5), Vec3(3, 0, 2.5), -1, -1).has_value());
+  CHECK(walled.first_hit(Vec3(-1, 0, 0), Vec3(4, 0, 0), 0, -1) == std::optional<int>(2));
+}
+
+TEST_CASE("regression: a robot driven into a box stops at its face within 1 cm", "[world][obstacle]") {
+  for (double yaw : {0.0, std::acos(-1.0) / 2}) {  // a quarter turn leaves the 1 m cube the same
+    const Scenario sc = two(3);  // follower: sphere r = 0.2, mass 2, at x = 3
+    World w = with_obstacles(sc, {box_at(Vec3(1, 1, 1), Vec3(5, 0, 0), yaw)});  // face at x = 4.5
+    double x_max = 0;
+    for (int k = 0; k < 600; ++k) {  // 4 N for 3 s: 9 m free, so it reaches the box at speed
+      w.step({Vec3::Zero(), Vec3(4, 0, 0)}, 0.005);
+      x_max = std::max(x_max, w.position(1).x());
+    }
+    INFO("yaw " << yaw << ", x " << w.position(1).x() << ", furthest " << x_max);
+    CHECK(w.position(1).x() > 4.3 - 0.01);  // resting against the face: 4.5 - r
+    CHECK(x_max < 4.3 + 0.01);              // never more than 1 cm inside
+    CHECK(std::abs(w.position(1).y()) < 1e-9);
+    CHECK(std::abs(w.position(0).x()) < 1e-12);  // the leader did not move
+  }
+}

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "bfsim/sim/clearance.hpp"
+#include "bfsim/sim/obstacle_clearance.hpp"
 
 using namespace bfsim;
 
@@ -321,4 +322,33 @@ TEST_CASE("two flat quadrotors: stacked they are nearer by surface than side by 
   REQUIRE(s3.contacts.size() == 1);
   CHECK(s3.contacts[0].first == RobotPair{2, 3});
   CHECK(s3.min_clearance <= 0);
+}
+
+TEST_CASE("regression: robot-obstacle clearance equals the hand-computed gap, apart from the robot minimum",
+          "[clearance][obstacle]") {
+  const Scenario sc = team(3, 2, 0.5, 0.5);  // spheres r = 0.5 at x = 0 and x = 3
+  StaticBody box;  // unit cube at x = 6, turned 45 degrees: its vertical edge nearest, at x = 6 - sqrt(2)/2
+  box.shape.kind = Shape::box;
+  box.shape.size = Vec3(1, 1, 1);
+  box.shape.radius = 0.5;
+  box.position_W = Vec3(6, 0, 0);
+  box.yaw = std::numbers::pi / 4;
+  StaticBody post;  // upright cylinder r = 0.3, h = 1 at y = -2
+  post.shape.kind = Shape::cylinder;
+  post.shape.radius = 0.3;
+  post.shape.height = 1;
+  post.position_W = Vec3(0, -2, 0);
+  const std::vector<Vec3> p0 = {Vec3(0, 0, 0), Vec3(3, 0, 0)};
+  ClearanceMonitor mon(sc, p0);
+  CHECK(mon.measure(p0).min_clearance == Approx(2.0).margin(1e-9));  // robot-robot, apart
+  ObstacleClearance obs(sc, {box, post});
+  auto r = obs.measure(p0);
+  CHECK(r.min_clearance == Approx(2 - 0.3 - 0.5).margin(1e-9));
+  CHECK(r.nearest == std::pair<int, int>(0, 1));
+  r = obs.measure({Vec3(0, 10, 0), Vec3(3, 0, 0)});  // robot 0 far away: robot 1 to the box
+  CHECK(r.min_clearance == Approx(6 - std::sqrt(0.5) - 3 - 0.5).margin(1e-9));
+  CHECK(r.nearest == std::pair<int, int>(1, 0));
+  r = obs.measure({Vec3(0, 10, 0), Vec3(5.0, 0, 0)});  // robot 1 into the box: overlapping
+  CHECK(r.min_clearance == Approx(6 - std::sqrt(0.5) - 5 - 0.5).margin(1e-6));
+  CHECK(std::isinf(ObstacleClearance(sc, {}).measure(p0).min_clearance));
 }

@@ -21,6 +21,11 @@ class World final : public WorldQuery {
   explicit World(const Scenario& sc);  // bodies at their starts, at rest
   // Bodies at p_W with velocities v_W (a restored simulation State).
   World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W);
+  // With static world geometry: Bullet static bodies that the robots collide with and that block
+  // lines of sight. In first_hit() obstacle k is body robots + k (is_obstacle()); robot bodies
+  // keep their indices. Without obstacles the world is the one above, bit for bit.
+  World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W,
+        const std::vector<StaticBody>& obstacles);
   ~World() override;
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -41,9 +46,14 @@ class World final : public WorldQuery {
   Vec3 position(int i) const;  // [m] centre, world frame
   Vec3 velocity(int i) const;  // [m/s]
 
-  // Line of sight: the first robot body the segment passes through (Bullet's exact ray test on
+  int robots() const;     // robot bodies: 0 .. robots() - 1
+  int obstacles() const;  // static bodies: robots() .. robots() + obstacles() - 1 in first_hit()
+  bool is_obstacle(int body) const { return body >= robots(); }
+
+  // Line of sight: the first body (robot, or obstacle robots() + k) the segment passes through (Bullet's exact ray test on
   // the bodies a uniform grid of bounding spheres finds along it), ignoring `ignore_a` and
-  // `ignore_b`. Positions as of the last step.
+  // `ignore_b`. Positions as of the last step. Obstacles get Bullet's ray test when the
+  // segment's box meets theirs.
   std::optional<int> first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a,
                                int ignore_b) const override;
   // Line of sight for occlusion: first_hit(...).has_value(), stopping at the first body found and

@@ -30,6 +30,14 @@ struct BodyShape {
   double bounding_radius(int dimension) const;
 };
 
+// Static world geometry (an obstacle, a wall): a shape at a pose that never changes. No
+// scenario field reads one yet (issue #25); the World and the clearance monitor take a list.
+struct StaticBody {
+  BodyShape shape;
+  Vec3 position_W = Vec3::Zero();  // [m] the shape's centre
+  double yaw = 0;                  // [rad] about z
+};
+
 // Robot i's shape with the defaults resolved (shape: mesh reads the mesh: throws MeshError as
 // Scenario::mesh_of).
 BodyShape body_shape(const Scenario& sc, int i);
