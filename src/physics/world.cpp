@@ -3,6 +3,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <new>
 #include <tuple>
@@ -175,6 +176,27 @@ void World::set_kinematic_position(int i, const Vec3& p_W) {
 
 Vec3 World::position(int i) const { return eig(impl_->bodies[i]->getWorldTransform().getOrigin()); }
 Vec3 World::velocity(int i) const { return eig(impl_->bodies[i]->getLinearVelocity()); }
+
+double World::yaw(int i) const {
+  const btMatrix3x3& m = impl_->bodies[i]->getWorldTransform().getBasis();
+  return std::atan2(m[1][0], m[0][0]);
+}
+double World::yaw_rate(int i) const { return impl_->bodies[i]->getAngularVelocity().z(); }
+
+void World::set_yaw(int i, double yaw) {
+  btRigidBody& b = *impl_->bodies[i];
+  btTransform tr = b.getWorldTransform();
+  tr.setBasis(btMatrix3x3(btQuaternion(btVector3(0, 0, 1), yaw)));
+  b.setWorldTransform(tr);
+  b.setInterpolationWorldTransform(tr);
+  b.updateInertiaTensor();  // the world-frame inertia follows the basis
+}
+
+void World::set_yaw_rate(int i, double rate) {
+  btRigidBody& b = *impl_->bodies[i];
+  const btVector3 w = b.getAngularVelocity();
+  b.setAngularVelocity(btVector3(w.x(), w.y(), rate));
+}
 
 int World::robots() const { return static_cast<int>(impl_->bodies.size()); }
 int World::obstacles() const { return static_cast<int>(impl_->statics.size()); }

@@ -591,3 +591,25 @@ TEST_CASE("regression: a robot driven into a box stops at its face within 1 cm",
     CHECK(std::abs(w.position(0).x()) < 1e-12);  // the leader did not move
   }
 }
+
+TEST_CASE("regression: yaw and yaw rate are reported and accepted, 0 and unchanged by motion", "[world][yaw]") {
+  World w(two(2));
+  const double dt = 0.005;
+  for (int k = 0; k < 20; ++k) w.step({Vec3::Zero(), Vec3(1, 0.5, 0)}, dt);
+  CHECK(w.yaw(1) == 0.0);  // a pushed omnidirectional robot does not turn
+  CHECK(w.yaw_rate(1) == 0.0);
+  w.set_yaw(1, 0.3);
+  CHECK(w.yaw(1) == Approx(0.3).margin(1e-12));
+  const Vec3 p = w.position(1), v = w.velocity(1);
+  w.step({Vec3::Zero(), Vec3(1, 0.5, 0)}, dt);
+  CHECK(w.yaw(1) == Approx(0.3).margin(1e-12));  // stays where it was set
+  // Its motion is the free F = m a step (semi-implicit Euler), turned or not.
+  const Vec3 v1 = v + Vec3(1, 0.5, 0) / 2.0 * dt;
+  CHECK((w.velocity(1) - v1).norm() < 1e-12);
+  CHECK((w.position(1) - (p + v1 * dt)).norm() < 1e-12);
+  w.set_yaw_rate(1, 2.0);
+  CHECK(w.yaw_rate(1) == 2.0);
+  for (int k = 0; k < 10; ++k) w.step({Vec3::Zero(), Vec3::Zero()}, dt);
+  CHECK(w.yaw(1) == Approx(0.3 + 2.0 * 10 * dt).margin(1e-9));
+  CHECK(w.position(1).z() == 0.0);  // still in the plane
+}

@@ -46,6 +46,14 @@ class World final : public WorldQuery {
   Vec3 position(int i) const;  // [m] centre, world frame
   Vec3 velocity(int i) const;  // [m/s]
 
+  // Orientation about z (for d = 2 the only rotation a body may have). Today's robots never turn
+  // (angular factor 0: no contact or force turns them), so the yaw stays what it was set to, 0
+  // from the start, and the rate 0; a later differential-drive body frees its rotation about z.
+  double yaw(int i) const;       // [rad] in (-pi, pi]
+  double yaw_rate(int i) const;  // [rad/s] angular velocity about z
+  void set_yaw(int i, double yaw);        // turns body i about z to `yaw`, its centre kept
+  void set_yaw_rate(int i, double rate);  // Bullet turns the body at `rate` from the next step
+
   int robots() const;     // robot bodies: 0 .. robots() - 1
   int obstacles() const;  // static bodies: robots() .. robots() + obstacles() - 1 in first_hit()
   bool is_obstacle(int body) const { return body >= robots(); }
