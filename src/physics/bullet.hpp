@@ -7,7 +7,11 @@
 
 namespace bfsim::detail {
 
-inline btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-inline Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+inline btVector3 bt(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+inline Vec3 eig(const btVector3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 }  // namespace bfsim::detail

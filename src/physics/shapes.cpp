@@ -12,10 +12,14 @@ namespace bfsim::detail {
 
 std::unique_ptr<btCollisionShape> bullet_shape(const BodyShape& s, int dimension) {
   switch (s.kind) {
-    case Shape::sphere: return std::make_unique<btSphereShape>(s.radius);
-    case Shape::cylinder: return std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, s.height / 2));
-    case Shape::box: return std::make_unique<btBoxShape>(bt(s.size / 2));
-    case Shape::mesh: return hull_shape(*s.mesh, s.bounding_radius(dimension));
+    case Shape::sphere:
+      return std::make_unique<btSphereShape>(s.radius);
+    case Shape::cylinder:
+      return std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, s.height / 2));
+    case Shape::box:
+      return std::make_unique<btBoxShape>(bt(s.size / 2));
+    case Shape::mesh:
+      return hull_shape(*s.mesh, s.bounding_radius(dimension));
   }
   return nullptr;  // not reached: every Shape is a case
 }
@@ -24,7 +28,8 @@ std::unique_ptr<btCollisionShape> hull_shape(const TriangleMesh& mesh, double bo
   std::vector<double> xyz;
   xyz.reserve(3 * mesh.vertices.size());
   for (const Vec3& v : mesh.vertices) xyz.insert(xyz.end(), {v.x(), v.y(), v.z()});
-  const double margin = std::min(0.04, 0.05 * bound);  // [m] Bullet's default, or less for small bodies
+  const double margin =
+      std::min(0.04, 0.05 * bound);  // [m] Bullet's default, or less for small bodies
   btConvexHullComputer hull;
   double shrunk = hull.compute(xyz.data(), 3 * static_cast<int>(sizeof(double)),
                                static_cast<int>(mesh.vertices.size()), margin, 0.25);

@@ -78,8 +78,9 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
   w.block = btAlignedAlloc(sizeof(btRigidBody) * std::max<std::size_t>(1, sc.robots.size()), 16);
   w.bodies.reserve(sc.robots.size());
   const bool planar = sc.dimension == 2;
-  // Bodies with the same shape share one (a mesh: by file).
-  std::map<std::tuple<int, double, double, Vec3::Scalar, Vec3::Scalar, Vec3::Scalar, std::string>, btCollisionShape*> shared;
+  // Bodies with the same shape share one (a mesh: by file): kind, radius, height, size, file.
+  using ShapeKey = std::tuple<int, double, double, double, double, double, std::string>;
+  std::map<ShapeKey, btCollisionShape*> shared;
   for (int i = 0; i < sc.n(); ++i) {
     const RobotSpec& spec = sc.robots[i];
     const BodyShape described = bfsim::body_shape(sc, i);
