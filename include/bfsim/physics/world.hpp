@@ -11,6 +11,7 @@
 
 #include "bfsim/core/vec.hpp"
 #include "bfsim/physics/query.hpp"
+#include "bfsim/scenario/body_shape.hpp"
 #include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
@@ -20,6 +21,11 @@ class World final : public WorldQuery {
   explicit World(const Scenario& sc);  // bodies at their starts, at rest
   // Bodies at p_W with velocities v_W (a restored simulation State).
   World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W);
+  // With static world geometry: Bullet static bodies that the robots collide with and that block
+  // lines of sight. In first_hit() obstacle k is body robots + k (is_obstacle()); robot bodies
+  // keep their indices. Without obstacles the world is the one above, bit for bit.
+  World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W,
+        const std::vector<StaticBody>& obstacles);
   ~World() override;
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -40,9 +46,22 @@ class World final : public WorldQuery {
   Vec3 position(int i) const;  // [m] centre, world frame
   Vec3 velocity(int i) const;  // [m/s]
 
-  // Line of sight: the first robot body the segment passes through (Bullet's exact ray test on
+  // Orientation about z (for d = 2 the only rotation a body may have). Today's robots never turn
+  // (angular factor 0: no contact or force turns them), so the yaw stays what it was set to, 0
+  // from the start, and the rate 0; a later differential-drive body frees its rotation about z.
+  double yaw(int i) const;       // [rad] in (-pi, pi]
+  double yaw_rate(int i) const;  // [rad/s] angular velocity about z
+  void set_yaw(int i, double yaw);        // turns body i about z to `yaw`, its centre kept
+  void set_yaw_rate(int i, double rate);  // Bullet turns the body at `rate` from the next step
+
+  int robots() const;     // robot bodies: 0 .. robots() - 1
+  int obstacles() const;  // static bodies: robots() .. robots() + obstacles() - 1 in first_hit()
+  bool is_obstacle(int body) const { return body >= robots(); }
+
+  // Line of sight: the first body (robot, or obstacle robots() + k) the segment passes through (Bullet's exact ray test on
   // the bodies a uniform grid of bounding spheres finds along it), ignoring `ignore_a` and
-  // `ignore_b`. Positions as of the last step.
+  // `ignore_b`. Positions as of the last step. Obstacles get Bullet's ray test when the
+  // segment's box meets theirs.
   std::optional<int> first_hit(const Vec3& from_W, const Vec3& to_W, int ignore_a,
                                int ignore_b) const override;
   // Line of sight for occlusion: first_hit(...).has_value(), stopping at the first body found and
@@ -71,8 +90,6 @@ class World final : public WorldQuery {
 
  private:
   struct Impl;
-  static void track_motion(Impl& w);
-  static void fresh_ray_grid(Impl& w);
   std::unique_ptr<Impl> impl_;
 };
 
