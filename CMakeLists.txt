@@ -106,6 +106,7 @@ add_library(bfsim_core STATIC
   src/scenario/yaml_doc.cpp
   src/scenario/validate.cpp
   src/scenario/law_names.cpp
+  src/scenario/noise_models.cpp
   src/scenario/mesh.cpp
   src/scenario/classes.cpp
   src/formation/formation.cpp

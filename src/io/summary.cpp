@@ -2,6 +2,7 @@
 
 #include "check_json.hpp"
 #include "bfsim/scenario/classes.hpp"
+#include "bfsim/scenario/noise_models.hpp"
 
 namespace bfsim {
 
@@ -96,7 +97,13 @@ std::string summary_json(const Model& m, const Summary& s) {
   // Sensing and disturbances: keys only for runs that have those blocks (others stay as before).
   if (sc.sensing.present) {
     const SensingSpec& se = sc.sensing;
-    j["sensing"] = {{"noise", {{"model", to_string(se.noise)}, {"kappa", se.kappa}, {"sigma_deg", se.sigma_deg}}},
+    json noise = {{"model", to_string(se.noise)}};
+    for (const NoiseModelSchema& nm : noise_models()) {
+      for (const NoiseParam& p : nm.params) {
+        if (p.in_every_summary || nm.model == se.noise) noise[p.key] = se.*p.value;
+      }
+    }
+    j["sensing"] = {{"noise", noise},
                     {"bias_deg", se.bias_deg},
                     {"dropout", se.dropout},
                     {"latency", se.latency},

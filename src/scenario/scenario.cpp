@@ -6,6 +6,7 @@
 #include "bfsim/scenario/scenario.hpp"
 
 #include "bfsim/scenario/limits.hpp"
+#include "bfsim/scenario/noise_models.hpp"
 #include "bfsim/scenario/validate.hpp"
 #include "checks.hpp"
 #include "text.hpp"
@@ -52,14 +53,6 @@ const char* to_string(Shape sh) {
   return "sphere";
 }
 
-const char* to_string(NoiseModel m) {
-  switch (m) {
-    case NoiseModel::none: return "none";
-    case NoiseModel::vmf: return "vmf";
-    case NoiseModel::angle: return "angle";
-  }
-  return "none";
-}
 const char* to_string(Switching sw) { return sw == Switching::nearest ? "nearest" : "none"; }
 const char* to_string(DisturbanceKind k) {
   switch (k) {
@@ -670,20 +663,24 @@ void read_sensing(const Context& ctx, const YNode& n, Scenario& sc) {
   SensingSpec& s = sc.sensing;
   s.present = true;
   if (const YNode nz = m.optional("noise")) {
-    const MapReader nm(ctx, nz, "sensing.noise", {"model", "kappa", "sigma_deg"});
+    // The fields of every model are allowed (those of another model are ignored); the chosen
+    // model's are required.
+    std::vector<std::string_view> fields{"model"};
+    for (const NoiseModelSchema& nms : noise_models()) {
+      for (const NoiseParam& p : nms.params) {
+        if (std::find(fields.begin(), fields.end(), p.key) == fields.end()) fields.push_back(p.key);
+      }
+    }
+    const MapReader nm(ctx, nz, "sensing.noise", fields);
     const YNode model = nm.required("model");
     ctx.note(model, "sensing.noise.model");
     const std::string k = as_string(ctx, model, "sensing.noise.model");
-    if (k == "vmf") {
-      s.noise = NoiseModel::vmf;
-      s.kappa = as_number(ctx, nm.required("kappa"), "sensing.noise.kappa");
-    } else if (k == "angle") {
-      s.noise = NoiseModel::angle;
-      s.sigma_deg = as_number(ctx, nm.required("sigma_deg"), "sensing.noise.sigma_deg");
-    } else if (k == "none") {
-      s.noise = NoiseModel::none;
-    } else {
-      ctx.fail(model, "sensing.noise.model", "expected vmf, angle or none, got " + quoted(k));
+    const NoiseModelSchema* chosen = find_noise_model(k);
+    if (!chosen) ctx.fail(model, "sensing.noise.model", "expected " + noise_model_choices() + ", got " + quoted(k));
+    s.noise = chosen->model;
+    for (const NoiseParam& p : chosen->params) {
+      const std::string path = std::string("sensing.noise.") + p.key;
+      s.*p.value = as_number(ctx, nm.required(p.key), path);
     }
   }
   s.bias_deg = number_or(ctx, m, "bias_deg", s.bias_deg);
@@ -1399,8 +1396,7 @@ std::string scenario_yaml(const Scenario& sc) {
     y << YAML::Key << "sensing" << YAML::Value << YAML::BeginMap;
     y << YAML::Key << "noise" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "model"
       << YAML::Value << to_string(se.noise);
-    if (se.noise == NoiseModel::vmf) y << YAML::Key << "kappa" << YAML::Value << se.kappa;
-    if (se.noise == NoiseModel::angle) y << YAML::Key << "sigma_deg" << YAML::Value << se.sigma_deg;
+    for (const NoiseParam& np : noise_model(se.noise).params) y << YAML::Key << np.key << YAML::Value << se.*np.value;
     y << YAML::EndMap;
     y << YAML::Key << "bias_deg" << YAML::Value << se.bias_deg << YAML::Key << "dropout" << YAML::Value
       << se.dropout << YAML::Key << "latency" << YAML::Value << se.latency << YAML::Key << "range"

@@ -15,6 +15,7 @@
 #include "bfsim/core/geometry.hpp"
 #include "bfsim/scenario/law_names.hpp"
 #include "bfsim/scenario/limits.hpp"
+#include "bfsim/scenario/noise_models.hpp"
 #include "checks.hpp"
 #include "text.hpp"
 
@@ -105,11 +106,19 @@ void check_controller(const Checker& ck, const Scenario& sc) {
 
 void check_sensing(const Checker& ck, const Scenario& sc) {
   const SensingSpec& s = sc.sensing;
-  if (s.noise == NoiseModel::vmf) ck.positive("sensing.noise.kappa", s.kappa, kMaxMagnitude, kMinMagnitude);
-  if (s.noise == NoiseModel::angle) {
-    ck.finite("sensing.noise.sigma_deg", s.sigma_deg);
-    if (!(s.sigma_deg >= 0 && s.sigma_deg <= 180)) {
-      ck.fail("sensing.noise.sigma_deg", "must be within [0, 180] degrees, got " + fmt_num(s.sigma_deg));
+  for (const NoiseParam& p : noise_model(s.noise).params) {
+    const std::string path = std::string("sensing.noise.") + p.key;
+    const double v = s.*p.value;
+    switch (p.range) {
+      case NoiseRange::magnitude: ck.positive(path, v, kMaxMagnitude, kMinMagnitude); break;
+      case NoiseRange::degrees:
+        ck.finite(path, v);
+        if (!(v >= 0 && v <= 180)) ck.fail(path, "must be within [0, 180] degrees, got " + fmt_num(v));
+        break;
+      case NoiseRange::degrees_nonzero:
+        ck.finite(path, v);
+        if (!(v > 0 && v <= 180)) ck.fail(path, "must be within (0, 180] degrees, got " + fmt_num(v));
+        break;
     }
   }
   ck.finite("sensing.bias_deg", s.bias_deg);

@@ -56,6 +56,8 @@ CameraSensor::CameraSensor(const Scenario& sc, const Formation& f)
   cos_half_fov_ = spec_.fov_deg >= 360 ? -2.0 : std::cos(spec_.fov_deg / 2 * kDeg);
   latency_ticks_ = std::lround(spec_.latency / tick_);
   nonunique_threshold_ = f.uniqueness.threshold;
+  noise_ = &noise_behaviour(spec_.noise);
+  exact_ = (d_ == 2 ? !noise_->angle_2d : !noise_->direction_3d) && spec_.bias_deg == 0;
 }
 
 SensorState CameraSensor::initial_state(const Formation& f) const {
@@ -100,7 +102,7 @@ void CameraSensor::classify_slots(const Formation& f, const SenseInput& in, Sens
                                   std::size_t s0, std::size_t s1, int lane,
                                   std::vector<std::size_t>& deferred) const {
   const std::vector<Vec3>& p = *in.p_W;
-  const bool exact = spec_.noise == NoiseModel::none && spec_.bias_deg == 0;
+  const bool exact = exact_;
   const bool occlusion = spec_.occlusion && in.world;
   for (std::size_t s = s0; s < s1; ++s) {
     const int i = f.followers[s];
@@ -151,19 +153,10 @@ Bearing CameraSensor::perturb(const Bearing& g, RandomStreams& rng) const {
   Vec3 v = g.g();
   if (d_ == 2) {
     double angle = spec_.bias_deg * kDeg;
-    if (spec_.noise == NoiseModel::vmf) angle += sample_von_mises(spec_.kappa, rng, Stream::sensor_noise);
-    if (spec_.noise == NoiseModel::angle) angle += spec_.sigma_deg * kDeg * rng.normal(Stream::sensor_noise);
+    if (noise_->angle_2d) angle += noise_->angle_2d(spec_, rng);
     if (angle != 0) v = rotate_z(v, angle);
   } else {
-    if (spec_.noise == NoiseModel::vmf) v = sample_vmf3(v, spec_.kappa, rng, Stream::sensor_noise);
-    if (spec_.noise == NoiseModel::angle) {
-      // Gaussian in the tangent plane: each tangent direction with sigma.
-      const Vec3 a = std::abs(v.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-      const Vec3 e1 = v.cross(a).normalized(), e2 = v.cross(e1);
-      const double s = spec_.sigma_deg * kDeg;
-      const double n1 = rng.normal(Stream::sensor_noise), n2 = rng.normal(Stream::sensor_noise);
-      v = (v + s * n1 * e1 + s * n2 * e2).normalized();
-    }
+    if (noise_->direction_3d) v = noise_->direction_3d(v, spec_, rng);
     if (spec_.bias_deg != 0) v = rotate_z(v, spec_.bias_deg * kDeg);
   }
   return *Bearing::from_unit(v.normalized());
@@ -179,7 +172,7 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
   out.readings = out.missing_range = out.missing_fov = out.missing_occluded = out.missing_dropout = 0;
   // Without noise and bias, perturb() draws nothing and returns the true bearing renormalised:
   // the same value, computed here without its branches.
-  const bool exact = spec_.noise == NoiseModel::none && spec_.bias_deg == 0;
+  const bool exact = exact_;
   // Readings go straight into the output rows (their capacity is kept from tick to tick), or,
   // with latency, into the newest entry of the delay line.
   std::vector<std::vector<Measurement>>* fresh = &out.measured;
@@ -392,11 +385,6 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
 
   // Latency: deliver the readings of `latency` ago (the oldest available during the first ticks).
   if (latency_ticks_ > 0) out.measured = st.delay_line.front();
-}
-
-std::unique_ptr<SensorModel> make_sensor(const Scenario& sc, const Formation& f) {
-  if (!sc.sensing.present) return std::make_unique<IdealBearingSensor>();
-  return std::make_unique<CameraSensor>(sc, f);
 }
 
 }  // namespace bfsim

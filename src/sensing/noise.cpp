@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace bfsim {
 
@@ -43,6 +44,54 @@ Vec3 sample_vmf3(const Vec3& mu, double kappa, RandomStreams& rng, Stream s) {
   const Vec3 e2 = mu.cross(e1);
   const double sw = std::sqrt(std::max(0.0, 1 - w * w));
   return (w * mu + sw * (std::cos(phi) * e1 + std::sin(phi) * e2)).normalized();
+}
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+
+// An orthonormal basis (e1, e2) of the plane normal to the unit vector v.
+std::pair<Vec3, Vec3> tangent_basis(const Vec3& v) {
+  const Vec3 a = std::abs(v.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 e1 = v.cross(a).normalized();
+  return {e1, v.cross(e1)};
+}
+
+double vmf_2d(const SensingSpec& sp, RandomStreams& rng) {
+  return sample_von_mises(sp.kappa, rng, Stream::sensor_noise);
+}
+Vec3 vmf_3d(const Vec3& v, const SensingSpec& sp, RandomStreams& rng) {
+  return sample_vmf3(v, sp.kappa, rng, Stream::sensor_noise);
+}
+
+double angle_2d(const SensingSpec& sp, RandomStreams& rng) {
+  return sp.sigma_deg * kDeg * rng.normal(Stream::sensor_noise);
+}
+Vec3 angle_3d(const Vec3& v, const SensingSpec& sp, RandomStreams& rng) {
+  // Gaussian in the tangent plane: each tangent direction with sigma.
+  const auto [e1, e2] = tangent_basis(v);
+  const double s = sp.sigma_deg * kDeg;
+  const double n1 = rng.normal(Stream::sensor_noise), n2 = rng.normal(Stream::sensor_noise);
+  return (v + s * n1 * e1 + s * n2 * e2).normalized();
+}
+
+}  // namespace
+
+std::span<const NoiseBehaviour> noise_behaviours() {
+  // One entry per model of scenario/noise_models.hpp's table (a test checks both cover the same).
+  static const NoiseBehaviour table[] = {
+      {NoiseModel::none, nullptr, nullptr},
+      {NoiseModel::vmf, vmf_2d, vmf_3d},
+      {NoiseModel::angle, angle_2d, angle_3d},
+  };
+  return table;
+}
+
+const NoiseBehaviour& noise_behaviour(NoiseModel m) {
+  for (const NoiseBehaviour& b : noise_behaviours()) {
+    if (b.model == m) return b;
+  }
+  throw std::logic_error("noise model without a behaviour entry");
 }
 
 }  // namespace bfsim

@@ -1,5 +1,8 @@
 #include "bfsim/sensing/sensor.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 namespace bfsim {
 
 SensorState IdealBearingSensor::initial_state(const Formation& f) const {
@@ -46,6 +49,63 @@ void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorS
       }
     }
   }
+}
+
+const char* to_string(Frame fr) { return fr == Frame::body ? "body" : "world"; }
+
+Bearing body_to_world(const Bearing& g_B, const Mat3& R_WB) {
+  // Renormalised against rounding; from_unit() fails only for an R_WB that sends g_B to zero.
+  const std::optional<Bearing> g = Bearing::from_unit((R_WB * g_B.g()).normalized());
+  if (!g) throw std::invalid_argument("body_to_world: the attitude sends the bearing to zero");
+  return *g;
+}
+
+Mat3 planar_attitude(double psi) {
+  Mat3 R = Mat3::Identity();
+  const double c = std::cos(psi), s = std::sin(psi);
+  R(0, 0) = c;
+  R(0, 1) = -s;
+  R(1, 0) = s;
+  R(1, 1) = c;
+  return R;
+}
+
+void express_in_world(SenseOutput& out) {
+  if (out.frame == Frame::world) return;
+  if (out.attitude_WB.size() != out.measured.size()) {
+    throw std::logic_error("body-frame readings without an attitude per follower");
+  }
+  for (std::size_t s = 0; s < out.measured.size(); ++s) {
+    for (Measurement& m : out.measured[s]) {
+      if (m.g) m.g = body_to_world(*m.g, out.attitude_WB[s]);
+    }
+  }
+  out.frame = Frame::world;
+}
+
+std::span<const SensorEntry> sensor_models() {
+  static const SensorEntry table[] = {
+      {"camera", [](const Scenario& sc) { return sc.sensing.present; },
+       [](const Scenario& sc, const Formation& f) -> std::unique_ptr<SensorModel> {
+         return std::make_unique<CameraSensor>(sc, f);
+       }},
+      {"ideal", [](const Scenario&) { return true; },
+       [](const Scenario&, const Formation&) -> std::unique_ptr<SensorModel> {
+         return std::make_unique<IdealBearingSensor>();
+       }},
+  };
+  return table;
+}
+
+const SensorEntry& sensor_entry_for(const Scenario& sc) {
+  for (const SensorEntry& e : sensor_models()) {
+    if (e.selects(sc)) return e;
+  }
+  throw std::logic_error("no sensor model selects the scenario");  // the last entry takes any
+}
+
+std::unique_ptr<SensorModel> make_sensor(const Scenario& sc, const Formation& f) {
+  return sensor_entry_for(sc).make(sc, f);
 }
 
 }  // namespace bfsim

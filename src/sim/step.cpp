@@ -46,6 +46,7 @@ void detail::Stages::command(const Model& m, State& s, SideThread* side) {
   in.world = &eng.world;
   in.side = side;
   m.sensor->sense(f, in, s.sensor, s.rng, s.sensed_);
+  express_in_world(s.sensed_);  // the laws take world-frame bearings
   for (const auto& [i, j] : s.sensed_.undefined) s.events.push_back({t, EventKind::bearing_undefined, i, j, 0});
   if (m.moving) m.moving->targets_at(m.scenario, t, s.p_star_W);  // p*(t)
   const Mat3 R_star = m.g_star_rotates ? g_star_rotation(m.scenario, t) : Mat3::Identity();

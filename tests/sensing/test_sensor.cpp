@@ -60,3 +60,54 @@ TEST_CASE("the bearing sensor holds its last reading when two robots coincide", 
     }
   }
 }
+
+TEST_CASE("the sensor table: the camera for a sensing block, the ideal sensor otherwise", "[sensing]") {
+  Scenario sc = load_scenario(test::source_path("scenarios/paper_square.yaml"));
+  CHECK(std::string(sensor_entry_for(sc).name) == "ideal");
+  CHECK(dynamic_cast<IdealBearingSensor*>(make_model(sc).sensor.get()) != nullptr);
+  sc.sensing.present = true;
+  CHECK(std::string(sensor_entry_for(sc).name) == "camera");
+  CHECK(dynamic_cast<CameraSensor*>(make_model(sc).sensor.get()) != nullptr);
+  // The last entry takes any scenario (make_sensor() never runs out of entries); names are unique.
+  const auto all = sensor_models();
+  REQUIRE(!all.empty());
+  CHECK(all.back().selects(sc));
+  for (std::size_t a = 0; a < all.size(); ++a) {
+    for (std::size_t b = a + 1; b < all.size(); ++b) CHECK(std::string(all[a].name) != all[b].name);
+  }
+}
+
+TEST_CASE("a body-frame reading rotated by the robot's heading is the world bearing", "[sensing][frame]") {
+  // A robot at heading 30 deg sees a neighbour at world bearing 75 deg: in its body frame 45 deg.
+  const double deg = std::acos(-1.0) / 180;
+  const double psi = 30 * deg;
+  const Bearing g_B = *Bearing::from_unit(Vec3(std::cos(45 * deg), std::sin(45 * deg), 0));
+  const Bearing g_W = body_to_world(g_B, planar_attitude(psi));
+  CHECK(std::abs(g_W.g().x() - std::cos(75 * deg)) < 1e-15);
+  CHECK(std::abs(g_W.g().y() - std::sin(75 * deg)) < 1e-15);
+  CHECK(g_W.g().z() == 0.0);
+  // d = 3: R_WB a rotation of 90 deg about x; body +y is world +z.
+  Mat3 R;
+  R << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  CHECK((body_to_world(*Bearing::from_unit(Vec3::UnitY()), R).g() - Vec3::UnitZ()).norm() < 1e-15);
+
+  // express_in_world(): every reading of each slot by that slot's attitude; g* and missing
+  // readings untouched; a world-frame output is left bit for bit as it is.
+  SenseOutput out;
+  out.measured = {{{1, g_B, g_B}, {2, std::nullopt, g_B}}, {{0, g_B, g_B}}};
+  const auto world_copy = out.measured;
+  express_in_world(out);
+  CHECK(out.measured == world_copy);
+  out.frame = Frame::body;
+  out.attitude_WB = {planar_attitude(psi), planar_attitude(-45 * deg)};
+  express_in_world(out);
+  CHECK(out.frame == Frame::world);
+  CHECK((out.measured[0][0].g->g() - g_W.g()).norm() < 1e-15);
+  CHECK(!out.measured[0][1].g);
+  CHECK(out.measured[0][0].g_star == g_B);
+  CHECK((out.measured[1][0].g->g() - Vec3::UnitX()).norm() < 1e-15);
+  // Body-frame readings without one attitude per follower are a programming error, not a guess.
+  out.frame = Frame::body;
+  out.attitude_WB.pop_back();
+  CHECK_THROWS_AS(express_in_world(out), std::logic_error);
+}

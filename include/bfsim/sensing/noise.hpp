@@ -1,8 +1,11 @@
 // Bearing noise on the unit circle and sphere, drawn from a seeded stream.
 #pragma once
 
+#include <span>
+
 #include "bfsim/core/bearing.hpp"
 #include "bfsim/core/random.hpp"
+#include "bfsim/scenario/sensing.hpp"
 
 namespace bfsim {
 
@@ -14,5 +17,20 @@ double sample_von_mises(double kappa, RandomStreams& rng, Stream s);
 // concentration kappa: the cosine to mu by inversion (Wood 1994, exact for S^2), the azimuth
 // uniform. E[cos] = coth(kappa) - 1 / kappa.
 Vec3 sample_vmf3(const Vec3& mu, double kappa, RandomStreams& rng, Stream s);
+
+// What a bearing-noise model does to a reading: the behaviour side of the schema's table
+// (scenario/noise_models.hpp), keyed by the same NoiseModel. Both draw from
+// Stream::sensor_noise; the camera applies sensing.bias_deg after them.
+struct NoiseBehaviour {
+  NoiseModel model;
+  // d = 2: the angle [rad] the reading is rotated by (about z); nullptr: none, nothing drawn.
+  double (*angle_2d)(const SensingSpec& spec, RandomStreams& rng);
+  // d = 3: the perturbed unit direction of the reading v; nullptr: v as it is, nothing drawn.
+  Vec3 (*direction_3d)(const Vec3& v, const SensingSpec& spec, RandomStreams& rng);
+};
+
+std::span<const NoiseBehaviour> noise_behaviours();
+// Throws std::logic_error for a model without a behaviour entry.
+const NoiseBehaviour& noise_behaviour(NoiseModel m);
 
 }  // namespace bfsim

@@ -9,12 +9,14 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <utility>
 #include <vector>
 
 #include "bfsim/formation/formation.hpp"
 #include "bfsim/physics/query.hpp"
 #include "bfsim/sensing/measurement.hpp"
+#include "bfsim/sensing/noise.hpp"
 #include "bfsim/core/random.hpp"
 
 namespace bfsim {
@@ -95,6 +97,11 @@ struct SenseOutput {
   int min_visible = 0;              // fewest readings any follower got
   bool graph_changed = false;       // the sensed graph differs from the last tick's
   double lambda_min_sensed = 0;     // lambda_min(B_ff) of the sensed graph
+  // The frame of every bearing in `measured` (one per output, nothing per reading; world for
+  // every sensor today). A producer of body-frame readings also fills attitude_WB[slot], each
+  // follower's estimated attitude R_WB (body to world) for the readings it delivers.
+  Frame frame = Frame::world;
+  std::vector<Mat3> attitude_WB;
   // Scratch of the camera model, kept here so that a tick allocates nothing (no meaning outside
   // sense()).
   std::vector<EdgeStatus> now_scratch;
@@ -167,9 +174,31 @@ class CameraSensor final : public SensorModel {
   double cos_half_fov_ = -1;
   long latency_ticks_ = 0;
   double nonunique_threshold_ = 0;
+  const NoiseBehaviour* noise_ = nullptr;  // the behaviour of spec_.noise (sensing/noise.hpp)
+  bool exact_ = false;  // no noise drawn and no bias: readings are the true bearings
 };
 
-// The ideal sensor unless the scenario's sensing block asks for more.
+// g_W = R_WB g_B: a bearing read in a robot's body frame, in the world frame (renormalised).
+Bearing body_to_world(const Bearing& g_B, const Mat3& R_WB);
+// R_WB of a robot whose body x axis points at heading psi [rad] about z (d = 2).
+Mat3 planar_attitude(double psi);
+// The one place where body-frame readings become the world-frame ones the laws use, called on
+// every sensor's output before the law: rotates each reading of slot s by out.attitude_WB[s] and
+// sets out.frame = world. A world-frame output is left as it is (one comparison a tick).
+void express_in_world(SenseOutput& out);
+
+// The sensor models by name, as one table (src/sensing/sensor.cpp): make_sensor() takes the
+// first entry whose rule selects the scenario; the last entry selects every scenario. Adding a
+// sensor: its class in its own file and one entry, placed before those it should win over.
+struct SensorEntry {
+  const char* name;
+  bool (*selects)(const Scenario& sc);
+  std::unique_ptr<SensorModel> (*make)(const Scenario& sc, const Formation& f);
+};
+std::span<const SensorEntry> sensor_models();
+const SensorEntry& sensor_entry_for(const Scenario& sc);
+
+// The camera when the scenario has a sensing block, else the ideal sensor.
 std::unique_ptr<SensorModel> make_sensor(const Scenario& sc, const Formation& f);
 
 // lambda_min of B_ff for the graph with the given undirected edges and the formation's target
