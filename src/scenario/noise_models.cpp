@@ -9,6 +9,8 @@ std::span<const NoiseModelSchema> noise_models() {
   static const std::vector<NoiseModelSchema> table{
       {NoiseModel::vmf, "vmf", {{"kappa", &SensingSpec::kappa, NoiseRange::magnitude, true}}},
       {NoiseModel::angle, "angle", {{"sigma_deg", &SensingSpec::sigma_deg, NoiseRange::degrees, true}}},
+      {NoiseModel::uniform, "uniform",
+       {{"half_width_deg", &SensingSpec::half_width_deg, NoiseRange::degrees_nonzero, false}}},
       {NoiseModel::none, "none", {}},
   };
   return table;

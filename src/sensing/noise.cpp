@@ -75,6 +75,18 @@ Vec3 angle_3d(const Vec3& v, const SensingSpec& sp, RandomStreams& rng) {
   return (v + s * n1 * e1 + s * n2 * e2).normalized();
 }
 
+// Uniform: d = 2 a rotation by W (2u - 1); d = 3 a turn by theta = W u towards the tangent
+// direction at azimuth phi = 2 pi u' (theta drawn first): the angle to the true bearing is theta.
+double uniform_2d(const SensingSpec& sp, RandomStreams& rng) {
+  return sp.half_width_deg * kDeg * (2 * rng.uniform(Stream::sensor_noise) - 1);
+}
+Vec3 uniform_3d(const Vec3& v, const SensingSpec& sp, RandomStreams& rng) {
+  const double theta = sp.half_width_deg * kDeg * rng.uniform(Stream::sensor_noise);
+  const double phi = 2 * std::numbers::pi * rng.uniform(Stream::sensor_noise);
+  const auto [e1, e2] = tangent_basis(v);
+  return (std::cos(theta) * v + std::sin(theta) * (std::cos(phi) * e1 + std::sin(phi) * e2)).normalized();
+}
+
 }  // namespace
 
 std::span<const NoiseBehaviour> noise_behaviours() {
@@ -83,6 +95,7 @@ std::span<const NoiseBehaviour> noise_behaviours() {
       {NoiseModel::none, nullptr, nullptr},
       {NoiseModel::vmf, vmf_2d, vmf_3d},
       {NoiseModel::angle, angle_2d, angle_3d},
+      {NoiseModel::uniform, uniform_2d, uniform_3d},
   };
   return table;
 }

@@ -1,6 +1,7 @@
 #include "bfsim/sensing/sensor.hpp"
 
-#include <cmath>
+#include <Eigen/Geometry>
+
 #include <stdexcept>
 
 namespace bfsim {
@@ -60,15 +61,7 @@ Bearing body_to_world(const Bearing& g_B, const Mat3& R_WB) {
   return *g;
 }
 
-Mat3 planar_attitude(double psi) {
-  Mat3 R = Mat3::Identity();
-  const double c = std::cos(psi), s = std::sin(psi);
-  R(0, 0) = c;
-  R(0, 1) = -s;
-  R(1, 0) = s;
-  R(1, 1) = c;
-  return R;
-}
+Mat3 planar_attitude(double psi) { return Eigen::AngleAxisd(psi, Vec3::UnitZ()).toRotationMatrix(); }
 
 void express_in_world(SenseOutput& out) {
   if (out.frame == Frame::world) return;

@@ -10,13 +10,17 @@
 
 namespace bfsim {
 
-enum class NoiseModel { none, vmf, angle };
+enum class NoiseModel { none, vmf, angle, uniform };
 enum class Switching { none, nearest };
 
 struct SensingSpec {
   NoiseModel noise = NoiseModel::none;
   double kappa = 0;      // von Mises-Fisher concentration (noise: vmf); d = 2: von Mises on the angle
   double sigma_deg = 0;  // [deg] angle noise standard deviation (noise: angle)
+  // [deg] noise: uniform. d = 2: the angle is perturbed by a uniform draw in [-W, W]; d = 3: the
+  // reading is turned by an angle uniform in [0, W] towards a uniformly random tangent direction
+  // (a rotation about a uniformly random axis normal to it).
+  double half_width_deg = 0;
   double bias_deg = 0;   // [deg] constant rotation of every reading (d = 2; d = 3: about z)
   double dropout = 0;    // probability a reading is missing, per edge and tick
   double latency = 0;    // [s] readings are this old: a whole multiple of controller.tick
@@ -30,7 +34,7 @@ struct SensingSpec {
   bool present = false;  // the scenario has a sensing block (outputs gain the sensing columns)
 };
 
-const char* to_string(NoiseModel m);  // none | vmf | angle
+const char* to_string(NoiseModel m);  // none | vmf | angle | uniform
 const char* to_string(Switching s);   // none | nearest
 
 enum class DisturbanceKind { constant, step, impulse, sine, white };
