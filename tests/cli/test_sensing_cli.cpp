@@ -151,3 +151,66 @@ TEST_CASE("bad sensing and disturbance input is exit 2 with a located line", "[s
     CHECK(count_lines(r.err) == 1);
   }
 }
+
+TEST_CASE("uniform noise: seeded, byte-identical on rerun, every tick's error within W; W = 0 refused", "[sensing][cli]") {
+  test::TempDir dir;
+  const std::vector<std::string> uniform{"--set", "duration=3", "--set", "sensing.noise={model: uniform, half_width_deg: 2}"};
+  const auto a = run_summary(dir, "paper_noise_capped.yaml", "a", uniform);
+  (void)run_summary(dir, "paper_noise_capped.yaml", "b", uniform);
+  auto other = uniform;
+  other.insert(other.end(), {"--seed", "7"});
+  (void)run_summary(dir, "paper_noise_capped.yaml", "c", other);
+  for (const char* f : {"trajectory.csv", "metrics.csv", "events.csv", "sensing.csv", "scenario.yaml"}) {
+    INFO(f);
+    CHECK(test::read_text(dir.path() / "a" / f) == test::read_text(dir.path() / "b" / f));
+  }
+  CHECK(test::read_text(dir.path() / "a" / "trajectory.csv") != test::read_text(dir.path() / "c" / "trajectory.csv"));
+  CHECK(a["sensing"]["noise"]["model"] == "uniform");
+  CHECK(a["sensing"]["noise"]["half_width_deg"].get<double>() == 2.0);
+  CHECK_THAT(test::read_text(dir.path() / "a" / "scenario.yaml"), Catch::Contains("noise: {model: uniform, half_width_deg: 2}"));
+  // metrics.csv's bearing_error (the tick's rms angle error, column 5) never exceeds W, and the
+  // noise is there: the mean over the run is W / sqrt(3) = 0.0202 rad within 10 %.
+  std::istringstream in(test::read_text(dir.path() / "a" / "metrics.csv"));
+  std::string line;
+  std::getline(in, line);
+  double max_err = 0, sum = 0;
+  int rows = 0;
+  const double w = 2 * std::acos(-1.0) / 180;
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (int c = 0; c < 5; ++c) std::getline(cells, cell, ',');
+    const double e = std::stod(cell);
+    max_err = std::max(max_err, e);
+    sum += e;
+    ++rows;
+  }
+  REQUIRE(rows == 301);
+  CHECK(max_err <= w);
+  CHECK(sum / rows == Approx(w / std::sqrt(3.0)).epsilon(0.1));
+
+  // W = 0 (and beyond 180): one located exit-2 line from check and from run, by --set and in a file.
+  for (const char* cmd : {"check", "run"}) {
+    for (const char* w_bad : {"0", "180.5"}) {
+      std::vector<std::string> args{cmd, test::source_path("scenarios/paper_noise_capped.yaml"), "--set",
+                                    std::string("sensing.noise={model: uniform, half_width_deg: ") + w_bad + "}"};
+      if (std::string(cmd) == "run") args.insert(args.end(), {"-q", "--out", (dir.path() / "bad").string()});
+      const auto r = test::run_bfsim(args);
+      INFO(cmd << " " << w_bad << " -> " << r.err);
+      CHECK(r.exit_code == 2);
+      CHECK(r.err.rfind("--set '", 0) == 0);
+      CHECK_THAT(r.err, Catch::Contains(std::string("sensing.noise.half_width_deg: must be within (0, 180] degrees, got ") + w_bad));
+      CHECK(count_lines(r.err) == 1);
+    }
+  }
+  const fs::path file = dir.write(
+      "w0.yaml", test::edit(test::read_text(test::source_path("scenarios/paper_noise_capped.yaml")),
+                            "{model: angle, sigma_deg: 1}", "{model: uniform, half_width_deg: 0}"));
+  const auto r = test::run_bfsim({"check", file.string()});
+  INFO(r.err);
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.rfind(file.string() + ":17:", 0) == 0);
+  CHECK_THAT(r.err, Catch::EndsWith("sensing.noise.half_width_deg: must be within (0, 180] degrees, got 0\n"));
+  CHECK(count_lines(r.err) == 1);
+  CHECK_FALSE(fs::exists(dir.path() / "bad"));
+}

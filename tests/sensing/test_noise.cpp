@@ -1,9 +1,12 @@
 // Bearing noise statistics: von Mises on the circle and von Mises-Fisher on the sphere, 10^5 draws.
 #include <catch2/catch.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 
+#include "bfsim/scenario/noise_models.hpp"
 #include "bfsim/sensing/noise.hpp"
 
 using namespace bfsim;
@@ -47,4 +50,73 @@ TEST_CASE("von Mises-Fisher on S^2: mean cosine coth(k) - 1/k within 0.5 %, no a
     CHECK(std::abs(c / n - expected) <= 0.005 * expected);
     CHECK((perp / n).norm() < 0.01);
   }
+}
+
+TEST_CASE("every noise model of the schema has a behaviour, and only those", "[noise]") {
+  CHECK(noise_behaviours().size() == noise_models().size());
+  for (const NoiseModelSchema& m : noise_models()) {
+    INFO(m.name);
+    const NoiseBehaviour& b = noise_behaviour(m.model);
+    CHECK(b.model == m.model);
+    // A model draws in both dimensions or in neither (none).
+    CHECK(!b.angle_2d == !b.direction_3d);
+    CHECK(!b.angle_2d == (m.model == NoiseModel::none));
+  }
+}
+
+TEST_CASE("uniform noise, d = 2: 20 000 angles within [-W, W], mean 0 and variance W^2/3 within 3 standard errors",
+          "[noise]") {
+  const NoiseBehaviour& b = noise_behaviour(NoiseModel::uniform);
+  for (double w_deg : {0.5, 10.0, 180.0}) {
+    SensingSpec sp;
+    sp.noise = NoiseModel::uniform;
+    sp.half_width_deg = w_deg;
+    const double w = w_deg * std::acos(-1.0) / 180;
+    RandomStreams rng(3);
+    const int n = 20000;
+    double sum = 0, sum2 = 0, max_abs = 0;
+    for (int k = 0; k < n; ++k) {
+      const double a = b.angle_2d(sp, rng);
+      sum += a;
+      sum2 += a * a;
+      max_abs = std::max(max_abs, std::abs(a));
+    }
+    INFO("W = " << w_deg << " deg");
+    CHECK(max_abs <= w);
+    CHECK(max_abs > 0.999 * w);  // the draws reach the edges
+    // Mean: sd W / sqrt(3). Mean square: E = W^2 / 3, sd of a^2 = W^2 sqrt(4 / 45).
+    CHECK(std::abs(sum / n) <= 3 * w / std::sqrt(3.0) / std::sqrt(double(n)));
+    CHECK(std::abs(sum2 / n - w * w / 3) <= 3 * w * w * std::sqrt(4.0 / 45) / std::sqrt(double(n)));
+  }
+}
+
+TEST_CASE("uniform noise, d = 3: the angle to the reading is uniform in [0, W], the direction uniform about it",
+          "[noise]") {
+  const NoiseBehaviour& b = noise_behaviour(NoiseModel::uniform);
+  SensingSpec sp;
+  sp.noise = NoiseModel::uniform;
+  sp.half_width_deg = 5;
+  const double w = 5 * std::acos(-1.0) / 180;
+  const Vec3 mu = Vec3(0.3, -2, 1).normalized();
+  RandomStreams rng(4);
+  const int n = 20000;
+  double sum = 0, sum2 = 0, max_angle = 0;
+  Vec3 perp = Vec3::Zero();
+  int not_unit = 0;
+  for (int k = 0; k < n; ++k) {
+    const Vec3 v = b.direction_3d(mu, sp, rng);
+    not_unit += !(std::abs(v.norm() - 1) < 1e-12);
+    const double angle = std::atan2(v.cross(mu).norm(), v.dot(mu));
+    sum += angle;
+    sum2 += angle * angle;
+    max_angle = std::max(max_angle, angle);
+    perp += v - v.dot(mu) * mu;
+  }
+  CHECK(not_unit == 0);
+  CHECK(max_angle <= w * (1 + 1e-12));
+  // Uniform on [0, W]: mean W/2 (sd W / sqrt(12)), mean square W^2/3 (sd of angle^2: W^2 sqrt(4 / 45)).
+  CHECK(std::abs(sum / n - w / 2) <= 3 * w / std::sqrt(12.0) / std::sqrt(double(n)));
+  CHECK(std::abs(sum2 / n - w * w / 3) <= 3 * w * w * std::sqrt(4.0 / 45) / std::sqrt(double(n)));
+  // No preferred tangent direction: each tangent component has sd below W / sqrt(2) per draw.
+  CHECK((perp / n).norm() <= 3 * w / std::sqrt(double(n)));
 }

@@ -64,10 +64,10 @@ TEST_CASE("the bearing sensor holds its last reading when two robots coincide", 
 TEST_CASE("the sensor table: the camera for a sensing block, the ideal sensor otherwise", "[sensing]") {
   Scenario sc = load_scenario(test::source_path("scenarios/paper_square.yaml"));
   CHECK(std::string(sensor_entry_for(sc).name) == "ideal");
-  CHECK(dynamic_cast<IdealBearingSensor*>(make_model(sc).sensor.get()) != nullptr);
+  CHECK(dynamic_cast<const IdealBearingSensor*>(make_model(sc).sensor.get()) != nullptr);
   sc.sensing.present = true;
   CHECK(std::string(sensor_entry_for(sc).name) == "camera");
-  CHECK(dynamic_cast<CameraSensor*>(make_model(sc).sensor.get()) != nullptr);
+  CHECK(dynamic_cast<const CameraSensor*>(make_model(sc).sensor.get()) != nullptr);
   // The last entry takes any scenario (make_sensor() never runs out of entries); names are unique.
   const auto all = sensor_models();
   REQUIRE(!all.empty());
