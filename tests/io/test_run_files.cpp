@@ -41,7 +41,9 @@ TEST_CASE("the files a run writes are the table's run entries", "[run_files]") {
            {"scenarios/convoy.yaml", {{"duration=0.2"}}},
            {"scenarios/paper_square.yaml", {{"duration=0.2"}, {"record.format=binary"}}}}) {
     const fs::path out = dir.path() / std::to_string(k++);
-    (void)run_scenario(make_model(load_scenario(test::source_path(file), sets)), {.out = out});
+    RunOptions opt;
+    opt.out = out;
+    (void)run_scenario(make_model(load_scenario(test::source_path(file), sets)), opt);
     for (const auto& e : fs::directory_iterator(out)) {
       const std::string n = e.path().filename().string();
       if (n == ".bfsim.lock") continue;
