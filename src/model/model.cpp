@@ -89,7 +89,9 @@ Model make_model_alongside(Scenario sc, const ModelOptions& opt, const std::func
     }
   }
   for (int i = 0; i < sc.n(); ++i) {
-    m.plants.push_back(make_plant(sc, i));  // its dynamics; motor: per robot, else physics.*
+    m.plants.push_back(make_plant(sc, i));
+    m.dynamics.push_back(m.plants.back().kind);
+    m.motors.push_back(make_motor(sc, i));  // per robot, else physics.*
     if (sc.body_of(i) == BodyKind::dynamic) m.driven.push_back(i);
   }
   m.steps_per_tick = sc.ticks_per_step_ratio();

@@ -12,8 +12,11 @@ Plant make_plant(const Scenario& sc, int i) {
   p.kind = r.dynamics;
   p.S = r.S;
   p.max_speed = r.max_speed;
-  p.motor = {r.mass, sc.motor_tau_of(i), sc.max_force_of(i)};  // the robot's own, else physics.*
   return p;
+}
+
+MotorSpec make_motor(const Scenario& sc, int i) {
+  return {sc.robots[i].mass, sc.motor_tau_of(i), sc.max_force_of(i)};
 }
 
 namespace omni {

@@ -163,7 +163,7 @@ void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Ve
   const int n = m.formation.n;
   const double dt = m.scenario.physics.step;
   for (int i : m.driven) {
-    const MotorOutput out = plant_drive(m.plants[i], s.v_cmd_W[i], {v_W[i], s.yaw[i]});
+    const MotorOutput out = plant_drive(m.dynamics[i], m.motors[i], s.v_cmd_W[i], {v_W[i], s.yaw[i]});
     s.force_W_[i] = out.force_W;
     if (out.saturated) s.saturated_now_[i] = true;
   }

@@ -33,14 +33,14 @@ const std::string kTeam =
 
 TEST_CASE("each robot's motor has its own max_force and motor_tau, the others physics.*", "[model][motor]") {
   const Model m = make_model(parse_scenario(kTeam, "motors.yaml"));
-  REQUIRE(m.plants.size() == 5);
-  CHECK(m.plants[2].motor.max_force == 0.2);
-  CHECK(m.plants[2].motor.tau == 0.02);
-  CHECK(m.plants[3].motor.max_force == 50);
-  CHECK(m.plants[3].motor.tau == 0.02);
-  CHECK(m.plants[4].motor.max_force == 50);
-  CHECK(m.plants[4].motor.tau == 0.2);
-  CHECK(m.plants[4].motor.mass == 2);
+  REQUIRE(m.motors.size() == 5);
+  CHECK(m.motors[2].max_force == 0.2);
+  CHECK(m.motors[2].tau == 0.02);
+  CHECK(m.motors[3].max_force == 50);
+  CHECK(m.motors[3].tau == 0.02);
+  CHECK(m.motors[4].max_force == 50);
+  CHECK(m.motors[4].tau == 0.2);
+  CHECK(m.motors[4].mass == 2);
 }
 
 TEST_CASE("a low max_force saturates and accelerates at F/m, a long motor_tau lags, others track", "[model][motor]") {

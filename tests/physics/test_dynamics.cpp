@@ -16,7 +16,7 @@ TEST_CASE("the omni plant commands S u capped at max_speed and drives with the v
   Plant p;
   p.S = Vec3(2, 0.5, 1);
   p.max_speed = std::numeric_limits<double>::infinity();
-  p.motor = {2.0, 0.02, 50.0};
+  const MotorSpec motor{2.0, 0.02, 50.0};
   const Vec3 u(0.3, -0.4, 0);
   CHECK(plant_command(p, u, {}) == Vec3(0.6, -0.2, 0));
   p.max_speed = 0.5;  // |S u| = 0.632 > 0.5: scaled onto the cap, same direction
@@ -24,8 +24,8 @@ TEST_CASE("the omni plant commands S u capped at max_speed and drives with the v
   CHECK(v.norm() == Approx(0.5).epsilon(1e-15));
   CHECK((v.normalized() - Vec3(0.6, -0.2, 0).normalized()).norm() < 1e-15);
   const PlantState st{Vec3(0.1, 0, 0), 0.7};
-  const MotorOutput a = plant_drive(p, v, st);
-  const MotorOutput b = motor_force(p.motor, v, st.v_W);
+  const MotorOutput a = plant_drive(p.kind, motor, v, st);
+  const MotorOutput b = motor_force(motor, v, st.v_W);
   CHECK(a.force_W == b.force_W);
   CHECK(a.saturated == b.saturated);
 }

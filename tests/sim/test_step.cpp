@@ -47,7 +47,7 @@ Model free_robot(long dt_us, long duration_us, const std::string& disturbances) 
                         "disturbances:\n" +
                         disturbances;
   Model m = make_model(parse_scenario(y, "kicks.yaml"));
-  m.plants[kF].motor.max_force = 0;
+  m.motors[kF].max_force = 0;
   return m;
 }
 

@@ -41,7 +41,9 @@ struct Model {
   Formation formation;
   std::shared_ptr<const SensorModel> sensor;
   std::shared_ptr<const ControlLaw> law;
-  std::vector<Plant> plants;      // per robot: its dynamics (used by dynamic bodies)
+  std::vector<Plant> plants;      // per robot: its dynamics, as its control tick reads them
+  std::vector<DynamicsKind> dynamics;  // per robot: plants[i].kind, packed for the physics steps
+  std::vector<MotorSpec> motors;  // per robot: its drive (used by dynamic bodies)
   std::vector<int> driven;        // robots with a velocity motor: the dynamic bodies
   long steps_per_tick = 1;        // physics steps per control tick
   long ticks = 0;                 // control ticks after t = 0; the run records ticks 0..ticks

@@ -13,12 +13,13 @@
 
 namespace bfsim {
 
-// A follower's plant, resolved from its RobotSpec once (Model::plants).
+// What a follower's plant gives its control tick, resolved from its RobotSpec once
+// (Model::plants). Its drive's mass, time constant and force limit, which every physics step
+// reads, are kept apart and packed (Model::motors, make_motor()).
 struct Plant {
   DynamicsKind kind = DynamicsKind::omni;
   Vec3 S = Vec3::Ones();   // diagonal of S_i, eq. (7)
   double max_speed = 0;    // [m/s] cap on the commanded speed (infinity: none)
-  MotorSpec motor;         // the drive's mass, time constant and force limit
 };
 
 // The robot's own motion, as its drive senses it.
@@ -28,6 +29,7 @@ struct PlantState {
 };
 
 Plant make_plant(const Scenario& sc, int i);
+MotorSpec make_motor(const Scenario& sc, int i);  // the robot's own, else physics.*
 
 namespace omni {
 Vec3 command(const Plant& p, const Vec3& u);
@@ -43,11 +45,12 @@ inline Vec3 plant_command(const Plant& p, const Vec3& u, const PlantState& st) {
 }
 
 // Each physics step: the drive's force toward the held command.
-inline MotorOutput plant_drive(const Plant& p, const Vec3& v_cmd_W, const PlantState& st) {
-  switch (p.kind) {
-    case DynamicsKind::omni: return motor_force(p.motor, v_cmd_W, st.v_W);
+inline MotorOutput plant_drive(DynamicsKind kind, const MotorSpec& motor, const Vec3& v_cmd_W,
+                               const PlantState& st) {
+  switch (kind) {
+    case DynamicsKind::omni: return motor_force(motor, v_cmd_W, st.v_W);
   }
-  return motor_force(p.motor, v_cmd_W, st.v_W);  // not reached
+  return motor_force(motor, v_cmd_W, st.v_W);  // not reached
 }
 
 }  // namespace bfsim

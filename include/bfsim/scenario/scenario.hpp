@@ -30,7 +30,7 @@ enum class Shape { sphere, cylinder, box, mesh };
 // omni: the paper's p_i' = S_i u_i on a force-limited omnidirectional velocity motor (default).
 // A new kind: its enumerator here and in kDynamicsKinds (the names the reader accepts), its two
 // cases in physics/dynamics.hpp, and its own file src/physics/<kind>.cpp.
-enum class DynamicsKind { omni };
+enum class DynamicsKind : std::uint8_t { omni };
 inline constexpr DynamicsKind kDynamicsKinds[] = {DynamicsKind::omni};
 
 const char* to_string(Role r);
