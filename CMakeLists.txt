@@ -101,6 +101,7 @@ add_library(bfsim_core STATIC
   src/core/geometry.cpp
   src/core/bearing.cpp
   src/core/random.cpp
+  src/core/frame.cpp
   src/scenario/bound.cpp
   src/scenario/scenario.cpp
   src/scenario/yaml_doc.cpp
@@ -114,10 +115,12 @@ add_library(bfsim_core STATIC
   src/formation/diagnose.cpp
   src/physics/motor.cpp
   src/physics/dynamics.cpp
+  src/physics/unicycle.cpp
   src/physics/line_of_sight.cpp
   src/physics/shapes.cpp
   src/physics/world.cpp
   src/sensing/sensor.cpp
+  src/sensing/compass.cpp
   src/sensing/camera.cpp
   src/sensing/noise.cpp
   src/control/law.cpp

@@ -415,6 +415,9 @@ PYBIND11_MODULE(_bfsim, mod) {
       .def_property_readonly("p", [](py::object self) { return view(self, self.cast<PyState&>().s.p_W); })
       .def_property_readonly("v", [](py::object self) { return view(self, self.cast<PyState&>().s.v_W); })
       .def_property_readonly("u", [](py::object self) { return view(self, self.cast<PyState&>().s.u); })
+      .def_property_readonly("yaw", [](const PyState& st) {
+        return py::array_t<double>(static_cast<py::ssize_t>(st.s.yaw.size()), st.s.yaw.data());
+      }, "Each robot's heading [rad] about z (a copy; it changes for unicycle robots only)")
       .def("copy", &PyState::copy, "An independent snapshot (as C++'s State copy)")
       .def("__copy__", &PyState::copy)
       .def("__repr__", [](const PyState& st) {

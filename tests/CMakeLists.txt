@@ -17,10 +17,12 @@ add_executable(bfsim_tests
   model/test_model.cpp
   physics/test_motor.cpp
   physics/test_dynamics.cpp
+  physics/test_unicycle.cpp
   physics/test_world.cpp
   sensing/test_sensor.cpp
   sensing/test_noise.cpp
   sensing/test_camera.cpp
+  sensing/test_compass.cpp
   control/test_law.cpp
   control/test_registry.cpp
   sim/test_clearance.cpp

@@ -24,7 +24,7 @@ void put_number(std::string& out, double v) {
 }
 
 void append_trajectory_csv(std::string& out, double t, const Scenario& sc, const std::vector<Vec3>& p_W,
-                           const std::vector<Vec3>& v_W, const std::vector<Vec3>& u) {
+                           const std::vector<Vec3>& v_W, const std::vector<Vec3>& u, const std::vector<double>* yaw) {
   for (int i = 0; i < sc.n(); ++i) {
     put_number(out, t);
     out += ',';
@@ -34,6 +34,10 @@ void append_trajectory_csv(std::string& out, double t, const Scenario& sc, const
         out += ',';
         put_number(out, (*v)[a]);
       }
+    }
+    if (yaw) {
+      out += ',';
+      put_number(out, (*yaw)[i]);
     }
     out += '\n';
   }
@@ -175,6 +179,10 @@ TrajectoryData read_csv(const fs::path& traj, const Scenario& sc, const char* he
     }
     run.p_W.back().emplace_back(parse_double(f[2], traj, line, "x"), parse_double(f[3], traj, line, "y"),
                                 parse_double(f[4], traj, line, "z"));
+    if (columns == 12) {
+      if (new_time) run.yaw.emplace_back().reserve(sc.n());
+      run.yaw.back().push_back(parse_double(f[11], traj, line, "yaw"));
+    }
   });
   if (run.t.empty()) throw InputError({traj.string(), 0, 0}, "", "no trajectory rows");
   if (run.p_W.back().size() != static_cast<std::size_t>(sc.n())) {
@@ -187,7 +195,10 @@ TrajectoryData read_csv(const fs::path& traj, const Scenario& sc, const char* he
 }  // namespace
 
 TrajectoryData read_trajectory(const fs::path& file, const Scenario& sc) {
-  return file.extension() == ".bin" ? read_bin(file, sc) : read_csv(file, sc);
+  if (file.extension() == ".bin") return read_bin(file, sc);
+  // A team with a unicycle robot has the heading column (a file without it is refused, located).
+  if (sc.has_unicycles()) return read_csv(file, sc, kTrajectoryYawHeader, 12);
+  return read_csv(file, sc);
 }
 
 TrajectoryData read_targets(const fs::path& file, const Scenario& sc) { return read_csv(file, sc, kTargetsHeader, 5); }

@@ -69,7 +69,9 @@ Recorder::Recorder(const Model& m, fs::path dir, int threads) : dir_(std::move(d
       const std::string head = trajectory_bin_header(m.formation.n);
       put(traj_, head.data(), head.size());
     } else {
-      traj_ = open_csv(file_name(RunFile::trajectory_csv), std::string(kTrajectoryHeader) + "\n");
+      turning_ = !m.turning.empty();
+      traj_ = open_csv(file_name(RunFile::trajectory_csv),
+                       std::string(turning_ ? kTrajectoryYawHeader : kTrajectoryHeader) + "\n");
     }
     sensed_ = m.scenario.sensing.present;
     metrics_ = open_csv(file_name(RunFile::metrics), std::string(sensed_ ? kMetricsSensingHeader : kMetricsHeader) + "\n");
@@ -153,7 +155,7 @@ void Recorder::on_tick(const Model& m, const State& s) {
       put(traj_, row_.data(), row_.size() * sizeof(double));
     } else {
       line_.clear();
-      append_trajectory_csv(line_, t, m.scenario, s.p_W, s.v_W, s.u);
+      append_trajectory_csv(line_, t, m.scenario, s.p_W, s.v_W, s.u, turning_ ? &s.yaw : nullptr);
       put(traj_, line_.data(), line_.size());
     }
     if (moving_) {

@@ -61,6 +61,10 @@ std::string summary_json(const Model& m, const Summary& s) {
   j["assumption1"] = check["assumption1"];
   j["condition13"] = check["condition13"];
   j["condition14"] = check["condition14"];
+  if (!m.turning.empty()) {
+    // Teams with unicycle robots only: how often wheels slid sideways (events.csv `skid`).
+    j["skids"] = s.skids;
+  }
   if (m.moving) {
     // Moving leaders only: every error figure above is against p*(t) (targets.csv).
     j["moving_leaders"] = {{"kind", sc.maneuver.present ? "maneuver" : "paths"},

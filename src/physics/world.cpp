@@ -110,8 +110,16 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     if (dynamic) {
       body->setActivationState(DISABLE_DEACTIVATION);  // a resting follower must still obey
       body->setLinearFactor(planar ? btVector3(1, 1, 0) : btVector3(1, 1, 1));
-      body->setAngularFactor(btVector3(0, 0, 0));
-      body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);  // no rotation
+      // Omni robots never turn; a unicycle turns about z alone (its drive sets the yaw rate).
+      const bool turns = planar && spec.dynamics == DynamicsKind::unicycle;
+      body->setAngularFactor(turns ? btVector3(0, 0, 1) : btVector3(0, 0, 0));
+      body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);  // no gyroscopic terms
+      if (turns && spec.heading) {
+        start.setRotation(btQuaternion(btVector3(0, 0, 1), std::atan2(spec.heading->y(), spec.heading->x())));
+        body->setWorldTransform(start);
+        body->setInterpolationWorldTransform(start);
+        body->updateInertiaTensor();
+      }
       body->setCcdMotionThreshold(bound * 0.5);  // fast motion near T must not tunnel
       body->setCcdSweptSphereRadius(bound * 0.5);
       if (v_W[i] != Vec3::Zero()) body->setLinearVelocity(bt(v_W[i]));

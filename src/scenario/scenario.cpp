@@ -47,6 +47,7 @@ const char* to_string(BodyKind k) {
 const char* to_string(DynamicsKind k) {
   switch (k) {
     case DynamicsKind::omni: return "omni";
+    case DynamicsKind::unicycle: return "unicycle";
   }
   return "omni";
 }
@@ -157,6 +158,13 @@ double BodyShape::bounding_radius(int dimension) const {
     case Shape::mesh: return mesh ? mesh->bounding_radius(dimension) : radius;
   }
   return radius;
+}
+
+bool Scenario::has_unicycles() const {
+  for (int i = 0; i < n(); ++i) {
+    if (robots[i].dynamics == DynamicsKind::unicycle && body_of(i) == BodyKind::dynamic) return true;
+  }
+  return false;
 }
 
 bool Scenario::uniform_bodies() const {
@@ -698,7 +706,7 @@ void read_controller(const Context& ctx, const YNode& n, Scenario& sc) {
 void read_sensing(const Context& ctx, const YNode& n, Scenario& sc) {
   const MapReader m(ctx, n, "sensing",
                     {"noise", "bias_deg", "dropout", "latency", "range", "fov_deg", "occlusion",
-                     "switching", "min_neighbours"});
+                     "switching", "min_neighbours", "frame", "compass"});
   SensingSpec& s = sc.sensing;
   s.present = true;
   if (const YNode nz = m.optional("noise")) {
@@ -747,6 +755,24 @@ void read_sensing(const Context& ctx, const YNode& n, Scenario& sc) {
   if (const YNode mn = m.optional("min_neighbours")) {
     const long v = as_integer(ctx, mn, "sensing.min_neighbours");
     s.min_neighbours = static_cast<int>(std::clamp<long>(v, 0, 1L << 30));
+  }
+  if (const YNode fr = m.optional("frame")) {
+    ctx.note(fr, "sensing.frame");
+    const std::string k = as_string(ctx, fr, "sensing.frame");
+    if (k == to_string(Frame::world)) {
+      s.frame = Frame::world;
+    } else if (k == to_string(Frame::body)) {
+      s.frame = Frame::body;
+    } else {
+      ctx.fail(fr, "sensing.frame", "expected world or body, got " + quoted(k));
+    }
+  }
+  if (const YNode c = m.optional("compass")) {
+    ctx.note(c, "sensing.compass");
+    const MapReader cm(ctx, c, "sensing.compass", {"bias_deg", "sigma_deg", "drift_deg_s"});
+    s.compass.bias_deg = number_or(ctx, cm, "bias_deg", 0);
+    s.compass.sigma_deg = number_or(ctx, cm, "sigma_deg", 0);
+    s.compass.drift_deg_s = number_or(ctx, cm, "drift_deg_s", 0);
   }
 }
 
@@ -924,6 +950,24 @@ void read_maneuver(const Context& ctx, const YNode& n, Scenario& sc) {
   if (const YNode u = m.optional("until")) mv.until = as_number_or_inf(ctx, u, m.path("until"));
 }
 
+// robots[].dynamics' fields of kind unicycle (refused for other kinds, located).
+void read_unicycle(const Context& ctx, const MapReader& dm, RobotSpec& r) {
+  UnicycleSpec& u = r.unicycle;
+  for (const char* key : {"offset", "max_speed", "max_turn_rate", "friction", "max_torque"}) {
+    const YNode v = dm.optional(key);
+    if (!v) continue;
+    if (r.dynamics != DynamicsKind::unicycle) {
+      ctx.fail(v, dm.path(key), std::string(key) + " is a field of kind: unicycle, not of kind: " + to_string(r.dynamics));
+    }
+    const std::string path = dm.path(key);
+    if (std::string_view(key) == "offset") u.offset = as_number(ctx, v, path);
+    if (std::string_view(key) == "max_speed") u.max_speed = as_number_or_inf(ctx, v, path);
+    if (std::string_view(key) == "max_turn_rate") u.max_turn_rate = as_number_or_inf(ctx, v, path);
+    if (std::string_view(key) == "friction") u.friction = as_number_or_inf(ctx, v, path);
+    if (std::string_view(key) == "max_torque") u.max_torque = as_number_or_inf(ctx, v, path);
+  }
+}
+
 RobotSpec read_robot(const Context& ctx, const YNode& n, std::size_t idx, int d) {
   const std::string fallback = "robots[" + std::to_string(idx) + "]";
   if (!n.is_map()) ctx.fail(n, fallback, std::string("expected a robot map, got ") + kind_name(n));
@@ -1004,7 +1048,8 @@ RobotSpec read_robot(const Context& ctx, const YNode& n, std::size_t idx, int d)
   }
   if (const YNode ms = m.optional("max_speed")) r.max_speed = as_number_or_inf(ctx, ms, m.path("max_speed"));
   if (const YNode dy = m.optional("dynamics")) {
-    const MapReader dm(ctx, dy, m.path("dynamics"), {"kind"});
+    const MapReader dm(ctx, dy, m.path("dynamics"),
+                       {"kind", "offset", "max_speed", "max_turn_rate", "friction", "max_torque"});
     const YNode k = dm.required("kind");
     const std::string kind = as_string(ctx, k, dm.path("kind"));
     bool known = false;
@@ -1017,6 +1062,7 @@ RobotSpec read_robot(const Context& ctx, const YNode& n, std::size_t idx, int d)
       }
     }
     if (!known) ctx.fail(k, dm.path("kind"), "unknown dynamics kind " + quoted(kind) + "; expected one of: " + names);
+    read_unicycle(ctx, dm, r);
   }
   if (const YNode me = m.optional("mesh")) {
     ctx.note(me, m.path("mesh"));
@@ -1384,7 +1430,15 @@ std::string scenario_yaml(const Scenario& sc) {
     if (std::isfinite(r.max_speed)) y << YAML::Key << "max_speed" << YAML::Value << r.max_speed;
     if (r.dynamics != DynamicsKind::omni) {  // the default is not written (scenario.yaml as before)
       y << YAML::Key << "dynamics" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "kind"
-        << YAML::Value << to_string(r.dynamics) << YAML::EndMap;
+        << YAML::Value << to_string(r.dynamics);
+      if (r.dynamics == DynamicsKind::unicycle) {
+        const UnicycleSpec& u = r.unicycle;
+        y << YAML::Key << "offset" << YAML::Value << u.offset << YAML::Key << "max_speed" << YAML::Value
+          << u.max_speed << YAML::Key << "max_turn_rate" << YAML::Value << u.max_turn_rate << YAML::Key
+          << "friction" << YAML::Value << u.friction;
+        if (u.max_torque) y << YAML::Key << "max_torque" << YAML::Value << *u.max_torque;
+      }
+      y << YAML::EndMap;
     }
     // Body fields only when given: runs that use none keep a byte-identical scenario.yaml.
     if (r.body) y << YAML::Key << "body" << YAML::Value << to_string(*r.body);
@@ -1461,7 +1515,14 @@ std::string scenario_yaml(const Scenario& sc) {
       << YAML::Value << YAML::Flow << YAML::BeginSeq << se.range_min << se.range_max << YAML::EndSeq
       << YAML::Key << "fov_deg" << YAML::Value << se.fov_deg << YAML::Key << "occlusion" << YAML::Value
       << se.occlusion << YAML::Key << "switching" << YAML::Value << to_string(se.switching) << YAML::Key
-      << "min_neighbours" << YAML::Value << se.min_neighbours << YAML::EndMap;
+      << "min_neighbours" << YAML::Value << se.min_neighbours;
+    if (se.frame != Frame::world) {  // written when not the default (scenario.yaml as before)
+      y << YAML::Key << "frame" << YAML::Value << to_string(se.frame) << YAML::Key << "compass" << YAML::Value
+        << YAML::Flow << YAML::BeginMap << YAML::Key << "bias_deg" << YAML::Value << se.compass.bias_deg
+        << YAML::Key << "sigma_deg" << YAML::Value << se.compass.sigma_deg << YAML::Key << "drift_deg_s"
+        << YAML::Value << se.compass.drift_deg_s << YAML::EndMap;
+    }
+    y << YAML::EndMap;
   }
   if (!sc.disturbances.empty()) {
     y << YAML::Key << "disturbances" << YAML::Value << YAML::BeginSeq;

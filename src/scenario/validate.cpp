@@ -106,6 +106,18 @@ void check_controller(const Checker& ck, const Scenario& sc) {
 
 void check_sensing(const Checker& ck, const Scenario& sc) {
   const SensingSpec& s = sc.sensing;
+  const SensingSpec::Compass& c = s.compass;
+  if (!c.perfect() && s.frame != Frame::body) {
+    ck.fail("sensing.compass", "a compass turns body-frame readings: it needs sensing.frame: body");
+  }
+  ck.finite("sensing.compass.bias_deg", c.bias_deg);
+  if (!(std::abs(c.bias_deg) <= 180)) ck.fail("sensing.compass.bias_deg", "must be within [-180, 180] degrees, got " + fmt_num(c.bias_deg));
+  ck.finite("sensing.compass.sigma_deg", c.sigma_deg);
+  if (!(c.sigma_deg >= 0 && c.sigma_deg <= 180)) {
+    ck.fail("sensing.compass.sigma_deg", "must be within [0, 180] degrees, got " + fmt_num(c.sigma_deg));
+  }
+  ck.finite("sensing.compass.drift_deg_s", c.drift_deg_s);
+  if (!(std::abs(c.drift_deg_s) <= 1e6)) ck.fail("sensing.compass.drift_deg_s", "must be within [-1e6, 1e6] deg/s, got " + fmt_num(c.drift_deg_s));
   for (const NoiseParam& p : noise_model(s.noise).params) {
     const std::string path = std::string("sensing.noise.") + p.key;
     const double v = s.*p.value;
@@ -359,6 +371,26 @@ void check_maneuver(const Checker& ck, const Scenario& sc) {
   }
 }
 
+// dynamics: {kind: unicycle}: a differential-drive follower in the plane.
+void check_unicycle(const Checker& ck, const Scenario& sc, int k) {
+  const RobotSpec& r = sc.robots[k];
+  const std::string base = "robots." + r.name + ".dynamics";
+  if (sc.dimension != 2) ck.fail(base + ".kind", "a unicycle drives in the plane: it needs dimension: 2");
+  if (r.role == Role::leader) {
+    ck.fail(base + ".kind", "a unicycle is a follower's drive (leaders are placed on their paths)");
+  }
+  if (sc.body_of(k) != BodyKind::dynamic) ck.fail(base + ".kind", "a unicycle needs body: dynamic (its drive moves it)");
+  const UnicycleSpec& u = r.unicycle;
+  ck.positive(base + ".offset", u.offset, kMaxRadius, kMinRobotRadius);
+  auto cap = [&](const char* key, double v) {
+    if (!(std::isinf(v) && v > 0)) ck.positive(base + "." + key, v, kMaxMagnitude, kMinMagnitude);
+  };
+  cap("max_speed", u.max_speed);
+  cap("max_turn_rate", u.max_turn_rate);
+  cap("friction", u.friction);
+  if (u.max_torque) cap("max_torque", *u.max_torque);
+}
+
 void check_robot(const Checker& ck, const Scenario& sc, int k) {
   const RobotSpec& r = sc.robots[k];
   const std::string base = "robots." + r.name;
@@ -393,6 +425,7 @@ void check_robot(const Checker& ck, const Scenario& sc, int k) {
     ck.fail(base + ".heading", "a heading needs a non-zero direction");
   }
   if (!(std::isinf(r.max_speed) && r.max_speed > 0)) ck.positive(base + ".max_speed", r.max_speed, kMaxMagnitude, kMinMagnitude);
+  if (r.dynamics == DynamicsKind::unicycle) check_unicycle(ck, sc, k);
 }
 
 // Two bodies closer than the sum of their bounding radii overlap; two points that coincide

@@ -6,6 +6,7 @@
 #include <functional>
 #include <numbers>
 
+#include "bfsim/sensing/compass.hpp"
 #include "bfsim/sensing/noise.hpp"
 #include "bfsim/sensing/sensor.hpp"
 
@@ -53,6 +54,11 @@ double lambda_min_for_edges(const Formation& f, const std::vector<std::pair<int,
 CameraSensor::CameraSensor(const Scenario& sc, const Formation& f)
     : spec_(sc.sensing), d_(sc.dimension), tick_(sc.controller.tick), p_star_(f.p_star_W) {
   for (const RobotSpec& r : sc.robots) heading_.push_back(r.heading ? r.heading->normalized() : Vec3::UnitX());
+  for (int i = 0; i < sc.n(); ++i) {
+    if (sc.dimension == 2 && sc.robots[i].dynamics == DynamicsKind::unicycle && sc.body_of(i) == BodyKind::dynamic) {
+      turning_.push_back(i);
+    }
+  }
   cos_half_fov_ = spec_.fov_deg >= 360 ? -2.0 : std::cos(spec_.fov_deg / 2 * kDeg);
   latency_ticks_ = std::lround(spec_.latency / tick_);
   nonunique_threshold_ = f.uniqueness.threshold;
@@ -66,16 +72,23 @@ SensorState CameraSensor::initial_state(const Formation& f) const {
   return st;
 }
 
-SenseReason CameraSensor::in_view(int i, int j, const std::vector<Vec3>& p) const {
-  return in_view(i, p[j] - p[i], (p[j] - p[i]).norm());
+const std::vector<Vec3>& CameraSensor::axes_now(const SenseInput& in, SenseOutput& out) const {
+  if (turning_.empty() || !in.yaw || cos_half_fov_ <= -1.5) return heading_;
+  out.axis_scratch = heading_;
+  for (const int i : turning_) out.axis_scratch[i] = Vec3(std::cos((*in.yaw)[i]), std::sin((*in.yaw)[i]), 0);
+  return out.axis_scratch;
 }
 
-SenseReason CameraSensor::in_view(int i, const Vec3& e, double dist) const {
+SenseReason CameraSensor::in_view(int i, int j, const std::vector<Vec3>& p, const std::vector<Vec3>& axes) const {
+  return in_view(i, p[j] - p[i], (p[j] - p[i]).norm(), axes);
+}
+
+SenseReason CameraSensor::in_view(int i, const Vec3& e, double dist, const std::vector<Vec3>& axes) const {
   if (dist < spec_.range_min || dist > spec_.range_max) return SenseReason::range;
   if (cos_half_fov_ > -1.5 && dist > 0) {
     // Just inside the edge of the field of view counts as inside: cos compared with a tolerance
     // of a few ulps so that an edge exactly on the boundary is seen.
-    if (heading_[i].dot(e) / dist < cos_half_fov_ - 1e-15) return SenseReason::fov;
+    if (axes[i].dot(e) / dist < cos_half_fov_ - 1e-15) return SenseReason::fov;
   }
   return SenseReason::visible;
 }
@@ -91,9 +104,9 @@ SenseReason CameraSensor::line_of_sight(int i, int j, const std::vector<Vec3>& p
   return hidden ? SenseReason::occluded : SenseReason::visible;
 }
 
-SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world,
-                                   std::uint8_t* los, int lane) const {
-  const SenseReason why = in_view(i, j, p);
+SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, const std::vector<Vec3>& axes,
+                                   const WorldQuery* world, std::uint8_t* los, int lane) const {
+  const SenseReason why = in_view(i, j, p, axes);
   if (why != SenseReason::visible || !spec_.occlusion || !world) return why;
   return line_of_sight(i, j, p, *world, los, lane);
 }
@@ -102,6 +115,7 @@ void CameraSensor::classify_slots(const Formation& f, const SenseInput& in, Sens
                                   std::size_t s0, std::size_t s1, int lane,
                                   std::vector<std::size_t>& deferred) const {
   const std::vector<Vec3>& p = *in.p_W;
+  const std::vector<Vec3>& axes = turning_.empty() ? heading_ : out.axis_scratch;  // axes_now(), by sense()
   const bool exact = exact_;
   const bool occlusion = spec_.occlusion && in.world;
   for (std::size_t s = s0; s < s1; ++s) {
@@ -113,7 +127,7 @@ void CameraSensor::classify_slots(const Formation& f, const SenseInput& in, Sens
       EdgeSense& it = items[k];
       const Vec3 e = p[j] - p[i];
       const double dist = e.norm();  // [m]
-      it.why = in_view(i, e, dist);
+      it.why = in_view(i, e, dist, axes);
       it.pending = false;
       if (it.why == SenseReason::visible && occlusion) {
         const int sj = f.follower_slot[j];
@@ -173,6 +187,9 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
   // Without noise and bias, perturb() draws nothing and returns the true bearing renormalised:
   // the same value, computed here without its branches.
   const bool exact = exact_;
+  const std::vector<Vec3>& axes = axes_now(in, out);
+  if (!turning_.empty() && &axes != &out.axis_scratch) out.axis_scratch = heading_;  // classify_slots reads it
+  const bool body_frame = spec_.frame == Frame::body;
   // Readings go straight into the output rows (their capacity is kept from tick to tick), or,
   // with latency, into the newest entry of the delay line.
   std::vector<std::vector<Measurement>>* fresh = &out.measured;
@@ -218,6 +235,9 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
       const auto& nbs = f.neighbors[i];
       now.clear();
       auto& row = (*fresh)[s];
+      // A body-frame camera: its readings reach the law through the robot's compass, turned by
+      // the compass error (compass.hpp); exactly 0 with a perfect compass.
+      const double compass = body_frame ? compass_error(spec_.compass, in.t, rng) : 0.0;
       // The graph's edges come first in every row, in their order, with their g*: a row that
       // already holds them (every tick but the first, as IdealBearingSensor's) gets its
       // readings written in place; switched-in edges follow.
@@ -248,6 +268,7 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
         }
         ++out.readings;
         raw.emplace_back(std::min(i, j), std::max(i, j));
+        if (compass != 0) g = *Bearing::from_unit(rotate_z(g->g(), compass).normalized());
         return g;
       };
       const EdgeSense* items = out.edge_scratch.data() + offset[s];
@@ -281,7 +302,7 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
         std::sort(cand.begin(), cand.end());
         for (const auto& [dist, j] : cand) {
           if (visible >= spec_.min_neighbours) break;
-          if (classify(i, j, p, in.world, nullptr) != SenseReason::visible) continue;
+          if (classify(i, j, p, axes, in.world, nullptr) != SenseReason::visible) continue;
           const auto g_star = Bearing::between(p_star_[i], p_star_[j]);
           const auto truth = Bearing::between(p[i], p[j]);
           if (!g_star || !truth) continue;

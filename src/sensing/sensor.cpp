@@ -52,8 +52,6 @@ void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorS
   }
 }
 
-const char* to_string(Frame fr) { return fr == Frame::body ? "body" : "world"; }
-
 Bearing body_to_world(const Bearing& g_B, const Mat3& R_WB) {
   // Renormalised against rounding; from_unit() fails only for an R_WB that sends g_B to zero.
   const std::optional<Bearing> g = Bearing::from_unit((R_WB * g_B.g()).normalized());

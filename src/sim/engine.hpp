@@ -21,6 +21,11 @@ inline void require_own_model(const Model& m, const State& s, const char* caller
   if (s.model_id() != m.id) [[unlikely]] refuse_other_model(m, s, caller);
 }
 
+// After a world is built from a State's positions and velocities: its unicycle bodies take the
+// State's yaw and yaw rate (a restored or copied State; at t = 0 they are the world's own).
+struct Engine;
+void restore_turning(const Model& m, const State& s, Engine& e);
+
 struct Engine {
   Engine(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W)
       : world(sc, p_W, v_W), monitor(sc, p_W) {}
@@ -41,6 +46,7 @@ struct Engine {
 struct PhysicsFrame {
   long step = 0;              // physics steps taken
   std::vector<Vec3> p_W, v_W;  // [m], [m/s] after them
+  std::vector<double> yaw, yaw_rate;  // [rad], [rad/s] after them (change for unicycles only)
   double impulse = 0;         // [N s] State::disturbance_impulse after them
 };
 
@@ -55,9 +61,9 @@ struct Stages {
   // leaders, Bullet; p_W, v_W and impulse become those one step later (the State's own vectors in
   // physics_step, a PhysicsFrame's on the worker).
   static void physics(const Model& m, State& s, long step, std::vector<Vec3>& p_W, std::vector<Vec3>& v_W,
-                      double& impulse);
+                      std::vector<double>& yaw, std::vector<double>& yaw_rate, double& impulse);
   static void physics(const Model& m, State& s, PhysicsFrame& f) {
-    physics(m, s, f.step, f.p_W, f.v_W, f.impulse);
+    physics(m, s, f.step, f.p_W, f.v_W, f.yaw, f.yaw_rate, f.impulse);
     ++f.step;
   }
   // After a period's physics steps on the worker, with occlusion: the line-of-sight grid of the
@@ -65,16 +71,24 @@ struct Stages {
   // grid: it depends on the bodies' positions only).
   static void prepare_sensing(const Model& m, State& s);
   // The frame a worker starts from: the State's own values.
-  static void begin(const State& s, PhysicsFrame& f) {
+  static void begin(const Model& m, const State& s, PhysicsFrame& f) {
     f.step = s.step;
     f.p_W.resize(s.p_W.size());
     f.v_W = s.v_W;
+    if (!m.turning.empty()) {  // only unicycles turn; an omni team copies nothing more
+      f.yaw = s.yaw;
+      f.yaw_rate = s.yaw_rate;
+    }
     f.impulse = s.disturbance_impulse;
   }
   // The State takes the frame's values.
   static void commit(const Model& m, State& s, PhysicsFrame& f) {
     s.p_W.swap(f.p_W);
     s.v_W.swap(f.v_W);
+    if (!m.turning.empty()) {
+      s.yaw.swap(f.yaw);
+      s.yaw_rate.swap(f.yaw_rate);
+    }
     s.step = f.step;
     s.t = static_cast<double>(s.step) * m.scenario.physics.step;
     s.disturbance_impulse = f.impulse;

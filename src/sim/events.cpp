@@ -12,6 +12,7 @@ std::string_view to_string(EventKind k) {
     case EventKind::motor_released: return "motor_released";
     case EventKind::bearing_undefined: return "bearing_undefined";
     case EventKind::numerical_failure: return "numerical_failure";
+    case EventKind::skid: return "skid";
   }
   return "unknown";
 }

@@ -170,7 +170,7 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
     bool sane = motion_is_sane(m, s);
     const bool overlap = worker && k < m.ticks && sane;
     if (overlap) {
-      detail::Stages::begin(s, next);
+      detail::Stages::begin(m, s, next);
       worker->start(physics_job);
     }
     detail::Stages::monitor(m, s);
@@ -205,6 +205,7 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
       if (e.kind == EventKind::contact) ++sum.contacts;
       if (e.kind == EventKind::motor_saturated) ++sum.saturation_events;
       if (e.kind == EventKind::bearing_undefined) ++sum.bearing_undefined;
+      if (e.kind == EventKind::skid) ++sum.skids;
     }
     if (u_norm > sum.max_control_norm) {
       sum.max_control_norm = u_norm;

@@ -54,12 +54,18 @@ State::State(const Model& m) : rng(m.scenario.seed), model_id_(m.id) {
   v_cmd_W.assign(n, Vec3::Zero());
   saturated.assign(n, false);
   saturated_now_.assign(n, false);
+  yaw_rate.assign(n, 0.0);
+  skidding.assign(n, false);
+  skidding_now_.assign(n, false);
   force_W_.assign(n, Vec3::Zero());
   sensor = m.sensor->initial_state(m.formation);
 }
 
 detail::Engine& engine(const Model& m, State& s) {
-  if (!s.engine_.ptr) s.engine_.ptr = std::make_shared<detail::Engine>(m.scenario, s.p_W, s.v_W);
+  if (!s.engine_.ptr) {
+    s.engine_.ptr = std::make_shared<detail::Engine>(m.scenario, s.p_W, s.v_W);
+    detail::restore_turning(m, s, *s.engine_.ptr);
+  }
   return *s.engine_.ptr;
 }
 

@@ -45,6 +45,7 @@ void detail::Stages::command(const Model& m, State& s, SideThread* side) {
   in.t = t;
   in.p_W = &s.p_W;
   in.world = &eng.world;
+  in.yaw = &s.yaw;
   in.side = side;
   m.sensor->sense(f, in, s.sensor, s.rng, s.sensed_);
   express_in_world(s.sensed_);  // the laws take world-frame bearings
@@ -80,6 +81,16 @@ void detail::Stages::command(const Model& m, State& s, SideThread* side) {
     }
     s.saturated[i] = s.saturated_now_[i];
     s.saturated_now_[i] = false;
+  }
+  // Unicycles whose wheels started to slide sideways during that period (value: the axle's
+  // sideways speed now [m/s]).
+  for (int i : m.turning) {
+    if (s.skidding_now_[i] && !s.skidding[i]) {
+      const double n_dot_v = -std::sin(s.yaw[i]) * s.v_W[i].x() + std::cos(s.yaw[i]) * s.v_W[i].y();
+      s.events.push_back({t, EventKind::skid, i, -1, n_dot_v - m.unicycles[i].offset * s.yaw_rate[i]});
+    }
+    s.skidding[i] = s.skidding_now_[i];
+    s.skidding_now_[i] = false;
   }
 }
 
@@ -158,14 +169,31 @@ void add_disturbances(const Model& m, RandomStreams& rng, std::vector<Vec3>& for
 }  // namespace
 
 void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Vec3>& p_W,
-                             std::vector<Vec3>& v_W, double& impulse) {
+                             std::vector<Vec3>& v_W, std::vector<double>& yaw, std::vector<double>& yaw_rate,
+                             double& impulse) {
   detail::Engine& eng = engine(m, s);
   const int n = m.formation.n;
   const double dt = m.scenario.physics.step;
   for (int i : m.driven) {
-    const MotorOutput out = plant_drive(m.dynamics[i], m.motors[i], s.v_cmd_W[i], {v_W[i], s.yaw[i]});
-    s.force_W_[i] = out.force_W;
-    if (out.saturated) s.saturated_now_[i] = true;
+    switch (m.dynamics[i]) {
+      case DynamicsKind::omni: {
+        const MotorOutput out = plant_drive(m.motors[i], s.v_cmd_W[i], {v_W[i], yaw[i]});
+        s.force_W_[i] = out.force_W;
+        if (out.saturated) s.saturated_now_[i] = true;
+        break;
+      }
+      case DynamicsKind::unicycle: {
+        // The wheel controller maps the held command at this step's heading, the drive tracks it.
+        const unicycle::Params& up = m.unicycles[i];
+        const unicycle::Wheels target = unicycle::map_si(up, s.v_cmd_W[i], yaw[i], dt);
+        const unicycle::DriveOutput out = unicycle::drive(up, m.motors[i], target, {v_W[i], yaw[i], yaw_rate[i]}, dt);
+        s.force_W_[i] = out.force_W;
+        eng.world.set_yaw_rate(i, out.w);
+        if (out.saturated) s.saturated_now_[i] = true;
+        if (out.skidding) s.skidding_now_[i] = true;
+        break;
+      }
+    }
   }
   if (!m.scenario.disturbances.empty()) {
     add_disturbances(m, s.rng, s.force_W_, impulse, step, dt);
@@ -182,6 +210,17 @@ void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Ve
     p_W[i] = eng.world.position(i);
     v_W[i] = eng.world.velocity(i);
   }
+  for (int i : m.turning) {
+    yaw[i] = eng.world.yaw(i);
+    yaw_rate[i] = eng.world.yaw_rate(i);
+  }
+}
+
+void detail::restore_turning(const Model& m, const State& s, Engine& e) {
+  for (int i : m.turning) {
+    e.world.set_yaw(i, s.yaw[i]);
+    e.world.set_yaw_rate(i, s.yaw_rate[i]);
+  }
 }
 
 void detail::Stages::prepare_sensing(const Model& m, State& s) {
@@ -190,7 +229,7 @@ void detail::Stages::prepare_sensing(const Model& m, State& s) {
 
 void physics_step(const Model& m, State& s) {
   detail::require_own_model(m, s, "physics_step");
-  detail::Stages::physics(m, s, s.step, s.p_W, s.v_W, s.disturbance_impulse);
+  detail::Stages::physics(m, s, s.step, s.p_W, s.v_W, s.yaw, s.yaw_rate, s.disturbance_impulse);
   ++s.step;
   s.t = static_cast<double>(s.step) * m.scenario.physics.step;
 }

@@ -24,7 +24,7 @@ TEST_CASE("the omni plant commands S u capped at max_speed and drives with the v
   CHECK(v.norm() == Approx(0.5).epsilon(1e-15));
   CHECK((v.normalized() - Vec3(0.6, -0.2, 0).normalized()).norm() < 1e-15);
   const PlantState st{Vec3(0.1, 0, 0), 0.7};
-  const MotorOutput a = plant_drive(p.kind, motor, v, st);
+  const MotorOutput a = plant_drive(motor, v, st);
   const MotorOutput b = motor_force(motor, v, st.v_W);
   CHECK(a.force_W == b.force_W);
   CHECK(a.saturated == b.saturated);
@@ -51,7 +51,7 @@ TEST_CASE("dynamics: {kind: omni} is the default robot; an unknown kind is a loc
     FAIL("accepted dynamics kind warp");
   } catch (const InputError& e) {
     CHECK(std::string(e.what()) ==
-          "c.yaml:24:97: robots.F1.dynamics.kind: unknown dynamics kind 'warp'; expected one of: omni");
+          "c.yaml:24:97: robots.F1.dynamics.kind: unknown dynamics kind 'warp'; expected one of: omni, unicycle");
   }
 }
 

@@ -17,6 +17,7 @@ enum class Stream : int {
   sensor_dropout,    // missing readings
   disturbance,       // random external forces
   user,              // for users' own laws and sensor models
+  compass,           // heading-estimate noise (sensing.compass.sigma_deg)
   count
 };
 

@@ -22,6 +22,8 @@ namespace bfsim {
 inline constexpr char kTrajectoryMagic[9] = "BFSIMTR1";
 inline constexpr int kTrajectoryFields = 9;
 inline constexpr const char* kTrajectoryHeader = "t,robot,x,y,z,vx,vy,vz,ux,uy,uz";
+// Runs with a unicycle robot: trajectory.csv gains its heading, `yaw` [rad] (every robot's row).
+inline constexpr const char* kTrajectoryYawHeader = "t,robot,x,y,z,vx,vy,vz,ux,uy,uz,yaw";
 inline constexpr const char* kMetricsHeader = "t,error,min_separation,min_clearance";
 inline constexpr const char* kEventsHeader = "t,kind,robot_a,robot_b,value";
 // Runs with a sensing block: metrics.csv gains three columns, and sensing.csv logs visibility.
@@ -35,7 +37,8 @@ inline constexpr const char* kTargetsHeader = "t,robot,x,y,z";
 void put_number(std::string& out, double v);  // shortest round-trip text; -0 and non-finite as 0
 // One CSV row per robot at time t.
 void append_trajectory_csv(std::string& out, double t, const Scenario& sc, const std::vector<Vec3>& p_W,
-                           const std::vector<Vec3>& v_W, const std::vector<Vec3>& u);
+                           const std::vector<Vec3>& v_W, const std::vector<Vec3>& u,
+                           const std::vector<double>* yaw = nullptr);
 // One binary record (t, then 9 values per robot).
 void append_trajectory_bin(std::vector<double>& out, double t, const std::vector<Vec3>& p_W,
                            const std::vector<Vec3>& v_W, const std::vector<Vec3>& u);
@@ -47,6 +50,7 @@ void append_targets_csv(std::string& out, double t, const Scenario& sc, const st
 struct TrajectoryData {
   std::vector<double> t;               // [s] recorded times, increasing
   std::vector<std::vector<Vec3>> p_W;  // [record][robot] positions
+  std::vector<std::vector<double>> yaw;  // [record][robot] headings [rad]: runs with a unicycle (CSV)
   int last_line = 0;                   // where the last record is: its line (CSV), its number (binary)
 };
 // Both formats get the same checks: header, robot count and order, finite numbers, increasing

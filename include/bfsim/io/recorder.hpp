@@ -62,6 +62,7 @@ class Recorder {
   bool binary_ = false;
   bool sensed_ = false;  // the run has a sensing block
   bool moving_ = false;  // some leader moves: targets.csv
+  bool turning_ = false;  // a unicycle robot: trajectory.csv has the yaw column
   bool finished_ = false;
   // scenario.yaml's text, emitted beside the run for big teams (yaml-cpp's emitter: ~0.25 s at
   // 10 000 robots, which the first tick would otherwise wait for); written by finish().

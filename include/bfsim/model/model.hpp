@@ -45,6 +45,10 @@ struct Model {
   std::vector<DynamicsKind> dynamics;  // per robot: plants[i].kind, packed for the physics steps
   std::vector<MotorSpec> motors;  // per robot: its drive (used by dynamic bodies)
   std::vector<int> driven;        // robots with a velocity motor: the dynamic bodies
+  // Unicycle robots (dynamics: unicycle, dynamic bodies): their indices, and their drives'
+  // parameters by robot index (empty when the team has none, so omni teams pay nothing).
+  std::vector<int> turning;
+  std::vector<unicycle::Params> unicycles;
   long steps_per_tick = 1;        // physics steps per control tick
   long ticks = 0;                 // control ticks after t = 0; the run records ticks 0..ticks
   long tick_at_T = -1;            // first tick with t >= T, or -1 if the run ends before T

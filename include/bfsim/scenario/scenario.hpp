@@ -28,15 +28,29 @@ enum class BodyKind { static_body, kinematic, dynamic };
 enum class Shape { sphere, cylinder, box, mesh };
 // A follower's dynamics (its plant, physics/dynamics.hpp): how its drive turns u_i into motion.
 // omni: the paper's p_i' = S_i u_i on a force-limited omnidirectional velocity motor (default).
+// unicycle: a differential-drive robot (d = 2) driven through the single-integrator-to-unicycle
+//   map (physics/unicycle.hpp); its body turns about z, its wheels resist sideways motion.
 // A new kind: its enumerator here and in kDynamicsKinds (the names the reader accepts), its two
 // cases in physics/dynamics.hpp, and its own file src/physics/<kind>.cpp.
-enum class DynamicsKind : std::uint8_t { omni };
-inline constexpr DynamicsKind kDynamicsKinds[] = {DynamicsKind::omni};
+enum class DynamicsKind : std::uint8_t { omni, unicycle };
+inline constexpr DynamicsKind kDynamicsKinds[] = {DynamicsKind::omni, DynamicsKind::unicycle};
+
+// robots[].dynamics of kind unicycle (README "Differential-drive robots"). The robot's position
+// (its body's centre: start, target, bearings, errors, clearance) is its controlled point, `offset`
+// ahead of the wheel axle; the axle's sideways speed is what the wheels' friction resists.
+struct UnicycleSpec {
+  double offset = 0.05;  // [m] axle to controlled point, > 0
+  double max_speed = std::numeric_limits<double>::infinity();      // [m/s] |forward speed| of the axle
+  double max_turn_rate = std::numeric_limits<double>::infinity();  // [rad/s] |yaw rate|
+  double friction = 0.8;  // wheel-floor friction coefficient mu: sideways force <= mu m g (g = 9.81)
+  // [N m] turning torque limit; default max_force x the body's radius (wheels at its rim)
+  std::optional<double> max_torque;
+};
 
 const char* to_string(Role r);
 const char* to_string(BodyKind k);  // static | kinematic | dynamic
 const char* to_string(Shape s);     // sphere | cylinder | box | mesh
-const char* to_string(DynamicsKind k);  // omni
+const char* to_string(DynamicsKind k);  // omni | unicycle
 
 // The built-in laws' names; controller.law may name any law in the registry (control/registry.hpp).
 inline constexpr const char* kFiniteTimeLaw = "finite_time";
@@ -94,6 +108,7 @@ struct RobotSpec {
   std::optional<Vec3> heading;   // camera axis, unit (d = 2: from `heading: DEG`); default +x
   double max_speed = std::numeric_limits<double>::infinity();  // [m/s] cap on the commanded speed
   DynamicsKind dynamics = DynamicsKind::omni;  // `dynamics: {kind: omni}` (followers)
+  UnicycleSpec unicycle;                       // dynamics: {kind: unicycle, ...}
   std::optional<double> max_force;  // [N] per axis; default physics.max_force
   std::optional<double> motor_tau;  // [s] velocity-motor time constant; default physics.motor_tau
   // Motion (optional): a leader's path; a follower's velocity at t = 0.
@@ -244,6 +259,8 @@ struct Scenario {
   double bounding_radius(int i) const;
   // Every robot has the same shape and size, and it is not a mesh (a mesh team always takes the
   // clearance monitor's exact mixed-body path).
+  // Some robot is a unicycle with a dynamic body (it turns; trajectory.csv has `yaw`).
+  bool has_unicycles() const;
   bool uniform_bodies() const;
   // shape: mesh — the robot's mesh, read once per process (scenario/mesh.hpp; throws MeshError).
   std::shared_ptr<const TriangleMesh> mesh_of(int i) const;

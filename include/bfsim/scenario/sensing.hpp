@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "bfsim/core/frame.hpp"
+
 namespace bfsim {
 
 enum class NoiseModel { none, vmf, angle, uniform };
@@ -30,6 +32,19 @@ struct SensingSpec {
   bool occlusion = false;  // another robot's body on the line of sight hides the neighbour
   Switching switching = Switching::none;  // Remark 3: gain visible neighbours when own are hidden
   int min_neighbours = 1;                 // for switching
+  // The frame the cameras read in (sensing.frame). body: each reading is taken in its robot's
+  // body frame (turned by the robot's true heading, its yaw) and turned back into the world by
+  // the robot's estimated heading (compass below) before the law sees it.
+  Frame frame = Frame::world;
+  // The robot's estimate of its own heading (sensing.compass; frame: body only):
+  //   psi_hat(t) = psi(t) + bias + drift t + N(0, sigma^2)  (a fresh draw per robot and tick,
+  // stream `compass`). Perfect by default: then frame: body gives frame: world's run bit for bit.
+  struct Compass {
+    double bias_deg = 0;     // [deg]
+    double sigma_deg = 0;    // [deg] white noise per tick
+    double drift_deg_s = 0;  // [deg/s] grows linearly from t = 0
+    bool perfect() const { return bias_deg == 0 && sigma_deg == 0 && drift_deg_s == 0; }
+  } compass;
 
   bool present = false;  // the scenario has a sensing block (outputs gain the sensing columns)
 };

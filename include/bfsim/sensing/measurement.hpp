@@ -7,14 +7,14 @@
 #include <optional>
 
 #include "bfsim/core/bearing.hpp"
+#include "bfsim/core/frame.hpp"
 
 namespace bfsim {
 
-// The frame a measured bearing is expressed in. The laws use the world frame; a body-mounted
-// camera reads in its robot's frame, and express_in_world() (sensing/sensor.hpp) turns such
-// readings back by the robot's estimated attitude before the law sees them.
-enum class Frame : std::uint8_t { world, body };
-const char* to_string(Frame fr);  // world | body
+// Frame (core/frame.hpp): the frame a measured bearing is expressed in. The laws use the world
+// frame; a body-mounted camera reads in its robot's frame, and express_in_world()
+// (sensing/sensor.hpp) turns such readings back by the robot's estimated attitude before the law
+// sees them.
 
 struct Measurement {
   int neighbour = -1;          // robot index j

@@ -36,6 +36,9 @@ struct SenseInput {
   double t = 0;                          // [s] time of the tick
   const std::vector<Vec3>* p_W = nullptr;  // [m] every robot's position, scenario order
   const WorldQuery* world = nullptr;     // line-of-sight queries
+  // [rad] every robot's true yaw (State::yaw), or nullptr: a body-mounted camera's axis and
+  // frame turn with a unicycle robot.
+  const std::vector<double>* yaw = nullptr;
   SideThread* side = nullptr;            // a second thread, or none
 };
 
@@ -108,6 +111,7 @@ struct SenseOutput {
   std::vector<std::pair<int, int>> raw_scratch, graph_scratch;
   std::vector<std::uint8_t> los_scratch;
   std::vector<EdgeSense> edge_scratch;             // per (slot, k), slot by slot
+  std::vector<Vec3> axis_scratch;                  // per robot: the camera axis this tick
   std::vector<std::size_t> offset_scratch, deferred_scratch;
 };
 
@@ -149,12 +153,16 @@ class CameraSensor final : public SensorModel {
  private:
   // `los`: the pair's line of sight this tick, shared with the opposite robot's query (0 unknown,
   // 1 clear, 2 blocked), or nullptr.
-  SenseReason classify(int i, int j, const std::vector<Vec3>& p, const WorldQuery* world,
-                       std::uint8_t* los, int lane = 0) const;
+  SenseReason classify(int i, int j, const std::vector<Vec3>& p, const std::vector<Vec3>& axes,
+                       const WorldQuery* world, std::uint8_t* los, int lane = 0) const;
   // Range and field of view only (visible: in both).
-  SenseReason in_view(int i, int j, const std::vector<Vec3>& p) const;
+  // `axes`: every robot's camera axis this tick (axes_now()).
+  SenseReason in_view(int i, int j, const std::vector<Vec3>& p, const std::vector<Vec3>& axes) const;
   // The same given e = p[j] - p[i] [m] and dist = e.norm() [m].
-  SenseReason in_view(int i, const Vec3& e, double dist) const;
+  SenseReason in_view(int i, const Vec3& e, double dist, const std::vector<Vec3>& axes) const;
+  // The camera axes at this tick: the fixed headings, or with turning robots (unicycles) theirs
+  // turned with the body, (cos yaw, sin yaw), written into out.axis_scratch.
+  const std::vector<Vec3>& axes_now(const SenseInput& in, SenseOutput& out) const;
   // Line of sight of an edge in view (visible or occluded), as classify() decides it.
   // `memo`: the graph edge's index (WorldQuery::blocked), or -1.
   SenseReason line_of_sight(int i, int j, const std::vector<Vec3>& p, const WorldQuery& world,
@@ -170,6 +178,7 @@ class CameraSensor final : public SensorModel {
   int d_ = 2;
   double tick_ = 0;
   std::vector<Vec3> heading_;      // per robot, unit
+  std::vector<int> turning_;       // robots whose camera turns with them (unicycles)
   std::vector<Vec3> p_star_;       // [m] targets (g* of switched-in edges)
   double cos_half_fov_ = -1;
   long latency_ticks_ = 0;

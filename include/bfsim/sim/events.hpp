@@ -13,6 +13,7 @@ enum class EventKind {
   motor_released,     // ... and no longer does
   bearing_undefined,  // two robots coincide: the sensor reported its last reading
   numerical_failure,  // the state stopped being finite: the run stopped
+  skid,               // a unicycle's wheels began to slide sideways (value: the axle's sideways speed [m/s])
 };
 
 std::string_view to_string(EventKind k);

@@ -52,9 +52,11 @@ class State {
   std::vector<Vec3> p_W, v_W;   // [m], [m/s] per robot
   std::vector<double> yaw;      // [rad] per robot: its orientation about z (d = 2: the heading's
                                 // angle from +x; d = 3: 0). Constant for omni robots
+  std::vector<double> yaw_rate; // [rad/s] per robot (0 but for unicycle robots)
   std::vector<Vec3> u;          // control input u_i per robot (zero for leaders), eq. (9)
   std::vector<Vec3> v_cmd_W;    // [m/s] commanded velocity S_i u_i
   std::vector<bool> saturated;  // motor hit max_force during the last control period
+  std::vector<bool> skidding;   // a unicycle's wheels slid sideways during the last control period
   ClearanceReading clearance;   // at the last tick
   double error = 0;             // [m] ||p - p*(t)|| at the last tick
   std::vector<Vec3> p_star_W;   // [m] p*(t) of every robot at the last tick (fixed unless leaders move)
@@ -85,6 +87,7 @@ class State {
 
   // The loop's bookkeeping.
   std::vector<bool> saturated_now_;
+  std::vector<bool> skidding_now_;
   std::vector<Vec3> force_W_;  // [N] motor forces of the current step (reused)
   std::vector<RobotPair> below_gamma_prev_;
   std::vector<RobotPair> contacts_prev_;

@@ -27,6 +27,7 @@ struct Summary {
   long contacts = 0;          // contact onsets
   long saturation_events = 0;
   long bearing_undefined = 0;
+  long skids = 0;             // skid onsets of unicycle robots
   double max_control_norm = 0, max_control_norm_time = 0;  // stacked ||u|| over followers
   std::optional<double> control_jump_at_T;                 // ||u(T+) - u(T-)||
   std::optional<double> control_norm_T_minus_tick;         // ||u|| at the last tick before T

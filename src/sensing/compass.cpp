@@ -1,0 +1,14 @@
+#include "bfsim/sensing/compass.hpp"
+
+#include <numbers>
+
+namespace bfsim {
+
+double compass_error(const SensingSpec::Compass& c, double t, RandomStreams& rng) {
+  constexpr double kDeg = std::numbers::pi / 180;
+  double deg = c.bias_deg + c.drift_deg_s * t;
+  if (c.sigma_deg != 0) deg += c.sigma_deg * rng.normal(Stream::compass);
+  return deg * kDeg;
+}
+
+}  // namespace bfsim
