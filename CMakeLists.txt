@@ -132,7 +132,9 @@ add_library(bfsim_core STATIC
   src/io/files.cpp
   src/io/check_json.cpp
   src/io/formats.cpp
+  src/io/metric_columns.cpp
   src/io/summary.cpp
+  src/io/summary_metrics.cpp
   src/io/recorder.cpp
   src/io/run_folder.cpp
   src/app/report.cpp

@@ -18,6 +18,7 @@
 #include "bfsim/app/report.hpp"
 #include "bfsim/app/run.hpp"
 #include "bfsim/control/law.hpp"
+#include "bfsim/io/metric_columns.hpp"
 #include "bfsim/io/run_folder.hpp"
 #include "bfsim/io/summary.hpp"
 #include "bfsim/formation/formation.hpp"
@@ -251,8 +252,10 @@ py::array view(py::object self, std::vector<Vec3>& v) {
 
 struct RunResult {
   std::string summary_json;
-  std::vector<double> t, error, min_separation, min_clearance;  // per tick
-  std::vector<double> rec_t, rec;                               // per record; rec: [record][robot][9]
+  std::vector<double> t;                      // per tick
+  std::vector<std::vector<double>> metrics;   // per metric_columns() entry, per tick
+  std::vector<bool> present;                  // the entries the run has (metrics.csv's columns)
+  std::vector<double> rec_t, rec;             // per record; rec: [record][robot][9]
   int n = 0;
 };
 
@@ -260,6 +263,8 @@ RunResult run_model(const PyModel& pm, const std::string& out, bool force) {
   RunResult r;
   const bfsim::Model& m = *pm.m;
   r.n = m.formation.n;
+  r.present = bfsim::metric_columns_present(m.scenario);
+  r.metrics.resize(r.present.size());
   bfsim::RunOptions ro;
   ro.out = out;
   ro.force = force;
@@ -278,9 +283,9 @@ RunResult run_model(const PyModel& pm, const std::string& out, bool force) {
     const long k = s.tick - 1;
     const double t = mm.tick_time(k);
     r.t.push_back(t);
-    r.error.push_back(s.error);
-    r.min_separation.push_back(s.clearance.min_separation);
-    r.min_clearance.push_back(s.clearance.min_clearance);
+    for (std::size_t c = 0; c < r.present.size(); ++c) {
+      if (r.present[c]) r.metrics[c].push_back(bfsim::metric_columns()[c].value(s));
+    }
     if (k % mm.scenario.record_every == 0 || k == mm.ticks) {
       r.rec_t.push_back(t);
       for (int i = 0; i < mm.formation.n; ++i) {
@@ -303,6 +308,20 @@ RunResult run_model(const PyModel& pm, const std::string& out, bool force) {
   if (in_law) throw *in_law;
   r.summary_json = bfsim::summary_json(m, s);
   return r;
+}
+
+// A run's metrics as Python sees them: t and every metrics.csv column it has (`present`, per
+// metric_columns() entry), by name, each an array of one value per tick.
+py::dict metrics_dict(std::vector<double> t, std::vector<std::vector<double>> columns,
+                      const std::vector<bool>& present) {
+  const auto ticks = static_cast<py::ssize_t>(t.size());
+  py::dict d;
+  d["t"] = take_vector(std::move(t), {ticks});
+  const auto& table = bfsim::metric_columns();
+  for (std::size_t c = 0; c < table.size(); ++c) {
+    if (present[c]) d[table[c].name] = take_vector(std::move(columns[c]), {ticks});
+  }
+  return d;
 }
 
 }  // namespace
@@ -442,17 +461,26 @@ PYBIND11_MODULE(_bfsim, mod) {
       py::arg("model"), py::arg("state"), py::arg("n") = 1,
       "Advance `state` by n physics steps (control ticks when due); releases the GIL");
 
+  mod.def("metric_columns", [] {
+    py::list out;
+    for (const bfsim::MetricColumn& c : bfsim::metric_columns()) {
+      py::dict d;
+      d["name"] = c.name;
+      d["unit"] = c.unit;
+      d["doc"] = c.doc;
+      d["when"] = c.when;
+      out.append(d);
+    }
+    return out;
+  });
+
   mod.def(
       "run_model",
       [](const PyModel& pm, const std::string& out, bool force) {
         RunResult r = run_model(pm, out, force);
         const auto ticks = static_cast<py::ssize_t>(r.t.size());
         const auto records = static_cast<py::ssize_t>(r.rec_t.size());
-        py::dict metrics;
-        metrics["t"] = take_vector(std::move(r.t), {ticks});
-        metrics["error"] = take_vector(std::move(r.error), {ticks});
-        metrics["min_separation"] = take_vector(std::move(r.min_separation), {ticks});
-        metrics["min_clearance"] = take_vector(std::move(r.min_clearance), {ticks});
+        py::dict metrics = metrics_dict(std::move(r.t), std::move(r.metrics), r.present);
         return py::make_tuple(r.summary_json, metrics, take_vector(std::move(r.rec_t), {records}),
                               take_vector(std::move(r.rec), {records, r.n, 9}));
       },
@@ -471,12 +499,9 @@ PYBIND11_MODULE(_bfsim, mod) {
             for (int k = 0; k < 3; ++k) *out++ = v[k];
           }
         }
-        py::dict metrics;
-        const auto ticks = static_cast<py::ssize_t>(rr.metric_t.size());
-        metrics["t"] = take_vector(std::move(rr.metric_t), {ticks});
-        metrics["error"] = take_vector(std::move(rr.error), {ticks});
-        metrics["min_separation"] = take_vector(std::move(rr.min_separation), {ticks});
-        metrics["min_clearance"] = take_vector(std::move(rr.min_clearance), {ticks});
+        std::vector<bool> present;  // the columns the folder's metrics.csv has (read_metrics: never empty)
+        for (const auto& column : rr.metrics) present.push_back(!column.empty());
+        py::dict metrics = metrics_dict(std::move(rr.metric_t), std::move(rr.metrics), present);
         const auto nt = static_cast<py::ssize_t>(rr.t.size());
         return py::make_tuple(std::move(rr.scenario), take_vector(std::move(rr.t), {nt}), p, metrics);
       },

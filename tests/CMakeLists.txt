@@ -33,6 +33,8 @@ add_executable(bfsim_tests
   io/test_recorder.cpp
   io/test_run_folder.cpp
   io/test_run_files.cpp
+  io/test_metric_columns.cpp
+  io/test_summary_metrics.cpp
   app/test_expect.cpp
   app/test_report.cpp
   app/test_run.cpp

@@ -24,10 +24,6 @@ except ImportError as exc:  # pragma: no cover - depends on the machine
     print(f"sweep_plots.py: {exc}: install the Debian package python3-matplotlib", file=sys.stderr)
     sys.exit(3)
 
-METRICS = ["error_at_T", "error_final", "convergence_time", "min_separation", "min_separation_over_gamma",
-           "min_clearance", "contacts", "gamma_violations", "max_control_norm"]
-
-
 def fail(msg):
     print(f"sweep_plots.py: {msg}", file=sys.stderr)
     sys.exit(2)
@@ -66,8 +62,12 @@ def main():
     os.makedirs(out, exist_ok=True)
     header = list(agg[0].keys()) if agg else []
     axes = header[1:1 + int(info.get("axes", 0))]
+    # The aggregated metrics, as aggregate.csv names them (bfsim's summary-metric table), less the
+    # wall time.
+    metrics = [c[:-len("_mean")] for c in header[1 + len(axes):]
+               if c.endswith("_mean") and c != "wall_seconds_mean"]
 
-    for m in METRICS:
+    for m in metrics:
         if not any(r.get(f"{m}_mean") for r in agg):
             continue
         for ax in axes:

@@ -42,6 +42,11 @@ __all__ = [
 # Columns of Run.trajectory's last axis: the order of trajectory.csv after t, robot.
 TRAJECTORY_COLUMNS = ("x", "y", "z", "vx", "vy", "vz", "ux", "uy", "uz")
 
+# metrics.csv's columns after t, from the C++ table (bfsim/io/metric_columns.hpp): per column a
+# dict of name, unit, doc and when (which runs have it). Run.metrics and RecordedRun.metrics hold
+# t and each column the run has, under its name.
+METRIC_COLUMNS = tuple(_bfsim.metric_columns())
+
 
 def _yaml_value(v):
     """A Python value as the YAML text of a --set override (strings are YAML text as given)."""
@@ -81,8 +86,8 @@ def check(sc):
 
 
 class Run:
-    """A finished run: summary (dict, as summary.json), metrics (dict of arrays per tick:
-    t, error, min_separation, min_clearance), trajectory ([records, robots, 9] in the
+    """A finished run: summary (dict, as summary.json), metrics (dict of arrays per tick: t and
+    every metrics.csv column the run has, see METRIC_COLUMNS), trajectory ([records, robots, 9] in the
     columns TRAJECTORY_COLUMNS) at the times t, and the folder written (out) if any."""
 
     def __init__(self, model, summary, metrics, t, trajectory, out):
@@ -121,7 +126,7 @@ def run(sc, out=None, law=None, seed=None, force=False, allow_nonunique=False):
 
 class RecordedRun:
     """A run folder read back: scenario, t (record times), p ([records, robots, 3]) and
-    metrics (dict of arrays per tick)."""
+    metrics (dict of arrays per tick: t and every metrics.csv column of the folder)."""
 
     def __init__(self, dir, scenario, t, p, metrics):
         self.dir = dir

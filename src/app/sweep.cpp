@@ -20,6 +20,7 @@
 #include "bfsim/app/run.hpp"
 #include "bfsim/io/files.hpp"
 #include "bfsim/io/recorder.hpp"
+#include "bfsim/io/summary_metrics.hpp"
 #include "bfsim/model/model.hpp"
 #include "bfsim/core/random.hpp"
 #include "bfsim/scenario/limits.hpp"
@@ -652,35 +653,37 @@ std::string manifest_csv(const SweepSpec& spec, const std::vector<SweepRun>& run
   return o;
 }
 
-const char* const kResultColumns[19] = {"seed",
-                                        "status",
-                                        "error_at_T",
-                                        "error_final",
-                                        "convergence_time",
-                                        "converged",
-                                        "min_separation",
-                                        "gamma",
-                                        "min_separation_over_gamma",
-                                        "min_clearance",
-                                        "contacts",
-                                        "gamma_violations",
-                                        "condition13_holds",
-                                        "condition14_holds",
-                                        "max_control_norm",
-                                        "wall_seconds",
-                                        "scenario_sha256",
-                                        "bfsim_version",
-                                        "message"};
+const std::vector<std::string>& result_columns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = {"seed", "status"};
+    for (const SummaryMetric& sm : summary_metrics()) c.push_back(sm.name);
+    for (const char* x : {"wall_seconds", "scenario_sha256", "bfsim_version", "message"}) c.push_back(x);
+    return c;
+  }();
+  return columns;
+}
 
 std::vector<std::string> results_header(const SweepSpec& spec) {
   std::vector<std::string> h = {"run_id", "point", "replicate"};
   for (const auto& a : spec.grid) h.push_back(a.path);
   for (const auto& c : sweep_draw_columns(spec)) h.push_back("draw:" + c);
-  for (const char* c : kResultColumns) h.push_back(c);
+  for (const std::string& c : result_columns()) h.push_back(c);
   return h;
 }
 
 namespace {
+
+// A summary metric's cell: empty when the run does not have it or it is undefined.
+std::string metric_cell(const SummaryMetric& sm, const Model& m, const Summary& s) {
+  const std::optional<double> v = sm.present(m.scenario) ? sm.value(m, s) : std::nullopt;
+  if (!v) return "";
+  switch (sm.kind) {
+    case SummaryMetricKind::real: return num10(*v);
+    case SummaryMetricKind::count: return std::to_string(static_cast<long>(*v));
+    case SummaryMetricKind::flag: return *v != 0 ? "1" : "0";
+  }
+  return "";
+}
 
 // One run: its row (no row when it was interrupted).
 std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const SweepRun& run,
@@ -692,7 +695,7 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
   f.insert(f.end(), run.drawn.begin(), run.drawn.end());
   f.push_back(std::to_string(run.seed));
   std::string status, sha, message;
-  std::vector<std::string> metrics(13);  // error_at_T .. max_control_norm
+  std::vector<std::string> metrics(summary_metrics().size());  // empty cells unless the run finishes
   try {
     const Scenario sc = sweep_scenario(spec, run);
     sha = sha256_hex(scenario_yaml(sc));
@@ -710,20 +713,7 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
     const Summary s = run_scenario(m, prep.state, ro);
     if (s.status == RunStatus::interrupted) return std::nullopt;
     status = std::string(to_string(s.status));
-    const double gamma = m.scenario.collision.gamma;
-    metrics = {s.error_at_T ? num10(*s.error_at_T) : "",
-               s.error_final ? num10(*s.error_final) : "",
-               s.convergence_time ? num10(*s.convergence_time) : "",
-               s.convergence_time ? "1" : "0",
-               num10(s.min_separation),
-               num10(gamma),
-               gamma > 0 ? num10(s.min_separation / gamma) : "",
-               num10(s.min_clearance),
-               std::to_string(s.contacts),
-               std::to_string(s.gamma_violations),
-               m.formation.condition13.holds ? "1" : "0",
-               m.formation.condition14.holds ? "1" : "0",
-               num10(s.max_control_norm)};
+    for (std::size_t k = 0; k < metrics.size(); ++k) metrics[k] = metric_cell(summary_metrics()[k], m, s);
   } catch (const OutputError&) {
     throw;  // the disk: not the run's failure, and the next runs would fail the same way
   } catch (const std::exception& e) {

@@ -17,6 +17,7 @@
 
 #include "bfsim/app/sweep.hpp"
 #include "bfsim/io/files.hpp"
+#include "bfsim/io/summary_metrics.hpp"
 #include "sweep_internal.hpp"
 
 namespace bfsim {
@@ -174,15 +175,16 @@ SweepFolder read_sweep_folder(const fs::path& out) {
     const auto n = info.find("name");
     f.name = n != info.end() && n->is_string() ? n->get<std::string>() : "sweep";
   }
-  // columns.csv: run_id, point, replicate, the axes, draw:..., then kResultColumns.
+  // columns.csv: run_id, point, replicate, the axes, draw:..., then result_columns().
   f.header_line = read_bounded(cpath, 16u << 20, true);
   f.header = split_csv_line(f.header_line);
-  const std::size_t fixed = std::size(kResultColumns), first = 3 + static_cast<std::size_t>(f.axes);
+  const std::vector<std::string>& results = result_columns();
+  const std::size_t fixed = results.size(), first = 3 + static_cast<std::size_t>(f.axes);
   bool ok = f.header_line.find('\n') + 1 == f.header_line.size() &&
             f.header.size() >= first + fixed && f.header[0] == "run_id" && f.header[1] == "point" &&
             f.header[2] == "replicate";
   for (std::size_t k = 0; ok && k < fixed; ++k)
-    ok = f.header[f.header.size() - fixed + k] == kResultColumns[k];
+    ok = f.header[f.header.size() - fixed + k] == results[k];
   for (std::size_t k = first; ok && k < f.header.size() - fixed; ++k)
     ok = f.header[k].rfind("draw:", 0) == 0;
   if (!ok) {
@@ -301,16 +303,15 @@ std::string cell(double v) {
   return std::isnan(v) ? "" : num(v);
 }
 
-const char* const kMetrics[] = {"error_at_T",
-                                "error_final",
-                                "convergence_time",
-                                "min_separation",
-                                "min_separation_over_gamma",
-                                "min_clearance",
-                                "contacts",
-                                "gamma_violations",
-                                "max_control_norm",
-                                "wall_seconds"};
+// The columns aggregated per grid point: the aggregated summary metrics, then the wall time.
+std::vector<std::string> aggregated_columns() {
+  std::vector<std::string> out;
+  for (const SummaryMetric& sm : summary_metrics()) {
+    if (sm.aggregated) out.push_back(sm.name);
+  }
+  out.push_back("wall_seconds");
+  return out;
+}
 
 }  // namespace
 
@@ -347,6 +348,7 @@ GatherResult gather_sweep(const fs::path& out) {
     }
     rows[id] = std::move(f);
   }
+  const std::vector<std::string> aggregated = aggregated_columns();
   auto col = [&](const std::string& c) -> int {
     const auto it = std::find(header.begin(), header.end(), c);
     return it == header.end() ? -1 : static_cast<int>(it - header.begin());
@@ -372,7 +374,7 @@ GatherResult gather_sweep(const fs::path& out) {
                         "gamma_violated_fraction"}) {
     ah.push_back(c);
   }
-  for (const char* m : kMetrics) {
+  for (const std::string& m : aggregated) {
     for (const char* s : {"_n", "_mean", "_ci95_lo", "_ci95_hi", "_median", "_min", "_max"})
       ah.push_back(std::string(m) + s);
   }
@@ -411,7 +413,7 @@ GatherResult gather_sweep(const fs::path& out) {
     md += prow + " " + std::to_string(list.size()) + " | " +
           std::to_string(list.size() - completed) + " | " + num(converged / n) + " | " +
           num(c13 / n) + " | " + num(violated / n) + " |\n";
-    for (const char* m : kMetrics) {
+    for (const std::string& m : aggregated) {
       const int c = col(m);
       std::vector<double> xs;
       for (const auto* r : list) {
@@ -430,7 +432,7 @@ GatherResult gather_sweep(const fs::path& out) {
     }
     agg += csv_line(f);
   }
-  for (const char* m : kMetrics) {
+  for (const std::string& m : aggregated) {
     md += "\n## " + std::string(m) + "\n\n| point |" + point_cols +
           " n | mean | 95 % interval | median | min | max |\n|---|";
     for (int a = 0; a < axes; ++a) md += "---|";

@@ -11,8 +11,10 @@ namespace bfsim {
 std::string csv_field(const std::string& s);              // quoted when it holds , or "
 std::string csv_line(const std::vector<std::string>& f);  // fields joined, with a newline
 
-// The columns of results.csv after the grid axes and the draws (results_header()).
-extern const char* const kResultColumns[19];
+// The columns of results.csv after the grid axes and the draws (results_header()): seed, status,
+// the summary metrics (io/summary_metrics.hpp), wall_seconds, scenario_sha256, bfsim_version,
+// message.
+const std::vector<std::string>& result_columns();
 
 // The bytes of a file bfsim reads, bounded: it must be a regular file (a FIFO or a device is
 // refused before it is opened, so it can neither hang nor fill the memory) of at most `limit`

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "bfsim/core/error.hpp"
+#include "bfsim/io/metric_columns.hpp"
 
 namespace bfsim {
 
@@ -52,6 +53,22 @@ void append_targets_csv(std::string& out, double t, const Scenario& sc, const st
   }
 }
 
+void append_metrics_csv(std::string& out, double t, const State& s, const std::vector<bool>& columns) {
+  put_number(out, t);
+  const auto& table = metric_columns();
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    if (!columns[k]) continue;
+    out += ',';
+    const double v = table[k].value(s);
+    if (table[k].integer) {
+      out += std::to_string(static_cast<long>(v));
+    } else {
+      put_number(out, v);
+    }
+  }
+  out += '\n';
+}
+
 void append_trajectory_bin(std::vector<double>& out, double t, const std::vector<Vec3>& p_W,
                            const std::vector<Vec3>& v_W, const std::vector<Vec3>& u) {
   out.push_back(t);
@@ -86,19 +103,14 @@ double parse_double(const std::string& text, const fs::path& file, int line, con
   return v;
 }
 
-// Reads a bfsim CSV: checks the header and the column count, calls row(fields, line) per row,
-// returns the last line number.
-template <typename Row>
-int for_each_row(const fs::path& file, const std::string& header, std::size_t columns, Row&& row,
-                 const std::string& alternative = "", std::size_t alternative_columns = 0) {
+// Reads a bfsim CSV: `header(first line)` checks the header and returns the column count every
+// row must have; calls row(fields, line) per row, returns the last line number.
+template <typename Header, typename Row>
+int for_each_row(const fs::path& file, Header&& header, Row&& row) {
   std::ifstream in(file);
   std::string line;
   std::getline(in, line);
-  if (!alternative.empty() && line == alternative) {
-    columns = alternative_columns;  // a longer layout whose first columns are the same
-  } else if (line != header) {
-    throw InputError({file.string(), 1, 1}, "", "unexpected header (not a bfsim file)");
-  }
+  const std::size_t columns = header(line);
   int ln = 1;
   while (std::getline(in, line)) {
     ++ln;
@@ -110,6 +122,14 @@ int for_each_row(const fs::path& file, const std::string& header, std::size_t co
     row(f, ln);
   }
   return ln;
+}
+
+// A header that must be exactly `expected`, of `columns` columns.
+auto exact_header(const fs::path& file, const std::string& expected, std::size_t columns) {
+  return [&file, expected, columns](const std::string& line) {
+    if (line != expected) throw InputError({file.string(), 1, 1}, "", "unexpected header (not a bfsim file)");
+    return columns;
+  };
 }
 
 void check_finite(const Vec3& v, const fs::path& file, int line, const char* what) {
@@ -155,7 +175,7 @@ TrajectoryData read_csv(const fs::path& traj, const Scenario& sc, const char* he
   TrajectoryData run;
   std::unordered_map<std::string, int> index;
   for (int i = 0; i < sc.n(); ++i) index.emplace(sc.robots[i].name, i);
-  const int ln = for_each_row(traj, header, columns, [&](const auto& f, int line) {
+  const int ln = for_each_row(traj, exact_header(traj, header, columns), [&](const auto& f, int line) {
     const double t = parse_double(f[0], traj, line, "t");
     const bool new_time = run.t.empty() || t != run.t.back();
     if (new_time) {
@@ -192,14 +212,40 @@ TrajectoryData read_trajectory(const fs::path& file, const Scenario& sc) {
 
 TrajectoryData read_targets(const fs::path& file, const Scenario& sc) { return read_csv(file, sc, kTargetsHeader, 5); }
 
-MetricsData read_metrics(const fs::path& metr) {
+MetricsData read_metrics(const fs::path& metr, const Scenario& sc) {
+  const auto& table = metric_columns();
   MetricsData m;
-  m.last_line = for_each_row(metr, kMetricsHeader, 4, [&](const auto& f, int line) {
+  m.columns.resize(table.size());
+  std::vector<std::size_t> at;  // per field after t: its column in the table
+  auto header = [&](const std::string& line) {
+    const auto f = split_csv(line);
+    if (f.empty() || f[0] != "t") throw InputError({metr.string(), 1, 1}, "", "unexpected header (not a bfsim file)");
+    std::vector<bool> seen(table.size());
+    for (std::size_t k = 1; k < f.size(); ++k) {
+      std::size_t c = 0;
+      try {
+        c = metric_column_index(f[k]);
+      } catch (const std::out_of_range&) {
+        throw InputError({metr.string(), 1, static_cast<int>(k + 1)}, f[k], "not a metrics.csv column");
+      }
+      if (seen[c]) throw InputError({metr.string(), 1, static_cast<int>(k + 1)}, f[k], "a second column of this name");
+      seen[c] = true;
+      at.push_back(c);
+    }
+    for (std::size_t c = 0; c < table.size(); ++c) {
+      if (!seen[c] && table[c].present(sc)) {
+        throw InputError({metr.string(), 1, 1}, table[c].name,
+                         std::string("column missing: a run of this scenario has it (") + table[c].when + ")");
+      }
+    }
+    return f.size();
+  };
+  m.last_line = for_each_row(metr, header, [&](const auto& f, int line) {
     m.t.push_back(parse_double(f[0], metr, line, "t"));
-    m.error.push_back(parse_double(f[1], metr, line, "error"));
-    m.min_separation.push_back(parse_double(f[2], metr, line, "min_separation"));
-    m.min_clearance.push_back(parse_double(f[3], metr, line, "min_clearance"));
-  }, kMetricsSensingHeader, 7);
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      m.columns[at[k]].push_back(parse_double(f[k + 1], metr, line, table[at[k]].name));
+    }
+  });
   if (m.t.empty()) throw InputError({metr.string(), 0, 0}, "", "no metrics rows");
   return m;
 }

@@ -10,6 +10,7 @@
 
 #include "bfsim/io/files.hpp"
 #include "bfsim/io/formats.hpp"
+#include "bfsim/io/metric_columns.hpp"
 #include "bfsim/io/summary.hpp"
 #include "bfsim/core/error.hpp"
 #include "bfsim/io/run_files.hpp"
@@ -30,7 +31,7 @@ std::uint64_t estimate_run_bytes(const Model& m) {
   name /= robots;
   const double traj = sc.record_binary ? records * (8 + robots * 72)
                                        : records * robots * (10 * kNumber + name + 11);
-  const double metrics = ticks * (4 * kNumber + 4);
+  const double metrics = ticks * (4 * kNumber + 4);  // t and the columns of every run
   const double targets = m.moving ? records * robots * (4 * kNumber + name + 6) : 0;  // targets.csv
   const double total = traj + metrics + targets;
   return total >= 1.8e19 ? UINT64_MAX : static_cast<std::uint64_t>(total);
@@ -72,7 +73,8 @@ Recorder::Recorder(const Model& m, fs::path dir, int threads) : dir_(std::move(d
       traj_ = open_csv(file_name(RunFile::trajectory_csv), std::string(kTrajectoryHeader) + "\n");
     }
     sensed_ = m.scenario.sensing.present;
-    metrics_ = open_csv(file_name(RunFile::metrics), std::string(sensed_ ? kMetricsSensingHeader : kMetricsHeader) + "\n");
+    metric_columns_ = metric_columns_present(m.scenario);
+    metrics_ = open_csv(file_name(RunFile::metrics), metrics_header(m.scenario) + "\n");
     events_ = open_csv(file_name(RunFile::events), std::string(kEventsHeader) + "\n");
     if (sensed_) sensing_ = open_csv(file_name(RunFile::sensing), std::string(kSensingHeader) + "\n");
     moving_ = static_cast<bool>(m.moving);
@@ -163,21 +165,7 @@ void Recorder::on_tick(const Model& m, const State& s) {
     }
   }
   line_.clear();
-  put_number(line_, t);
-  line_ += ',';
-  put_number(line_, s.error);
-  line_ += ',';
-  put_number(line_, s.clearance.min_separation);
-  line_ += ',';
-  put_number(line_, s.clearance.min_clearance);
-  if (sensed_) {
-    const SenseOutput& so = s.sensed();
-    line_ += ',';
-    put_number(line_, so.bearing_error_rms);
-    line_ += ',' + std::to_string(so.readings) + ',';
-    put_number(line_, so.lambda_min_sensed);
-  }
-  line_ += '\n';
+  append_metrics_csv(line_, t, s, metric_columns_);
   put(metrics_, line_.data(), line_.size());
   if (sensed_) {
     for (const EdgeChange& c : s.sensed().changes) {

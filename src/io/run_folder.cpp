@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bfsim/io/formats.hpp"
+#include "bfsim/io/metric_columns.hpp"
 #include "bfsim/io/run_files.hpp"
 #include "bfsim/core/error.hpp"
 
@@ -78,12 +79,10 @@ RecordedRun load_run(const fs::path& dir) {
     }
     run.p_star_W = std::move(ta.p_W);
   }
-  MetricsData me = read_metrics(metr);
+  MetricsData me = read_metrics(metr, run.scenario);
   check_same_end(dir, traj, run, tr.last_line, metr, me);
   run.metric_t = std::move(me.t);
-  run.error = std::move(me.error);
-  run.min_separation = std::move(me.min_separation);
-  run.min_clearance = std::move(me.min_clearance);
+  run.metrics = std::move(me.columns);
   return run;
 }
 
@@ -107,6 +106,10 @@ std::vector<Vec3> RecordedRun::targets_at(double time) const {
   std::vector<Vec3> out;
   for (const RobotSpec& r : scenario.robots) out.push_back(r.target_W);
   return out;
+}
+
+const std::vector<double>& RecordedRun::metric(std::string_view name) const {
+  return metrics.at(metric_column_index(name));
 }
 
 std::size_t RecordedRun::metric_index(double time) const {

@@ -1,6 +1,7 @@
 #include "bfsim/io/summary.hpp"
 
 #include "check_json.hpp"
+#include "bfsim/io/summary_metrics.hpp"
 #include "bfsim/scenario/classes.hpp"
 #include "bfsim/scenario/noise_models.hpp"
 
@@ -35,22 +36,26 @@ std::string summary_json(const Model& m, const Summary& s) {
   j["steps"] = s.steps;
   j["sim_seconds"] = s.sim_seconds;
   j["error_initial"] = s.error_initial;
-  j["error_final"] = opt(s.error_final);
-  j["error_at_T"] = opt(s.error_at_T);
   j["tolerance"] = sc.tolerance;
-  j["convergence_time"] = opt(s.convergence_time);
-  j["min_separation"] = s.min_separation;
   j["min_separation_pair"] = {name(s.min_separation_pair.first), name(s.min_separation_pair.second)};
   j["min_separation_time"] = s.min_separation_time;
-  j["min_clearance"] = s.min_clearance;
   j["min_clearance_pair"] = {name(s.min_clearance_pair.first), name(s.min_clearance_pair.second)};
   j["min_clearance_time"] = s.min_clearance_time;
-  j["gamma"] = sc.collision.gamma;
-  j["gamma_violations"] = s.gamma_violations;
-  j["contacts"] = s.contacts;
+  // The run-level metrics of the table (error_at_T, min_separation, contacts, ...), for the runs
+  // that have them (the object's keys are sorted: where they are added does not matter).
+  for (const SummaryMetric& sm : summary_metrics()) {
+    if (!sm.in_summary_json || !sm.present(sc)) continue;
+    const std::optional<double> v = sm.value(m, s);
+    if (!v) {
+      j[sm.name] = nullptr;
+    } else if (sm.kind == SummaryMetricKind::real) {
+      j[sm.name] = json_number(*v);
+    } else {
+      j[sm.name] = static_cast<long>(*v);
+    }
+  }
   j["motor_saturations"] = s.saturation_events;
   j["bearing_undefined"] = s.bearing_undefined;
-  j["max_control_norm"] = s.max_control_norm;
   j["max_control_norm_time"] = s.max_control_norm_time;
   j["control_jump_at_T"] = opt(s.control_jump_at_T);
   j["control_norm_T_minus_tick"] = opt(s.control_norm_T_minus_tick);

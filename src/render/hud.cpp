@@ -149,12 +149,12 @@ void Hud::status(std::vector<std::uint8_t>& rgb, const Frame& f) const {
   const double t = f.t;
   const int w = f.scene.opt.width, h = f.scene.opt.height;
   const std::size_t k = run.metric_index(t);
-  const double sep = run.min_separation[k];
-  const bool contact = run.min_clearance[k] <= contact_tolerance(sc.collision.radius);
+  const double sep = run.metric("min_separation")[k];
+  const bool contact = run.metric("min_clearance")[k] <= contact_tolerance(sc.collision.radius);
   const bool below = sep < sc.collision.gamma;
   const std::string l1 = sc.name + "    t = " + fmt("%.2f s", t) + "    T = " + fmt("%g s", sc.controller.T) +
                          (sc.n() > 9 ? "    " + std::to_string(sc.n()) + " robots" : "");
-  const std::string l2 = "||p - p*|| = " + fmt("%.4g m", run.error[k]);
+  const std::string l2 = "||p - p*|| = " + fmt("%.4g m", run.metric("error")[k]);
   const std::string l3 = "min separation " + fmt("%.3g m", sep) + (below ? "  <  " : "  >=  ") + "gamma " +
                          fmt("%.3g m", sc.collision.gamma) + (contact ? "   CONTACT" : "");
   const float lh = hud_font_.height() * 1.25f;

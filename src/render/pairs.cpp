@@ -22,10 +22,12 @@ bool provably_apart(const RecordedRun& run, double t, double gamma, double tol) 
   for (std::size_t i = 0; i < run.p_W[a].size(); ++i) moved = std::max(moved, (run.p_W[b][i] - run.p_W[a][i]).norm());
   double sep = 1e300, clear = 1e300;
   const auto m0 = static_cast<std::size_t>(std::lower_bound(run.metric_t.begin(), run.metric_t.end(), run.t[a] - 1e-9) - run.metric_t.begin());
+  const std::vector<double>& min_separation = run.metric("min_separation");
+  const std::vector<double>& min_clearance = run.metric("min_clearance");
   std::size_t rows = 0;
   for (std::size_t k = m0; k < run.metric_t.size() && run.metric_t[k] <= run.t[b] + 1e-9; ++k, ++rows) {
-    sep = std::min(sep, run.min_separation[k]);
-    clear = std::min(clear, run.min_clearance[k]);
+    sep = std::min(sep, min_separation[k]);
+    clear = std::min(clear, min_clearance[k]);
   }
   return rows >= 2 && sep - 2 * moved >= 1.5 * gamma && clear - 2 * moved > tol;
 }

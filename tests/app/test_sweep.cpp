@@ -305,3 +305,42 @@ TEST_CASE("regression: the sweep row of a numerical failure is not converged", "
   CHECK(cell("convergence_time") == "");
   CHECK(cell("error_final") == "0");  // the last finite error (t = 0.49 s)
 }
+
+TEST_CASE("sweep columns come from the summary-metric table: results.csv and aggregate.csv as before",
+          "[sweep][summary_metrics]") {
+  test::TempDir dir;
+  const std::string f = sweep_file(dir, "set: {duration: 0.5}\ngrid: {controller.T: [20]}\n");
+  const auto spec = bfsim::load_sweep(f);
+  const auto runs = bfsim::expand_sweep(spec);
+  const auto header = bfsim::results_header(spec);
+  CHECK(header == std::vector<std::string>{
+                      "run_id", "point", "replicate", "controller.T", "seed", "status", "error_at_T", "error_final",
+                      "convergence_time", "converged", "min_separation", "gamma", "min_separation_over_gamma",
+                      "min_clearance", "contacts", "gamma_violations", "condition13_holds", "condition14_holds",
+                      "max_control_norm", "wall_seconds", "scenario_sha256", "bfsim_version", "message"});
+  const auto out = dir.path() / "out";
+  bfsim::prepare_sweep_dir(spec, runs, out, false);
+  bfsim::SweepRunOptions opt;
+  opt.out = out;
+  bfsim::run_sweep_runs(spec, runs, {0}, opt);
+  (void)bfsim::gather_sweep(out);
+  std::string agg = test::read_text(out / "aggregate.csv");
+  const auto ah = bfsim::split_csv_line(agg.substr(0, agg.find('\n')));
+  std::vector<std::string> means;
+  for (const auto& c : ah) {
+    if (c.size() > 5 && c.compare(c.size() - 5, 5, "_mean") == 0) means.push_back(c.substr(0, c.size() - 5));
+  }
+  CHECK(means == std::vector<std::string>{"error_at_T", "error_final", "convergence_time", "min_separation",
+                                          "min_separation_over_gamma", "min_clearance", "contacts",
+                                          "gamma_violations", "max_control_norm", "wall_seconds"});
+  // The finished run's cells are the table's values, formatted by kind.
+  std::string line = test::read_text(out / "rows" / "0.csv");
+  const auto row = bfsim::split_csv_line(line.substr(0, line.find('\n')));
+  REQUIRE(row.size() == header.size());
+  CHECK(row[5] == "completed");
+  CHECK(row[14] == "0");  // contacts: an integer
+  CHECK(row[16] == "0");  // a flag: condition (13) does not hold for the paper square (bfsim check)
+  CHECK(row[9] == "0");   // converged: a flag (no convergence in 0.5 s)
+  CHECK(row[6].empty());  // error_at_T: T = 20 s lies beyond the 0.5 s run
+  CHECK(std::stod(row[12]) == Approx(std::stod(row[10]) / std::stod(row[11])));  // separation / gamma
+}

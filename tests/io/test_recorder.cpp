@@ -38,7 +38,7 @@ TEST_CASE("the recorder writes every tick's metrics, the strided trajectory, and
   rec.finish(m, sum);
   const auto metrics = lines(test::read_text(dir.path() / "r" / "metrics.csv"));
   REQUIRE(metrics.size() == static_cast<std::size_t>(ticks + 1));
-  CHECK(metrics[0] == kMetricsHeader);
+  CHECK(metrics[0] == "t,error,min_separation,min_clearance");
   const auto traj = lines(test::read_text(dir.path() / "r" / "trajectory.csv"));
   CHECK(traj.size() == 1 + 11 * 4);  // ticks 0, 10, ..., 100: 11 records of 4 robots
   CHECK(traj[0] == kTrajectoryHeader);

@@ -64,6 +64,23 @@ def test_run_arrays_are_the_recorded_rows(scenarios, tmp_path):
     assert back.scenario.name == sc.name and back.summary["ticks"] == run.summary["ticks"]
 
 
+def test_every_metric_column_of_a_sensed_run_by_name(scenarios, tmp_path):
+    # The metrics dicts come from the C++ column table: a sensed run has the sensing columns too,
+    # in run() and load_run() alike, each equal to metrics.csv's column of that name.
+    names = [c["name"] for c in bfsim.METRIC_COLUMNS]
+    assert names[:3] == ["error", "min_separation", "min_clearance"]
+    assert all(c["unit"] and c["doc"] and c["when"] for c in bfsim.METRIC_COLUMNS)
+    run = bfsim.run(bfsim.load(scenarios / "paper_camera.yaml", set={"duration": 1}), out=tmp_path / "r")
+    head, rows = read_csv(tmp_path / "r" / "metrics.csv")
+    assert head == ["t"] + names  # every column of the table is present in a sensed run
+    back = bfsim.load_run(tmp_path / "r")
+    for k, col in enumerate(head):
+        want = [float(r[k]) for r in rows]
+        np.testing.assert_array_equal(run.metrics[col], want)
+        np.testing.assert_array_equal(back.metrics[col], want)
+    assert run.metrics["visible_edges"].max() > 0
+
+
 def test_run_without_out_writes_nothing_and_seed_overrides(scenarios, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     run = bfsim.run(bfsim.load(scenarios / "paper_square.yaml", set={"duration": 1}), seed=7)

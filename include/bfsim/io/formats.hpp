@@ -2,11 +2,10 @@
 //   trajectory.csv  t,robot,x,y,z,vx,vy,vz,ux,uy,uz   one row per robot per recorded tick
 //   trajectory.bin  "BFSIMTR1", uint32 robots, uint32 fields (= 9), then per record float64 t
 //                   and robots x (x, y, z, vx, vy, vz, ux, uy, uz) float64, little-endian
-//   metrics.csv     t,error,min_separation,min_clearance   every tick
+//   metrics.csv     t, then the columns of io/metric_columns.hpp a run has   every tick
 //   events.csv      t,kind,robot_a,robot_b,value
 //   sensing.csv     t,robot,neighbour,visible,reason   (runs with a sensing block: every edge at
-//                   t = 0, then each change; metrics.csv then also has bearing_error,
-//                   visible_edges, lambda_min_sensed)
+//                   t = 0, then each change)
 //   targets.csv     t,robot,x,y,z   (runs with moving leaders: p*(t) of every robot per recorded tick)
 // Numbers are written as the shortest text that reads back to the same double.
 #pragma once
@@ -19,14 +18,13 @@
 
 namespace bfsim {
 
+class State;
+
 inline constexpr char kTrajectoryMagic[9] = "BFSIMTR1";
 inline constexpr int kTrajectoryFields = 9;
 inline constexpr const char* kTrajectoryHeader = "t,robot,x,y,z,vx,vy,vz,ux,uy,uz";
-inline constexpr const char* kMetricsHeader = "t,error,min_separation,min_clearance";
 inline constexpr const char* kEventsHeader = "t,kind,robot_a,robot_b,value";
-// Runs with a sensing block: metrics.csv gains three columns, and sensing.csv logs visibility.
-inline constexpr const char* kMetricsSensingHeader =
-    "t,error,min_separation,min_clearance,bearing_error,visible_edges,lambda_min_sensed";
+// Runs with a sensing block: sensing.csv logs visibility.
 inline constexpr const char* kSensingHeader = "t,robot,neighbour,visible,reason";
 // Runs with moving leaders: targets.csv holds p*(t) of every robot at every recorded tick.
 inline constexpr const char* kTargetsHeader = "t,robot,x,y,z";
@@ -42,6 +40,9 @@ void append_trajectory_bin(std::vector<double>& out, double t, const std::vector
 std::string trajectory_bin_header(int robots);  // the 16 header bytes
 // One targets.csv row per robot at time t: p*_i(t).
 void append_targets_csv(std::string& out, double t, const Scenario& sc, const std::vector<Vec3>& p_star_W);
+// One metrics.csv row (with its newline) of the tick `s` just took, at time t: `columns` the
+// metric_columns() a run has (metric_columns_present).
+void append_metrics_csv(std::string& out, double t, const State& s, const std::vector<bool>& columns);
 
 // ---- readers: throw InputError naming the file and line ----
 struct TrajectoryData {
@@ -55,10 +56,15 @@ TrajectoryData read_trajectory(const std::filesystem::path& file, const Scenario
 // targets.csv (p*(t) per record, in p_W), with the trajectory's checks.
 TrajectoryData read_targets(const std::filesystem::path& file, const Scenario& sc);
 
+// One row per tick of metrics.csv, with every io/metric_columns.hpp column the file has.
 struct MetricsData {
-  std::vector<double> t, error, min_separation, min_clearance;
-  int last_line = 0;  // the line of the last row
+  std::vector<double> t;
+  std::vector<std::vector<double>> columns;  // per metric_columns() entry; empty when the file lacks it
+  int last_line = 0;                         // the line of the last row
 };
-MetricsData read_metrics(const std::filesystem::path& file);
+// Reads the columns by name: the header is t then table columns (each once); every column a run
+// of `sc` has must be there (a missing one is refused, naming it), one the run would not have is
+// read all the same.
+MetricsData read_metrics(const std::filesystem::path& file, const Scenario& sc);
 
 }  // namespace bfsim

@@ -61,6 +61,7 @@ class Recorder {
   std::vector<double> row_;  // reused binary record
   bool binary_ = false;
   bool sensed_ = false;  // the run has a sensing block
+  std::vector<bool> metric_columns_;  // which metric_columns() the run's metrics.csv has
   bool moving_ = false;  // some leader moves: targets.csv
   bool finished_ = false;
   // scenario.yaml's text, emitted beside the run for big teams (yaml-cpp's emitter: ~0.25 s at

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 #include "bfsim/scenario/scenario.hpp"
@@ -15,7 +16,8 @@ struct RecordedRun {
   Scenario scenario;                   // from scenario.yaml (the resolved scenario of the run)
   std::vector<double> t;               // [s] recorded times (trajectory.csv)
   std::vector<std::vector<Vec3>> p_W;  // [record][robot] positions
-  std::vector<double> metric_t, error, min_separation, min_clearance;  // metrics.csv, per tick
+  std::vector<double> metric_t;                 // [s] metrics.csv's times, one per tick
+  std::vector<std::vector<double>> metrics;     // per io/metric_columns.hpp column; empty when absent
   // targets.csv (runs with moving leaders): p*(t) at the trajectory's times; empty otherwise.
   std::vector<std::vector<Vec3>> p_star_W;
   double end_time() const { return t.empty() ? 0.0 : t.back(); }
@@ -23,6 +25,8 @@ struct RecordedRun {
   std::vector<Vec3> positions_at(double time) const;
   // Targets p*(t) at time t: interpolated from targets.csv, else the scenario's fixed targets.
   std::vector<Vec3> targets_at(double time) const;
+  // metrics.csv's column `name` (metric_columns()); empty when the run lacks it.
+  const std::vector<double>& metric(std::string_view name) const;
   // Index of the last metrics row at or before t.
   std::size_t metric_index(double time) const;
 };
