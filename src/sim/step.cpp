@@ -177,7 +177,8 @@ void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Ve
   for (int i : m.driven) {
     switch (m.dynamics[i]) {
       case DynamicsKind::omni: {
-        const MotorOutput out = plant_drive(m.motors[i], s.v_cmd_W[i], {v_W[i], yaw[i]});
+        // (`yaw` holds values only in teams with a unicycle: an omni drive does not read it.)
+        const MotorOutput out = plant_drive(m.motors[i], s.v_cmd_W[i], {v_W[i], 0.0});
         s.force_W_[i] = out.force_W;
         if (out.saturated) s.saturated_now_[i] = true;
         break;
