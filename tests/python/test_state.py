@@ -247,3 +247,17 @@ def test_regression_a_law_reaching_for_its_own_state_raises_instead_of_deadlocki
     assert lines[0].startswith(prefix) and "being stepped" in lines[0], lines
     # The third call is tick 1's second follower, at physics step 2: the step that raised is not counted.
     assert lines[1:] == ["steps 2", "copy steps 4"]
+
+
+def test_state_yaw_turns_for_unicycles_and_matches_the_recorded_column(scenarios, tmp_path):
+    m = bfsim.Model(bfsim.load(scenarios / "paper_unicycle.yaml", set={"duration": 2}))
+    s = bfsim.State(m)
+    np.testing.assert_allclose(s.yaw[2:], np.radians([-38.66, -135]), rtol=0, atol=1e-12)
+    assert s.yaw[0] == 0 and s.yaw[1] == 0  # leaders: no heading given
+    bfsim.step(m, s, n=400)  # 2 s
+    assert abs(s.yaw[2] - np.radians(-38.66)) > 0.01  # F1 turned
+    run = bfsim.run(bfsim.load(scenarios / "paper_unicycle.yaml", set={"duration": 2}), out=tmp_path / "u")
+    header = (tmp_path / "u" / "trajectory.csv").read_text().splitlines()[0]
+    assert header.endswith(",yaw")
+    last = [r.split(",") for r in (tmp_path / "u" / "trajectory.csv").read_text().splitlines()[-4:]]
+    np.testing.assert_array_equal([float(r[11]) for r in last], s.yaw)

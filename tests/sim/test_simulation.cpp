@@ -230,8 +230,8 @@ using test::observe;
 TEST_CASE("two threads give every tick bit-identical to one thread", "[simulation][threads]") {
   // Disturbances with white noise and an impulse (wind), moving leaders (convoy), occlusion with
   // switching (its line-of-sight queries read the Bullet world the worker steps), contacts and
-  // mixed bodies (mixed_team), and the paper.
-  for (const char* name : {"paper_square", "wind", "convoy", "occlusion_30", "mixed_team"}) {
+  // mixed bodies (mixed_team), unicycles beside an omni robot (mixed_dynamics), and the paper.
+  for (const char* name : {"paper_square", "wind", "convoy", "occlusion_30", "mixed_team", "mixed_dynamics"}) {
     INFO(name);
     const Model m = make_model(load_scenario(test::source_path(std::string("scenarios/") + name + ".yaml"),
                                              {{"duration=3"}}));
