@@ -103,6 +103,21 @@ add_library(bfsim_core STATIC
   src/core/random.cpp
   src/scenario/bound.cpp
   src/scenario/scenario.cpp
+  src/scenario/source_map.cpp
+  src/scenario/read_values.cpp
+  src/scenario/overrides.cpp
+  src/scenario/read_scenario.cpp
+  src/scenario/read_controller.cpp
+  src/scenario/read_physics.cpp
+  src/scenario/read_robot.cpp
+  src/scenario/read_dynamics.cpp
+  src/scenario/read_motion.cpp
+  src/scenario/read_graph.cpp
+  src/scenario/read_expect.cpp
+  src/scenario/read_sensing.cpp
+  src/scenario/read_disturbances.cpp
+  src/scenario/read_maneuver.cpp
+  src/scenario/write_scenario.cpp
   src/scenario/yaml_doc.cpp
   src/scenario/validate.cpp
   src/scenario/law_names.cpp
