@@ -112,6 +112,10 @@ add_library(bfsim_core STATIC
   src/scenario/read_robot.cpp
   src/scenario/read_dynamics.cpp
   src/scenario/read_motion.cpp
+  src/scenario/motion_kinds.cpp
+  src/scenario/motions/velocity.cpp
+  src/scenario/motions/waypoints.cpp
+  src/scenario/motions/circle.cpp
   src/scenario/read_graph.cpp
   src/scenario/read_expect.cpp
   src/scenario/read_sensing.cpp

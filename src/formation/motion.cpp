@@ -40,30 +40,6 @@ Vec3 leaders_centroid(const Scenario& sc) {
   return nl > 0 ? Vec3(c / nl) : c;
 }
 
-// Piecewise-linear or C1 cubic Hermite through the waypoints; held before the first and after
-// the last. Smooth tangents: zero at the ends, central differences (non-uniform Catmull-Rom)
-// inside, so the velocity is continuous everywhere, also where the path starts and stops.
-Vec3 waypoint_position(const LeaderMotion& mo, double t) {
-  const auto& w = mo.waypoints;
-  if (t <= w.front().t) return w.front().p_W;
-  if (t >= w.back().t) return w.back().p_W;
-  const auto it = std::upper_bound(w.begin(), w.end(), t, [](double x, const Waypoint& p) { return x < p.t; });
-  const std::size_t k = static_cast<std::size_t>(it - w.begin()) - 1;  // w[k].t <= t < w[k+1].t
-  const double t0 = w[k].t, t1 = w[k + 1].t, h = t1 - t0;
-  const double s = (t - t0) / h;
-  if (!mo.smooth) return w[k].p_W + s * (w[k + 1].p_W - w[k].p_W);
-  auto tangent = [&](std::size_t j) -> Vec3 {  // [m/s]
-    if (j == 0 || j + 1 == w.size()) return Vec3::Zero();
-    return (w[j + 1].p_W - w[j - 1].p_W) / (w[j + 1].t - w[j - 1].t);
-  };
-  const double s2 = s * s, s3 = s2 * s;
-  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-  return h00 * w[k].p_W + h10 * h * tangent(k) + h01 * w[k + 1].p_W + h11 * h * tangent(k + 1);
-}
-
-}  // namespace
-
-namespace {
 Vec3 position_with(const Scenario& sc, int i, double t, const Vec3& c0) {
   const RobotSpec& r = sc.robots[i];
   if (sc.maneuver.present && r.role == Role::leader) {
@@ -73,19 +49,7 @@ Vec3 position_with(const Scenario& sc, int i, double t, const Vec3& c0) {
     if (sc.dimension == 2) p.z() = 0;
     return p;
   }
-  const LeaderMotion& mo = r.motion;
-  switch (mo.kind) {
-    case MotionKind::none: return r.start_W;
-    case MotionKind::velocity: return r.start_W + mo.velocity_W * t;
-    case MotionKind::waypoints: return waypoint_position(mo, t);
-    case MotionKind::circle: {
-      const Vec3 off = r.start_W - mo.centre_W;
-      const double phase = std::atan2(off.y(), off.x()) + 2 * std::numbers::pi * t / mo.period;
-      return Vec3(mo.centre_W.x() + mo.radius * std::cos(phase), mo.centre_W.y() + mo.radius * std::sin(phase),
-                  r.start_W.z());
-    }
-  }
-  return r.start_W;
+  return r.motion.position(r.start_W, t);  // the motion kind's path (scenario/motion_kinds)
 }
 }  // namespace
 

@@ -17,6 +17,7 @@
 #include "bfsim/scenario/limits.hpp"
 #include "bfsim/scenario/noise_models.hpp"
 #include "checks.hpp"
+#include "motion_kinds.hpp"
 #include "text.hpp"
 
 namespace bfsim {
@@ -28,61 +29,8 @@ using spec_text::fmt_near;
 using spec_text::fmt_num;
 using spec_text::quoted;
 using spec_text::valid_identifier;
+using spec_checks::Checker;
 
-class Checker {
- public:
-  explicit Checker(const Scenario& sc) : sc_(sc) {}
-
-  [[noreturn]] void fail(const std::string& path, const std::string& problem,
-                         const std::string& fallback = "") const {
-    throw InputError(sc_.location_of(path, fallback), path, problem);
-  }
-
-  bool given(const std::string& path) const { return sc_.locations.has(path); }
-
-  // A number in (0, hi] and >= lo.
-  void positive(const std::string& path, double v, double hi = kMaxMagnitude, double lo = 0) const {
-    if (!(v > 0)) fail(path, "must be > 0, got " + fmt_num(v));
-    if (v < lo) fail(path, "must be >= " + fmt_num(lo) + ", got " + fmt_near(v, lo));
-    if (!(v <= hi)) {
-      fail(path, "must be <= " + fmt_num(hi) + " (simulator limit), got " + fmt_near(v, hi));
-    }
-  }
-
-  void finite(const std::string& path, double v) const {
-    if (!std::isfinite(v)) fail(path, "must be a finite number, got " + fmt_num(v));
-  }
-
-  // d coordinates within +-kMaxCoordinate.
-  void coordinates(const std::string& path, const Vec3& v) const {
-    for (int k = 0; k < sc_.dimension; ++k) {
-      if (std::isfinite(v[k]) && std::abs(v[k]) <= kMaxCoordinate) continue;  // no path built for a good value
-      const std::string at = path + "[" + std::to_string(k) + "]";
-      finite(at, v[k]);
-      if (std::abs(v[k]) > kMaxCoordinate) {
-        fail(at, "must be within +-" + fmt_num(kMaxCoordinate) + " (simulator limit), got " +
-                     fmt_near(v[k], std::copysign(kMaxCoordinate, v[k])));
-      }
-    }
-  }
-
-  // A diagonal (S, S_model): d entries within [1e-9, 1e9].
-  void diagonal(const std::string& path, const Vec3& v) const {
-    for (int k = 0; k < sc_.dimension; ++k) {
-      if (std::isfinite(v[k]) && v[k] >= kMinMagnitude && v[k] <= kMaxMagnitude) continue;  // (kMinMagnitude > 0)
-      const std::string at = path + "[" + std::to_string(k) + "]";
-      finite(at, v[k]);
-      if (!(v[k] > 0)) fail(at, "diagonal entries must be > 0, got " + fmt_num(v[k]));
-      if (v[k] < kMinMagnitude || v[k] > kMaxMagnitude) {
-        fail(at, "diagonal entries must be within [1e-9, 1e9] (simulator limit), got " +
-                     fmt_near(v[k], v[k] < 1 ? kMinMagnitude : kMaxMagnitude));
-      }
-    }
-  }
-
- private:
-  const Scenario& sc_;
-};
 
 void check_controller(const Checker& ck, const Scenario& sc) {
   const ControllerSpec& c = sc.controller;
@@ -280,51 +228,7 @@ void check_motion(const Checker& ck, const Scenario& sc, int k) {
   if (sc.body_of(k) != BodyKind::kinematic) {
     ck.fail(base + ".body", std::string("a leader with motion is a kinematic body, got body: ") + to_string(sc.body_of(k)), mp);
   }
-  const double tol = 1e-9 * (1.0 + r.start_W.norm());
-  switch (mo.kind) {
-    case MotionKind::none: break;
-    case MotionKind::velocity:
-      for (int a = 0; a < sc.dimension; ++a) {
-        const double v = mo.velocity_W[a];
-        if (!(std::abs(v) <= kMaxMagnitude)) {
-          ck.fail(mp + ".velocity[" + std::to_string(a) + "]", "must be within +-1e9 m/s (simulator limit), got " + fmt_num(v));
-        }
-      }
-      break;
-    case MotionKind::waypoints: {
-      const std::string wp = mp + ".waypoints";
-      for (std::size_t w = 0; w < mo.waypoints.size(); ++w) {
-        const std::string at = wp + "[" + std::to_string(w) + "]";
-        const double t = mo.waypoints[w].t;
-        if (!(t >= 0 && t <= kMaxMagnitude)) ck.fail(at + "[0]", "a waypoint time must be within [0, 1e9] s, got " + fmt_num(t), at);
-        if (w > 0 && !(t > mo.waypoints[w - 1].t)) {
-          ck.fail(at + "[0]", "waypoint times must increase: " + fmt_num(t) + " s follows " + fmt_num(mo.waypoints[w - 1].t) + " s", at);
-        }
-        ck.coordinates(at + "[1]", mo.waypoints[w].p_W);
-      }
-      if (!((mo.waypoints.front().p_W - r.start_W).norm() <= tol)) {
-        ck.fail(wp + "[0][1]", "the path starts at its first waypoint, which must equal the leader's start", wp + "[0]");
-      }
-      break;
-    }
-    case MotionKind::circle: {
-      ck.coordinates(mp + ".circle.centre", mo.centre_W);
-      ck.positive(mp + ".circle.radius", mo.radius, kMaxCoordinate);
-      if (!(mo.period != 0 && std::abs(mo.period) >= 1e-6 && std::abs(mo.period) <= kMaxMagnitude)) {
-        ck.fail(mp + ".circle.period", "must be non-zero, within 1e-6..1e9 s in magnitude (negative: clockwise), got " + fmt_num(mo.period));
-      }
-      Vec3 off = r.start_W - mo.centre_W;
-      if (sc.dimension == 3 && std::abs(off.z()) > tol) {
-        ck.fail(mp + ".circle.centre", "the circle lies in the plane z = start z: the centre's z must equal the start's", mp);
-      }
-      off.z() = 0;
-      if (!(std::abs(off.norm() - mo.radius) <= 1e-9 * (1.0 + mo.radius + r.start_W.norm()))) {
-        ck.fail(mp + ".circle.radius", "the leader starts on its circle: the start is " + fmt_num(off.norm()) +
-                                           " m from the centre, radius " + fmt_num(mo.radius) + " m", mp);
-      }
-      break;
-    }
-  }
+  motion_kinds::of(mo.kind).validate(ck, sc, r, mp);
 }
 
 // maneuver: a team motion of the leaders about their centroid.

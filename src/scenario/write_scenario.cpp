@@ -4,6 +4,7 @@
 #include "bfsim/scenario/scenario.hpp"
 
 #include "bfsim/scenario/noise_models.hpp"
+#include "motion_kinds.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -117,32 +118,7 @@ std::string scenario_yaml(const Scenario& sc) {
     if (r.motion.present()) {
       const LeaderMotion& mo = r.motion;
       y << YAML::Key << "motion" << YAML::Value << YAML::Flow << YAML::BeginMap;
-      // Every kind written as itself: a switch without a default, so a new kind that is not
-      // written here does not compile (-Wswitch, -Werror in CI) instead of being saved wrongly.
-      switch (mo.kind) {
-        case MotionKind::none:
-          break;  // present() is false: not reached
-        case MotionKind::velocity:
-          y << YAML::Key << "velocity" << YAML::Value;
-          vec(mo.velocity_W);
-          break;
-        case MotionKind::waypoints:
-          y << YAML::Key << "waypoints" << YAML::Value << YAML::Flow << YAML::BeginSeq;
-          for (const Waypoint& w : mo.waypoints) {
-            y << YAML::Flow << YAML::BeginSeq << w.t;
-            vec(w.p_W);
-            y << YAML::EndSeq;
-          }
-          y << YAML::EndSeq << YAML::Key << "smooth" << YAML::Value << mo.smooth;
-          break;
-        case MotionKind::circle:
-          y << YAML::Key << "circle" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key
-            << "centre" << YAML::Value;
-          vec(mo.centre_W);
-          y << YAML::Key << "radius" << YAML::Value << mo.radius << YAML::Key << "period"
-            << YAML::Value << mo.period << YAML::EndMap;
-          break;
-      }
+      motion_kinds::of(mo.kind).write(y, mo, d);  // every kind written as itself, by its entry
       y << YAML::EndMap;
     }
     y << YAML::EndMap;

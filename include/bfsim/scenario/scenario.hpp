@@ -44,7 +44,10 @@ inline constexpr const char* kProportionalLaw = "proportional";
 inline constexpr const char* kTrackingLaw = "tracking";  // PI bearing-only law (control/law.hpp)
 
 // How a leader moves (robots[].motion): a kinematic body driven along a path, never teleported.
+// Each kind but none is one entry of the motion table (src/scenario/motion_kinds.cpp), its code
+// in src/scenario/motions/<kind>.cpp: name, reading, writing, checks, position(t).
 enum class MotionKind { none, velocity, waypoints, circle };
+inline constexpr MotionKind kMotionKinds[] = {MotionKind::velocity, MotionKind::waypoints, MotionKind::circle};
 struct Waypoint {
   double t = 0;             // [s]
   Vec3 p_W = Vec3::Zero();  // [m]
@@ -58,6 +61,8 @@ struct LeaderMotion {
   double radius = 0;                // [m] circle
   double period = 0;                // [s] circle: one turn; > 0 counter-clockwise, < 0 clockwise
   bool present() const { return kind != MotionKind::none; }
+  // [m] where the motion puts a leader that starts at start_W, at t [s] (start_W without motion).
+  Vec3 position(const Vec3& start_W, double t) const;
 };
 
 // A team-level maneuver (maneuver:): every leader moves about the leaders' centroid c0 at t = 0,
