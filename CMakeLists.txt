@@ -105,6 +105,8 @@ add_library(bfsim_core STATIC
   src/scenario/scenario.cpp
   src/scenario/yaml_doc.cpp
   src/scenario/validate.cpp
+  src/scenario/read_obstacles.cpp
+  src/scenario/obstacles.cpp
   src/scenario/law_names.cpp
   src/scenario/noise_models.cpp
   src/scenario/mesh.cpp
@@ -136,6 +138,7 @@ add_library(bfsim_core STATIC
   src/io/recorder.cpp
   src/io/run_folder.cpp
   src/app/report.cpp
+  src/app/obstacle_check.cpp
   src/app/expect.cpp
   src/app/run.cpp
   src/app/heap.cpp

@@ -2,7 +2,9 @@
 
 #include "io/check_json.hpp"
 
+#include "bfsim/app/obstacle_check.hpp"
 #include "bfsim/formation/diagnose.hpp"
+#include "bfsim/scenario/body_shape.hpp"
 #include "bfsim/physics/world.hpp"
 #include "bfsim/sensing/sensor.hpp"
 
@@ -28,7 +30,7 @@ SensedAt sensed_at(const Scenario& sc, const Formation& f, const std::vector<Vec
   SensedAt r;
   const CameraSensor cam(sc, f);
   SensorState st = cam.initial_state(f);
-  const World w(sc, p, std::vector<Vec3>(p.size(), Vec3::Zero()));
+  const World w(sc, p, std::vector<Vec3>(p.size(), Vec3::Zero()), static_bodies(sc));  // obstacles hide too
   RandomStreams rng(sc.seed);
   SenseInput in;
   in.p_W = &p;
@@ -90,6 +92,7 @@ nlohmann::json diagnosis_object(const Scenario& sc, const Formation& f, const Di
 }  // namespace
 
 std::string check_json(const Scenario& sc, const Formation& f, int indent) {
+  const ObstacleCheck oc = check_obstacles(sc);  // first: a body inside an obstacle is refused
   nlohmann::json j = check_object(sc, f);
   if (sc.leaders_move()) {
     const MotionCheck mc = motion_check(sc, f);
@@ -110,6 +113,14 @@ std::string check_json(const Scenario& sc, const Formation& f, int indent) {
       j[targets ? "sensed_at_target" : "sensed_at_start"] = {
           {"edges_seen", a.seen}, {"edges_tried", a.candidates}, {"lambda_min_Bff", a.lambda_min}, {"unique", a.unique}};
     }
+  }
+  if (oc.obstacles > 0) {
+    const std::vector<std::string> names = static_body_names(sc);
+    nlohmann::json near = nlohmann::json::array();
+    for (const ObstacleGap& g : oc.near_targets) {
+      near.push_back({{"robot", sc.robots[g.robot].name}, {"obstacle", names[g.obstacle]}, {"gap", g.gap}});
+    }
+    j["obstacles"] = {{"count", oc.obstacles}, {"gamma", sc.collision.gamma}, {"targets_within_gamma", near}};
   }
   if (!f.uniqueness.holds) j["diagnosis"] = diagnosis_object(sc, f, diagnose_uniqueness(f));
   return j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
@@ -200,6 +211,7 @@ std::string diagnosis_text(const Scenario& sc, const Formation& f, const Diagnos
 }  // namespace
 
 std::string check_text(const Scenario& sc, const Formation& f) {
+  const ObstacleCheck oc = check_obstacles(sc);  // first: a body inside an obstacle is refused
   std::ostringstream o;
   const Condition13& c13 = f.condition13;
   const Condition14& c14 = f.condition14;
@@ -232,6 +244,17 @@ std::string check_text(const Scenario& sc, const Formation& f) {
     << " m, min target separation = " << num(f.min_target_separation) << " m ("
     << sc.robots[f.min_target_pair.first].name << "-" << sc.robots[f.min_target_pair.second].name
     << ")\n";
+  if (oc.obstacles > 0) {
+    const std::vector<std::string> names = static_body_names(sc);
+    o << "  Obstacles     " << oc.obstacles << " static bodies (arena walls included), starts and targets clear; targets within gamma = "
+      << num(sc.collision.gamma) << " m of one: ";
+    if (oc.near_targets.empty()) o << "none";
+    for (std::size_t k = 0; k < oc.near_targets.size(); ++k) {
+      const ObstacleGap& g = oc.near_targets[k];
+      o << (k ? ", " : "") << sc.robots[g.robot].name << " " << num(g.gap) << " m from " << names[g.obstacle];
+    }
+    o << "\n";
+  }
   if (sc.sensing.present) {
     for (const bool targets : {false, true}) {
       const SensedAt a = sensed_at(sc, f, positions(sc, targets));

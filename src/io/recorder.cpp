@@ -13,6 +13,7 @@
 #include "bfsim/io/summary.hpp"
 #include "bfsim/core/error.hpp"
 #include "bfsim/io/run_files.hpp"
+#include "bfsim/scenario/body_shape.hpp"
 
 namespace bfsim {
 
@@ -75,6 +76,7 @@ Recorder::Recorder(const Model& m, fs::path dir, int threads) : dir_(std::move(d
     metrics_ = open_csv(file_name(RunFile::metrics), std::string(sensed_ ? kMetricsSensingHeader : kMetricsHeader) + "\n");
     events_ = open_csv(file_name(RunFile::events), std::string(kEventsHeader) + "\n");
     if (sensed_) sensing_ = open_csv(file_name(RunFile::sensing), std::string(kSensingHeader) + "\n");
+    obstacle_names_ = static_body_names(m.scenario);
     moving_ = static_cast<bool>(m.moving);
     if (moving_) targets_ = open_csv(file_name(RunFile::targets), std::string(kTargetsHeader) + "\n");
     if (threads == 2 || (threads == 0 && m.formation.n >= kAutoThreadsRobots && usable_cores() >= 2)) {
@@ -195,7 +197,7 @@ void Recorder::on_tick(const Model& m, const State& s) {
     line_ += ',';
     line_ += to_string(e.kind);
     line_ += ',' + (e.a >= 0 ? robots[e.a].name : std::string()) + ',';
-    if (e.b >= 0) line_ += robots[e.b].name;
+    if (e.b >= 0) line_ += e.kind == EventKind::obstacle_contact ? obstacle_names_[e.b] : robots[e.b].name;
     line_ += ',';
     put_number(line_, e.value);
     line_ += '\n';

@@ -1,6 +1,7 @@
 #include "bfsim/io/summary.hpp"
 
 #include "check_json.hpp"
+#include "bfsim/scenario/body_shape.hpp"
 #include "bfsim/scenario/classes.hpp"
 #include "bfsim/scenario/noise_models.hpp"
 
@@ -48,6 +49,14 @@ std::string summary_json(const Model& m, const Summary& s) {
   j["gamma"] = sc.collision.gamma;
   j["gamma_violations"] = s.gamma_violations;
   j["contacts"] = s.contacts;
+  if (s.min_obstacle_clearance) {  // runs with obstacles or an arena only
+    const std::vector<std::string> obstacle = static_body_names(sc);
+    const auto [robot, k] = s.min_obstacle_clearance_pair;
+    j["min_obstacle_clearance"] = json_number(*s.min_obstacle_clearance);
+    j["min_obstacle_clearance_pair"] = {robot >= 0 ? name(robot) : "", k >= 0 ? obstacle[k] : ""};
+    j["min_obstacle_clearance_time"] = s.min_obstacle_clearance_time;
+    j["obstacle_contacts"] = s.obstacle_contacts;
+  }
   j["motor_saturations"] = s.saturation_events;
   j["bearing_undefined"] = s.bearing_undefined;
   j["max_control_norm"] = s.max_control_norm;

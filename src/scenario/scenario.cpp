@@ -10,6 +10,7 @@
 #include "bfsim/scenario/noise_models.hpp"
 #include "bfsim/scenario/validate.hpp"
 #include "checks.hpp"
+#include "obstacles_io.hpp"
 #include "text.hpp"
 #include "yaml_doc.hpp"
 
@@ -1163,6 +1164,30 @@ void read_robots(const Context& ctx, const YNode& robots, Scenario& sc) {
   for (RobotSpec& r : tail) sc.robots.push_back(std::move(r));
 }
 
+// The reader's primitives for the sections read in their own files (obstacles_io.hpp).
+class SectionContext final : public scenario_sections::SectionReader {
+ public:
+  explicit SectionContext(const Context& ctx) : ctx_(ctx) {}
+  void fields(const YNode& n, const std::string& path, const std::vector<std::string_view>& allowed) const override {
+    const MapReader check(ctx_, n, path, allowed);
+  }
+  double number(const YNode& n, const std::string& path) const override { return as_number(ctx_, n, path); }
+  Vec3 vector(const YNode& n, const std::string& path, int entries, double fill) const override {
+    return as_vector(ctx_, n, path, entries, fill);
+  }
+  std::string text(const YNode& n, const std::string& path) const override {
+    ctx_.note(n, path);
+    return as_string(ctx_, n, path);
+  }
+  std::string file_path(const std::string& written) const override { return resolve_mesh_path(ctx_.file(), written); }
+  [[noreturn]] void fail(const YNode& n, const std::string& path, const std::string& problem) const override {
+    ctx_.fail(n, path, problem);
+  }
+
+ private:
+  const Context& ctx_;
+};
+
 void read_root(const Context& ctx, const YNode& root, Scenario& sc) {
   if (root.is_null() || !root.defined()) {
     throw InputError({ctx.file(), 0, 0}, "", "the scenario file is empty");
@@ -1170,7 +1195,7 @@ void read_root(const Context& ctx, const YNode& root, Scenario& sc) {
   const MapReader m(ctx, root, "",
                     {"name", "description", "seed", "dimension", "duration", "controller",
                      "collision", "physics", "record", "metrics", "graph", "robots", "expect",
-                     "sensing", "disturbances", "maneuver"});
+                     "sensing", "disturbances", "maneuver", "obstacles", "arena"});
   sc.source = ctx.file();
   {
     const YNode nm = m.required("name");
@@ -1238,6 +1263,7 @@ void read_root(const Context& ctx, const YNode& root, Scenario& sc) {
   if (const YNode sn = m.optional("sensing")) read_sensing(ctx, sn, sc);
   if (const YNode ds = m.optional("disturbances")) read_disturbances(ctx, ds, sc);
   if (const YNode mv = m.optional("maneuver")) read_maneuver(ctx, mv, sc);
+  scenario_sections::read_obstacles(SectionContext(ctx), root, sc);
 }
 
 // Old Mac files end lines with a lone CR, which YAML does not read as a line break.
@@ -1508,6 +1534,7 @@ std::string scenario_yaml(const Scenario& sc) {
       << mv.rotate_deg_s << YAML::Key << "from" << YAML::Value << mv.from << YAML::Key << "until" << YAML::Value
       << mv.until << YAML::EndMap;
   }
+  scenario_sections::emit_obstacles(y, sc);
   if (!sc.expect.empty()) {
     const Expectation& e = sc.expect;
     y << YAML::Key << "expect" << YAML::Value << YAML::BeginMap;

@@ -17,6 +17,7 @@
 #include "bfsim/scenario/limits.hpp"
 #include "bfsim/scenario/noise_models.hpp"
 #include "checks.hpp"
+#include "obstacles_io.hpp"
 #include "text.hpp"
 
 namespace bfsim {
@@ -620,6 +621,7 @@ void validate(const Scenario& sc) {
   check_expect(ck, sc);
   check_sensing(ck, sc);
   check_disturbances(ck, sc);
+  scenario_sections::validate_obstacles(sc);
 }
 
 }  // namespace bfsim

@@ -206,12 +206,14 @@ struct ObstacleClearance::Impl {
   std::vector<std::unique_ptr<Obj>> obstacle;
   std::vector<double> obstacle_bound;  // [m]
   bool planar = false;                 // d = 2
+  double touching = 0;                 // [m] contact_tolerance(collision.radius)
 };
 
 ObstacleClearance::ObstacleClearance(const Scenario& sc, const std::vector<StaticBody>& obstacles)
     : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   m.planar = sc.dimension == 2;
+  m.touching = contact_tolerance(sc.collision.radius);
   if (obstacles.empty()) return;
   std::map<std::string, std::shared_ptr<fcl::CollisionGeometryd>> meshes;  // one BVH per mesh file
   for (int i = 0; i < sc.n(); ++i) {
@@ -248,7 +250,8 @@ ObstacleReading ObstacleClearance::measure(const std::vector<Vec3>& p) {
       // of discs in the plane, so the distance is too).
       const Vec3 d = p[i] - c;
       const double dist = m.planar ? d.head<2>().norm() : d.norm();
-      if (dist - m.bound[i] - m.obstacle_bound[k] >= out.min_clearance) continue;
+      const double lower = dist - m.bound[i] - m.obstacle_bound[k];
+      if (lower >= out.min_clearance && lower > m.touching) continue;
       m.body[i]->setTranslation(p[i]);
       m.body[i]->computeAABB();
       const double g = gap(*m.body[i], *m.obstacle[k]);
@@ -256,9 +259,23 @@ ObstacleReading ObstacleClearance::measure(const std::vector<Vec3>& p) {
         out.min_clearance = g;
         out.nearest = {static_cast<int>(i), static_cast<int>(k)};
       }
+      if (g <= m.touching) out.contacts.push_back({{static_cast<int>(i), static_cast<int>(k)}, g});
     }
   }
+  std::sort(out.contacts.begin(), out.contacts.end());
   return out;
+}
+
+std::pair<double, int> ObstacleClearance::gap_of(int i, const Vec3& p_W) {
+  Impl& m = *impl_;
+  std::pair<double, int> best{std::numeric_limits<double>::infinity(), -1};
+  m.body[i]->setTranslation(p_W);
+  m.body[i]->computeAABB();
+  for (std::size_t k = 0; k < m.obstacle.size(); ++k) {
+    const double g = gap(*m.body[i], *m.obstacle[k]);
+    if (g < best.first) best = {g, static_cast<int>(k)};
+  }
+  return best;
 }
 
 ClearanceMonitor::~ClearanceMonitor() = default;

@@ -4,6 +4,7 @@
 
 #include "bfsim/physics/world.hpp"
 #include "bfsim/sim/clearance.hpp"
+#include "bfsim/sim/obstacle_clearance.hpp"
 #include "bfsim/sim/state.hpp"
 
 #include <vector>
@@ -23,9 +24,14 @@ inline void require_own_model(const Model& m, const State& s, const char* caller
 
 struct Engine {
   Engine(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W)
-      : world(sc, p_W, v_W), monitor(sc, p_W) {}
-  World world;
+      : Engine(sc, p_W, v_W, static_bodies(sc)) {}
+  Engine(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector<Vec3>& v_W,
+         const std::vector<StaticBody>& statics)
+      : world(sc, p_W, v_W, statics), monitor(sc, p_W), obstacles(sc, statics), has_obstacles(!statics.empty()) {}
+  World world;  // without obstacles, bit for bit the world of a scenario that has none
   ClearanceMonitor monitor;
+  ObstacleClearance obstacles;  // robot-obstacle gaps (empty without obstacles: arena)
+  bool has_obstacles = false;
 };
 
 // The loop's stages, for control_tick / physics_step (src/sim/step.cpp) and for simulate's

@@ -8,6 +8,7 @@ std::string_view to_string(EventKind k) {
     case EventKind::gamma_enter: return "gamma_enter";
     case EventKind::gamma_leave: return "gamma_leave";
     case EventKind::contact: return "contact";
+    case EventKind::obstacle_contact: return "obstacle_contact";
     case EventKind::motor_saturated: return "motor_saturated";
     case EventKind::motor_released: return "motor_released";
     case EventKind::bearing_undefined: return "bearing_undefined";

@@ -144,6 +144,7 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
   const ControllerSpec& c = m.scenario.controller;
   const double tol = m.scenario.tolerance;
   const bool finite_time = m.scenario.finite_time();
+  const bool obstacles = has_static_bodies(m.scenario);
   const double delta0 = m.formation.condition13.delta0;
 
   long last_above_tol = -1;  // last tick whose error exceeded the tolerance
@@ -200,9 +201,15 @@ Summary simulate(const Model& m, State& s, const RunControl& ctl) {
       sum.min_clearance_pair = s.clearance.nearest_surface;
       sum.min_clearance_time = t;
     }
+    if (obstacles && (k == 0 || s.obstacle_clearance.min_clearance < *sum.min_obstacle_clearance)) {
+      sum.min_obstacle_clearance = s.obstacle_clearance.min_clearance;
+      sum.min_obstacle_clearance_pair = s.obstacle_clearance.nearest;
+      sum.min_obstacle_clearance_time = t;
+    }
     for (const Event& e : s.events) {
       if (e.kind == EventKind::gamma_enter) ++sum.gamma_violations;
       if (e.kind == EventKind::contact) ++sum.contacts;
+      if (e.kind == EventKind::obstacle_contact) ++sum.obstacle_contacts;
       if (e.kind == EventKind::motor_saturated) ++sum.saturation_events;
       if (e.kind == EventKind::bearing_undefined) ++sum.bearing_undefined;
     }

@@ -103,6 +103,18 @@ void detail::Stages::monitor(const Model& m, State& s) {
     }
   }
   s.contacts_prev_ = std::move(contacts);
+  if (eng.has_obstacles) {
+    // Robot-obstacle gaps and contact onsets, as for robot pairs.
+    s.obstacle_clearance = eng.obstacles.measure(s.p_W);
+    std::vector<std::pair<int, int>> touching;
+    for (const auto& [pair, c] : s.obstacle_clearance.contacts) {
+      touching.push_back(pair);
+      if (!std::binary_search(s.obstacle_contacts_prev_.begin(), s.obstacle_contacts_prev_.end(), pair)) {
+        s.events.push_back({t, EventKind::obstacle_contact, pair.first, pair.second, c});
+      }
+    }
+    s.obstacle_contacts_prev_ = std::move(touching);
+  }
   s.error = formation_error(m, s);
   ++s.tick;
 }

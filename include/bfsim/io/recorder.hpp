@@ -63,6 +63,7 @@ class Recorder {
   bool sensed_ = false;  // the run has a sensing block
   bool moving_ = false;  // some leader moves: targets.csv
   bool finished_ = false;
+  std::vector<std::string> obstacle_names_;  // static_body_names(): events.csv's obstacle_contact
   // scenario.yaml's text, emitted beside the run for big teams (yaml-cpp's emitter: ~0.25 s at
   // 10 000 robots, which the first tick would otherwise wait for); written by finish().
   std::future<std::string> scenario_text_;

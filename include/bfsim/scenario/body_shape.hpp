@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bfsim/core/vec.hpp"
 #include "bfsim/scenario/scenario.hpp"
@@ -30,9 +31,10 @@ struct BodyShape {
   double bounding_radius(int dimension) const;
 };
 
-// Static world geometry (an obstacle, a wall): a shape at a pose that never changes. No
-// scenario field reads one yet (issue #25); the World and the clearance monitor take a list.
+// Static world geometry (an obstacle, a wall): a shape at a pose that never changes. The World
+// and the clearance monitor take a list (static_bodies() below: the scenario's).
 struct StaticBody {
+  std::string name;  // as events.csv names it
   BodyShape shape;
   Vec3 position_W = Vec3::Zero();  // [m] the shape's centre
   double yaw = 0;                  // [rad] about z
@@ -41,5 +43,17 @@ struct StaticBody {
 // Robot i's shape with the defaults resolved (shape: mesh reads the mesh: throws MeshError as
 // Scenario::mesh_of).
 BodyShape body_shape(const Scenario& sc, int i);
+
+// The scenario's static bodies: obstacles[] in order, then the arena's four walls (named
+// arena_xmin, arena_xmax, arena_ymin, arena_ymax; kArenaWall thick, kObstacleHeight tall, their
+// inner faces on the region's edges). Empty without either field. A mesh obstacle reads its
+// mesh (throws MeshError as Scenario::mesh_of).
+std::vector<StaticBody> static_bodies(const Scenario& sc);
+// The scenario has static bodies (obstacles or an arena): its runs measure and record them.
+inline bool has_static_bodies(const Scenario& sc) { return !sc.obstacles.empty() || sc.arena.present; }
+// static_bodies(sc)[k].name for every k, without reading meshes (events.csv, summary.json).
+std::vector<std::string> static_body_names(const Scenario& sc);
+inline constexpr double kArenaWall = 0.5;       // [m] arena wall thickness
+inline constexpr double kObstacleHeight = 1.0;  // [m] d = 2: a cylinder's default height, a wall's
 
 }  // namespace bfsim

@@ -23,6 +23,7 @@ inline constexpr std::size_t kMaxEdges = 5'000'000;       // graph edges, listed
 inline constexpr std::size_t kMaxSetKeyChars = 4096;      // a --set key (the part before '=')
 inline constexpr std::size_t kMaxSetKeySegments = 64;     // dotted segments of a --set key
 inline constexpr std::size_t kMaxNameChars = 64;          // scenario and robot names
+inline constexpr std::size_t kMaxObstacles = 10'000;      // obstacles (each is measured every tick)
 inline constexpr std::size_t kEchoChars = 60;             // a value echoed in a message is cut here
 
 // ---- values ---------------------------------------------------------------------------------------

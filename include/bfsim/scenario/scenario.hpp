@@ -158,6 +158,25 @@ struct Expectation {
                                       {"gamma_violations_max", &Expectation::gamma_violations_max}};
 };
 
+// Static world geometry (obstacles:, arena:): bodies that never move, which robots collide with,
+// which hide bearings under occlusion and which the clearance monitor measures against
+// (StaticBody, scenario/body_shape.hpp: static_bodies() resolves these into shapes at poses).
+struct ObstacleSpec {
+  std::string name;
+  Shape shape = Shape::box;         // box | cylinder | sphere | mesh
+  Vec3 position_W = Vec3::Zero();   // [m] the shape's centre (d = 2: z = 0, in the robots' plane)
+  double yaw_deg = 0;               // [deg] about z
+  Vec3 size = Vec3::Zero();         // [m] box: edge lengths (x, y, z), three entries in either d
+  double radius = 0;                // [m] cylinder, sphere
+  std::optional<double> height;     // [m] cylinder along z; default kObstacleHeight (d = 2 only)
+  std::string mesh;                 // mesh: the file, resolved as robots[].mesh
+};
+// arena: {min, max}: four box walls whose inner faces bound the region (d = 2 only).
+struct ArenaSpec {
+  bool present = false;
+  Vec3 min_W = Vec3::Zero(), max_W = Vec3::Zero();  // [m]
+};
+
 struct Edge {
   int i = 0;  // tail: e_k = p_j - p_i, eq. (4)
   int j = 0;  // head
@@ -220,6 +239,8 @@ struct Scenario {
   SensingSpec sensing;
   std::vector<DisturbanceSpec> disturbances;
   ManeuverSpec maneuver;  // optional team maneuver (exclusive with robots[].motion)
+  std::vector<ObstacleSpec> obstacles;  // optional static bodies
+  ArenaSpec arena;                      // optional walls around the region
   SourceMap locations;  // filled by the reader (optional, see SourceMap)
 
   // Where `path` was written: its recorded location, else that of `fallback` (if given and

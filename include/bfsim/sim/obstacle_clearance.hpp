@@ -1,6 +1,6 @@
 // Robot-to-obstacle clearance: FCL measures how close the robots come to static world geometry
 // (StaticBody: boxes, cylinders, meshes at a pose), apart from the robot-robot minima of the
-// ClearanceMonitor. No scenario field makes obstacles yet (issue #25). FCL types stay inside.
+// ClearanceMonitor. The scenario's obstacles: and arena: (static_bodies()). FCL types stay inside.
 #pragma once
 
 #include <limits>
@@ -18,6 +18,9 @@ struct ObstacleReading {
   // infinity without obstacles.
   double min_clearance = std::numeric_limits<double>::infinity();
   std::pair<int, int> nearest{-1, -1};  // (robot, obstacle index) of min_clearance
+  // (robot, obstacle) pairs in contact, sorted: gap <= contact_tolerance(collision.radius), the
+  // robot-robot rule (Bullet rests a contact at a small penetration, so a tolerance of 0 would miss it).
+  std::vector<std::pair<std::pair<int, int>, double>> contacts;
 };
 
 class ObstacleClearance {
@@ -28,8 +31,12 @@ class ObstacleClearance {
   ObstacleClearance& operator=(ObstacleClearance&&) noexcept;
 
   // With the robots at p_W: measures only the robots whose bounding sphere (d = 2: disc) comes
-  // within the best gap found so far of an obstacle's (a few obstacles: no tree).
+  // within the best gap found so far (or the contact tolerance) of an obstacle's (a few
+  // obstacles: no tree).
   ObstacleReading measure(const std::vector<Vec3>& p_W);
+  // Robot i alone at p_W: its smallest gap [m] to any obstacle and that obstacle's index
+  // (infinity, -1 without obstacles). Every obstacle measured (bfsim check's starts and targets).
+  std::pair<double, int> gap_of(int i, const Vec3& p_W);
 
  private:
   struct Impl;

@@ -13,6 +13,7 @@
 #include "bfsim/sensing/sensor.hpp"
 #include "bfsim/sim/clearance.hpp"
 #include "bfsim/sim/events.hpp"
+#include "bfsim/sim/obstacle_clearance.hpp"
 #include "bfsim/core/random.hpp"
 
 namespace bfsim {
@@ -56,6 +57,7 @@ class State {
   std::vector<Vec3> v_cmd_W;    // [m/s] commanded velocity S_i u_i
   std::vector<bool> saturated;  // motor hit max_force during the last control period
   ClearanceReading clearance;   // at the last tick
+  ObstacleReading obstacle_clearance;  // at the last tick (infinite without obstacles)
   double error = 0;             // [m] ||p - p*(t)|| at the last tick
   std::vector<Vec3> p_star_W;   // [m] p*(t) of every robot at the last tick (fixed unless leaders move)
   std::vector<double> law_memory;  // the law's memory (ControlLaw::memory_size() per follower)
@@ -88,6 +90,7 @@ class State {
   std::vector<Vec3> force_W_;  // [N] motor forces of the current step (reused)
   std::vector<RobotPair> below_gamma_prev_;
   std::vector<RobotPair> contacts_prev_;
+  std::vector<std::pair<int, int>> obstacle_contacts_prev_;  // (robot, obstacle) touching at the last tick
   ClearanceHint clearance_hint_;
   SenseOutput sensed_;         // scratch of the sensing stage (reused)
   std::vector<Vec3> leader_p_;        // scratch: the leaders' path positions of the next step

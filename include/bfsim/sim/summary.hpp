@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <string_view>
 
 #include "bfsim/sim/clearance.hpp"
@@ -23,6 +24,12 @@ struct Summary {
   RobotPair min_separation_pair{0, 0};
   double min_clearance = 0, min_clearance_time = 0;
   RobotPair min_clearance_pair{0, 0};
+  // Runs with obstacles or an arena (has_static_bodies): the smallest robot-obstacle gap [m],
+  // (robot, obstacle index in static_bodies()) and when; obstacle_contact events.
+  std::optional<double> min_obstacle_clearance;
+  double min_obstacle_clearance_time = 0;
+  std::pair<int, int> min_obstacle_clearance_pair{-1, -1};
+  long obstacle_contacts = 0;
   long gamma_violations = 0;  // gamma_enter events
   long contacts = 0;          // contact onsets
   long saturation_events = 0;
