@@ -194,12 +194,21 @@ TrajectoryData read_targets(const fs::path& file, const Scenario& sc) { return r
 
 MetricsData read_metrics(const fs::path& metr) {
   MetricsData m;
-  m.last_line = for_each_row(metr, kMetricsHeader, 4, [&](const auto& f, int line) {
+  std::string first;  // its header: runs with obstacles end it with one more column
+  {
+    std::ifstream head(metr);
+    std::getline(head, first);
+  }
+  const std::string obstacle = std::string(",") + kMetricsObstacleColumn;
+  const bool obstacles = first.size() > obstacle.size() && first.ends_with(obstacle);
+  const std::string tail = obstacles ? obstacle : "";
+  const std::size_t extra = obstacles ? 1 : 0;
+  m.last_line = for_each_row(metr, kMetricsHeader + tail, 4 + extra, [&](const auto& f, int line) {
     m.t.push_back(parse_double(f[0], metr, line, "t"));
     m.error.push_back(parse_double(f[1], metr, line, "error"));
     m.min_separation.push_back(parse_double(f[2], metr, line, "min_separation"));
     m.min_clearance.push_back(parse_double(f[3], metr, line, "min_clearance"));
-  }, kMetricsSensingHeader, 7);
+  }, kMetricsSensingHeader + tail, 7 + extra);
   if (m.t.empty()) throw InputError({metr.string(), 0, 0}, "", "no metrics rows");
   return m;
 }

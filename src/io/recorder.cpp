@@ -73,7 +73,9 @@ Recorder::Recorder(const Model& m, fs::path dir, int threads) : dir_(std::move(d
       traj_ = open_csv(file_name(RunFile::trajectory_csv), std::string(kTrajectoryHeader) + "\n");
     }
     sensed_ = m.scenario.sensing.present;
-    metrics_ = open_csv(file_name(RunFile::metrics), std::string(sensed_ ? kMetricsSensingHeader : kMetricsHeader) + "\n");
+    obstacles_ = has_static_bodies(m.scenario);
+    metrics_ = open_csv(file_name(RunFile::metrics), std::string(sensed_ ? kMetricsSensingHeader : kMetricsHeader) +
+                                                         (obstacles_ ? std::string(",") + kMetricsObstacleColumn : "") + "\n");
     events_ = open_csv(file_name(RunFile::events), std::string(kEventsHeader) + "\n");
     if (sensed_) sensing_ = open_csv(file_name(RunFile::sensing), std::string(kSensingHeader) + "\n");
     obstacle_names_ = static_body_names(m.scenario);
@@ -178,6 +180,10 @@ void Recorder::on_tick(const Model& m, const State& s) {
     put_number(line_, so.bearing_error_rms);
     line_ += ',' + std::to_string(so.readings) + ',';
     put_number(line_, so.lambda_min_sensed);
+  }
+  if (obstacles_) {
+    line_ += ',';
+    put_number(line_, s.obstacle_clearance.min_clearance);
   }
   line_ += '\n';
   put(metrics_, line_.data(), line_.size());

@@ -27,6 +27,8 @@ inline constexpr const char* kEventsHeader = "t,kind,robot_a,robot_b,value";
 // Runs with a sensing block: metrics.csv gains three columns, and sensing.csv logs visibility.
 inline constexpr const char* kMetricsSensingHeader =
     "t,error,min_separation,min_clearance,bearing_error,visible_edges,lambda_min_sensed";
+// Runs with obstacles or an arena: metrics.csv gains this last column (either layout above).
+inline constexpr const char* kMetricsObstacleColumn = "min_obstacle_clearance";
 inline constexpr const char* kSensingHeader = "t,robot,neighbour,visible,reason";
 // Runs with moving leaders: targets.csv holds p*(t) of every robot at every recorded tick.
 inline constexpr const char* kTargetsHeader = "t,robot,x,y,z";

@@ -62,6 +62,7 @@ class Recorder {
   bool binary_ = false;
   bool sensed_ = false;  // the run has a sensing block
   bool moving_ = false;  // some leader moves: targets.csv
+  bool obstacles_ = false;  // obstacles or an arena: metrics.csv's min_obstacle_clearance
   bool finished_ = false;
   std::vector<std::string> obstacle_names_;  // static_body_names(): events.csv's obstacle_contact
   // scenario.yaml's text, emitted beside the run for big teams (yaml-cpp's emitter: ~0.25 s at
