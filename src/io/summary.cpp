@@ -52,7 +52,7 @@ std::string summary_json(const Model& m, const Summary& s) {
   if (s.min_obstacle_clearance) {  // runs with obstacles or an arena only
     const std::vector<std::string> obstacle = static_body_names(sc);
     const auto [robot, k] = s.min_obstacle_clearance_pair;
-    j["min_obstacle_clearance"] = json_number(*s.min_obstacle_clearance);
+    j["min_obstacle_clearance"] = json_number(*s.min_obstacle_clearance + 0.0);  // + 0: no -0 for a contact
     j["min_obstacle_clearance_pair"] = {robot >= 0 ? name(robot) : "", k >= 0 ? obstacle[k] : ""};
     j["min_obstacle_clearance_time"] = s.min_obstacle_clearance_time;
     j["obstacle_contacts"] = s.obstacle_contacts;
