@@ -8,7 +8,7 @@ add_executable(bfsim_tests
   support.cpp
   core/test_bearing.cpp
   core/test_random.cpp
-  scenario/test_scenario.cpp scenario/test_validate.cpp scenario/test_limits.cpp scenario/test_bound.cpp
+  scenario/test_scenario.cpp scenario/test_validate.cpp scenario/test_obstacles.cpp scenario/test_limits.cpp scenario/test_bound.cpp
   scenario/test_mesh.cpp scenario/test_classes.cpp scenario/test_yaml_doc.cpp scenario/test_noise_models.cpp
   formation/test_formation.cpp
   formation/test_eigen.cpp
@@ -50,7 +50,7 @@ add_executable(bfsim_tests
   cli/test_reliability3.cpp
   cli/test_sweep_cli.cpp
   cli/test_sweep_reliability.cpp
-  cli/test_bodies_cli.cpp
+  cli/test_bodies_cli.cpp cli/test_obstacles_cli.cpp
   cli/test_motion_cli.cpp
   cli/test_diag_cli.cpp
   cli/test_startup_cli.cpp
