@@ -3,6 +3,7 @@
 // primitives as a SectionReader, so these files need none of scenario.cpp's internals.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,6 +34,9 @@ class SectionReader {
   [[noreturn]] virtual void fail(const yaml_doc::Node& n, const std::string& path,
                                  const std::string& problem) const = 0;
 };
+
+// The shape a name in a scenario file stands for (robots[].shape, obstacles[].shape), if any.
+std::optional<Shape> shape_named(std::string_view name);
 
 // obstacles: and arena: of the root map (either may be absent).
 void read_obstacles(const SectionReader& in, const yaml_doc::Node& root, Scenario& sc);

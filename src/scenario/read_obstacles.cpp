@@ -32,14 +32,8 @@ ObstacleSpec read_obstacle(const SectionReader& in, const Node& n, std::size_t k
   o.name = in.text(required("name"), base + ".name");
   const Node sh = required("shape");
   const std::string kind = in.text(sh, base + ".shape");
-  if (kind == "box") {
-    o.shape = Shape::box;
-  } else if (kind == "cylinder") {
-    o.shape = Shape::cylinder;
-  } else if (kind == "sphere") {
-    o.shape = Shape::sphere;
-  } else if (kind == "mesh") {
-    o.shape = Shape::mesh;
+  if (const auto s = shape_named(kind)) {
+    o.shape = *s;
   } else {
     in.fail(sh, base + ".shape", "unknown shape " + spec_text::quoted(kind) + "; expected box, cylinder, sphere or mesh");
   }
@@ -77,6 +71,13 @@ ObstacleSpec read_obstacle(const SectionReader& in, const Node& n, std::size_t k
 }
 
 }  // namespace
+
+std::optional<Shape> shape_named(std::string_view name) {
+  for (const Shape s : {Shape::sphere, Shape::cylinder, Shape::box, Shape::mesh}) {
+    if (name == to_string(s)) return s;
+  }
+  return std::nullopt;
+}
 
 void read_obstacles(const SectionReader& in, const Node& root, Scenario& sc) {
   if (const Node list = root["obstacles"]) {

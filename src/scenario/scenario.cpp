@@ -978,17 +978,8 @@ RobotSpec read_robot(const Context& ctx, const YNode& n, std::size_t idx, int d)
   if (const YNode sh = m.optional("shape")) {
     ctx.note(sh, m.path("shape"));
     const std::string k = as_string(ctx, sh, m.path("shape"));
-    if (k == "sphere") {
-      r.shape = Shape::sphere;
-    } else if (k == "cylinder") {
-      r.shape = Shape::cylinder;
-    } else if (k == "box") {
-      r.shape = Shape::box;
-    } else if (k == "mesh") {
-      r.shape = Shape::mesh;
-    } else {
-      ctx.fail(sh, m.path("shape"), "expected sphere, cylinder, box or mesh, got " + quoted(k));
-    }
+    r.shape = scenario_sections::shape_named(k);
+    if (!r.shape) ctx.fail(sh, m.path("shape"), "expected sphere, cylinder, box or mesh, got " + quoted(k));
   }
   if (const YNode rad = m.optional("radius")) r.radius = as_number(ctx, rad, m.path("radius"));
   // Edge lengths x, y, z: three entries in either dimension (a box has a height in 2-D too).
