@@ -179,7 +179,7 @@ add_library(bfsim_render STATIC src/render/renderer.cpp src/render/video.cpp src
                                 src/render/layers/fov_wedges.cpp src/render/layers/graph_edges.cpp
                                 src/render/layers/drop_lines.cpp src/render/layers/ghosts.cpp
                                 src/render/layers/gamma_rings.cpp src/render/layers/bodies.cpp
-                                src/render/layers/contact_markers.cpp)
+                                src/render/layers/contact_markers.cpp src/render/layers/obstacles.cpp)
 add_library(bfsim::render ALIAS bfsim_render)
 set_target_properties(bfsim_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)
 target_link_libraries(bfsim_render PUBLIC bfsim_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)

@@ -27,6 +27,7 @@ std::vector<std::unique_ptr<Layer>> make_layers();
 // The layers (render/layers/NAME.cpp). `planar`: the one drawn in top views, else the one of
 // 3-D views (ghosts and gamma rings go under the bodies in the plane, over them in 3-D).
 std::unique_ptr<Layer> grid_layer();
+std::unique_ptr<Layer> obstacles_layer();  // top views only
 std::unique_ptr<Layer> trails_layer();
 std::unique_ptr<Layer> fov_wedges_layer();
 std::unique_ptr<Layer> graph_edges_layer();

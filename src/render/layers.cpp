@@ -5,6 +5,7 @@ namespace bfsim::render {
 std::vector<std::unique_ptr<Layer>> make_layers() {
   std::vector<std::unique_ptr<Layer>> l;
   l.push_back(grid_layer());
+  l.push_back(obstacles_layer());          // top views: under everything that moves
   l.push_back(trails_layer());
   l.push_back(fov_wedges_layer());
   l.push_back(graph_edges_layer());

@@ -12,7 +12,7 @@ TEST_CASE("regression: the layers are drawn in the order of the single-file rend
   std::vector<std::string> names;
   for (const auto& l : render::make_layers()) names.push_back(l->name());
   // Ghosts and gamma rings under the bodies in top views, translucent over them in 3-D.
-  const std::vector<std::string> want{"grid",          "trails",
+  const std::vector<std::string> want{"grid",          "obstacles",     "trails",
                                       "fov_wedges",    "graph_edges",
                                       "drop_lines",    "ghosts (top views)",
                                       "gamma_rings (top views)", "bodies",
@@ -46,4 +46,27 @@ TEST_CASE("a layer of one kind of view draws nothing in the other", "[renderer]"
   CHECK(calls(render::ghosts_layer(true)) == 2);
   // The four bodies, all discs: the same two draw calls.
   CHECK(calls(render::bodies_layer()) == 2);
+  CHECK(calls(render::obstacles_layer()) == 0);  // the paper square has none
+}
+
+TEST_CASE("the obstacles layer fills each pillar and arena wall in top views", "[renderer][obstacles]") {
+  RecordedRun run;
+  run.scenario = load_scenario(test::source_path("scenarios/arena.yaml"), {});
+  RenderOptions opt;
+  opt.width = 640;
+  opt.height = 360;
+  opt.gl = Renderer::providers().front();
+  const render::Scene s(run, opt);
+  const render::RunExtras extras;
+  render::Canvas cv(opt);
+  render::Frame f(s, extras);
+  for (const RobotSpec& r : run.scenario.robots) f.p.push_back(r.start_W);
+  f.colours.assign(f.p.size(), render::colour(follower_colour()));
+  REQUIRE(s.planar);
+  cv.begin(s.camera(0), s.planar, true);
+  render::obstacles_layer()->draw(f, cv);
+  CHECK(cv.stats.draw_calls == 2);  // the fills, the rims
+  // Three pillars as 32-gons (30 triangles, 32 rim segments each), four walls (2 and 4).
+  CHECK(cv.stats.triangles == 3 * 30 + 4 * 2);
+  CHECK(cv.stats.line_vertices == 2 * (3 * 32 + 4 * 4));
 }
