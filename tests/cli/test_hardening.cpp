@@ -123,7 +123,7 @@ TEST_CASE("bfsim test --jobs 1 and --jobs 2 write identical runs", "[determinism
     CHECK(stable_summary(e.path()) == stable_summary(other));
     ++compared;
   }
-  CHECK(compared == 12);  // the shipped scenarios with an expect: block
+  CHECK(compared == 13);  // the shipped scenarios with an expect: block
   // Sensed runs' own files too (seeded noise: identical across --jobs).
   CHECK(test::read_text(dir.path() / "j1" / "paper_camera" / "sensing.csv") ==
         test::read_text(dir.path() / "j2" / "paper_camera" / "sensing.csv"));

@@ -21,25 +21,45 @@ TEST_CASE("regression: the layers are drawn in the order of the single-file rend
   CHECK(names == want);
 }
 
-TEST_CASE("a layer of one kind of view draws nothing in the other", "[renderer]") {
-  RecordedRun run;
-  run.scenario = load_scenario(test::source_path("scenarios/paper_square.yaml"), {});
-  RenderOptions opt;
-  opt.width = 640;
-  opt.height = 360;  // bodies 7.8 px across: meshes with rims, not dots
-  opt.gl = Renderer::providers().front();
-  const render::Scene s(run, opt);
-  const render::RunExtras extras;
-  render::Canvas cv(opt);
-  render::Frame f(s, extras);
-  for (const RobotSpec& r : run.scenario.robots) f.p.push_back(r.start_W);
-  f.colours.assign(f.p.size(), render::colour(follower_colour()));
-  auto calls = [&](std::unique_ptr<render::Layer> l) {
+namespace {
+
+// A shipped scenario's first frame in a 640 x 360 view (bodies 7.8 px across for the paper
+// square: meshes with rims, not dots), robots at their starts; draw() counts one layer's work.
+struct FirstFrame {
+  explicit FirstFrame(const std::string& scenario) : run(loaded(scenario)), s(run, options()), cv(options()), f(s, extras) {
+    for (const RobotSpec& r : run.scenario.robots) f.p.push_back(r.start_W);
+    f.colours.assign(f.p.size(), render::colour(follower_colour()));
+  }
+  static RecordedRun loaded(const std::string& scenario) {
+    RecordedRun r;
+    r.scenario = load_scenario(test::source_path("scenarios/" + scenario), {});
+    return r;
+  }
+  static RenderOptions options() {
+    RenderOptions opt;
+    opt.width = 640;
+    opt.height = 360;
+    opt.gl = Renderer::providers().front();
+    return opt;
+  }
+  const FrameStats& draw(std::unique_ptr<render::Layer> l) {
     cv.begin(s.camera(0), s.planar, true);
     l->draw(f, cv);
-    return cv.stats.draw_calls;
-  };
-  REQUIRE(s.planar);
+    return cv.stats;
+  }
+  RecordedRun run;
+  const render::Scene s;
+  const render::RunExtras extras;
+  render::Canvas cv;
+  render::Frame f;
+};
+
+}  // namespace
+
+TEST_CASE("a layer of one kind of view draws nothing in the other", "[renderer]") {
+  FirstFrame ff("paper_square.yaml");
+  auto calls = [&](std::unique_ptr<render::Layer> l) { return ff.draw(std::move(l)).draw_calls; };
+  REQUIRE(ff.s.planar);
   CHECK(calls(render::drop_lines_layer()) == 0);
   CHECK(calls(render::ghosts_layer(false)) == 0);
   // The two followers' ghosts: one batch of discs and one of their rims.
@@ -50,23 +70,11 @@ TEST_CASE("a layer of one kind of view draws nothing in the other", "[renderer]"
 }
 
 TEST_CASE("the obstacles layer fills each pillar and arena wall in top views", "[renderer][obstacles]") {
-  RecordedRun run;
-  run.scenario = load_scenario(test::source_path("scenarios/arena.yaml"), {});
-  RenderOptions opt;
-  opt.width = 640;
-  opt.height = 360;
-  opt.gl = Renderer::providers().front();
-  const render::Scene s(run, opt);
-  const render::RunExtras extras;
-  render::Canvas cv(opt);
-  render::Frame f(s, extras);
-  for (const RobotSpec& r : run.scenario.robots) f.p.push_back(r.start_W);
-  f.colours.assign(f.p.size(), render::colour(follower_colour()));
-  REQUIRE(s.planar);
-  cv.begin(s.camera(0), s.planar, true);
-  render::obstacles_layer()->draw(f, cv);
-  CHECK(cv.stats.draw_calls == 2);  // the fills, the rims
+  FirstFrame ff("arena.yaml");
+  REQUIRE(ff.s.planar);
+  const FrameStats& st = ff.draw(render::obstacles_layer());
+  CHECK(st.draw_calls == 2);  // the fills, the rims
   // Three pillars as 32-gons (30 triangles, 32 rim segments each), four walls (2 and 4).
-  CHECK(cv.stats.triangles == 3 * 30 + 4 * 2);
-  CHECK(cv.stats.line_vertices == 2 * (3 * 32 + 4 * 4));
+  CHECK(st.triangles == 3 * 30 + 4 * 2);
+  CHECK(st.line_vertices == 2 * (3 * 32 + 4 * 4));
 }

@@ -286,7 +286,7 @@ TEST_CASE("regression: control characters and non-UTF-8 bytes in a value keep th
   CHECK(message(kBase + "\"du\\0r\": 1\n") ==
         "f.yaml:19:1: du\\x00r: unknown field; allowed here: name, description, seed, dimension, "
         "duration, controller, collision, physics, record, metrics, graph, robots, expect, sensing, "
-                    "disturbances, maneuver");
+                    "disturbances, maneuver, obstacles, arena");
   // A --set value with a newline: the location stays on one line.
   const std::string m = message(kBase, {{"controller.T=\"a\nb\""}});
   CHECK(m.find('\n') == std::string::npos);
