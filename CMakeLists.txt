@@ -125,6 +125,8 @@ add_library(bfsim_core STATIC
   src/scenario/write_scenario.cpp
   src/scenario/yaml_doc.cpp
   src/scenario/validate.cpp
+  src/scenario/read_obstacles.cpp
+  src/scenario/obstacles.cpp
   src/scenario/law_names.cpp
   src/scenario/noise_models.cpp
   src/scenario/mesh.cpp
@@ -160,6 +162,7 @@ add_library(bfsim_core STATIC
   src/io/recorder.cpp
   src/io/run_folder.cpp
   src/app/report.cpp
+  src/app/obstacle_check.cpp
   src/app/expect.cpp
   src/app/run.cpp
   src/app/heap.cpp
@@ -200,7 +203,7 @@ add_library(bfsim_render STATIC src/render/renderer.cpp src/render/video.cpp src
                                 src/render/layers/fov_wedges.cpp src/render/layers/graph_edges.cpp
                                 src/render/layers/drop_lines.cpp src/render/layers/ghosts.cpp
                                 src/render/layers/gamma_rings.cpp src/render/layers/bodies.cpp
-                                src/render/layers/contact_markers.cpp)
+                                src/render/layers/contact_markers.cpp src/render/layers/obstacles.cpp)
 add_library(bfsim::render ALIAS bfsim_render)
 set_target_properties(bfsim_render PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME render)
 target_link_libraries(bfsim_render PUBLIC bfsim_core PRIVATE nlohmann_json::nlohmann_json Threads::Threads)

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 
+#include "bfsim/scenario/body_shape.hpp"
 #include "bfsim/sim/state.hpp"
 
 namespace bfsim {
@@ -12,6 +13,7 @@ namespace {
 
 bool every_run(const Scenario&) { return true; }
 bool with_sensing(const Scenario& sc) { return sc.sensing.present; }
+bool with_obstacles(const Scenario& sc) { return has_static_bodies(sc); }
 
 }  // namespace
 
@@ -30,6 +32,9 @@ const std::vector<MetricColumn>& metric_columns() {
        with_sensing, [](const State& s) { return static_cast<double>(s.sensed().readings); }, true},
       {"lambda_min_sensed", "1", "lambda_min(B_ff) of the graph the tick sensed", "runs with a sensing block",
        with_sensing, [](const State& s) { return s.sensed().lambda_min_sensed; }, false},
+      {"min_obstacle_clearance", "m", "the smallest surface gap of any robot to any obstacle or arena wall",
+       "runs with obstacles or an arena", with_obstacles,
+       [](const State& s) { return s.obstacle_clearance.min_clearance; }, false},
   };
   return table;
 }

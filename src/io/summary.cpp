@@ -2,6 +2,7 @@
 
 #include "check_json.hpp"
 #include "bfsim/io/summary_metrics.hpp"
+#include "bfsim/scenario/body_shape.hpp"
 #include "bfsim/scenario/classes.hpp"
 #include "bfsim/scenario/noise_models.hpp"
 
@@ -53,6 +54,14 @@ std::string summary_json(const Model& m, const Summary& s) {
     } else {
       j[sm.name] = static_cast<long>(*v);
     }
+  }
+  if (s.min_obstacle_clearance) {  // runs with obstacles or an arena only
+    const std::vector<std::string> obstacle = static_body_names(sc);
+    const auto [robot, k] = s.min_obstacle_clearance_pair;
+    j["min_obstacle_clearance"] = json_number(*s.min_obstacle_clearance + 0.0);  // + 0: no -0 for a contact
+    j["min_obstacle_clearance_pair"] = {robot >= 0 ? name(robot) : "", k >= 0 ? obstacle[k] : ""};
+    j["min_obstacle_clearance_time"] = s.min_obstacle_clearance_time;
+    j["obstacle_contacts"] = s.obstacle_contacts;
   }
   j["motor_saturations"] = s.saturation_events;
   j["bearing_undefined"] = s.bearing_undefined;

@@ -1,6 +1,8 @@
 // robots: each robot's fields and sub-blocks, and the list (read on two threads when long).
 #include "read_sections.hpp"
 
+#include "obstacles_io.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -11,8 +13,6 @@
 #include <thread>
 
 namespace bfsim::scenario_read {
-
-namespace {
 
 // A relative mesh path is looked up in the scenario file's folder, then the working directory;
 // the file found is kept as an absolute path (so the run folder's scenario.yaml works from
@@ -38,6 +38,8 @@ std::string resolve_mesh_path(const std::string& source, const std::string& writ
   }
   return written;
 }
+
+namespace {
 
 // A display colour: "#rrggbb" (hex digits), or [r, g, b] with entries in [0, 1] (range checked
 // by validate()).
@@ -115,17 +117,8 @@ RobotSpec read_robot(const Context& ctx, const YNode& n, std::size_t idx, int d)
   if (const YNode sh = m.optional("shape")) {
     ctx.note(sh, m.path("shape"));
     const std::string k = as_string(ctx, sh, m.path("shape"));
-    if (k == "sphere") {
-      r.shape = Shape::sphere;
-    } else if (k == "cylinder") {
-      r.shape = Shape::cylinder;
-    } else if (k == "box") {
-      r.shape = Shape::box;
-    } else if (k == "mesh") {
-      r.shape = Shape::mesh;
-    } else {
-      ctx.fail(sh, m.path("shape"), "expected sphere, cylinder, box or mesh, got " + quoted(k));
-    }
+    r.shape = scenario_sections::shape_named(k);
+    if (!r.shape) ctx.fail(sh, m.path("shape"), "expected sphere, cylinder, box or mesh, got " + quoted(k));
   }
   if (const YNode rad = m.optional("radius")) r.radius = as_number(ctx, rad, m.path("radius"));
   // Edge lengths x, y, z: three entries in either dimension (a box has a height in 2-D too).

@@ -6,6 +6,7 @@
 //
 // This file reads the top level (read_root: one call per section) and the file itself; each
 // section has its reader in its own read_<section>.cpp (declared in read_sections.hpp).
+#include "obstacles_io.hpp"
 #include "read_sections.hpp"
 
 #include "bfsim/scenario/limits.hpp"
@@ -28,6 +29,30 @@ namespace {
 
 using namespace scenario_read;
 
+// The reader's primitives for the sections read through obstacles_io.hpp's SectionReader.
+class SectionContext final : public scenario_sections::SectionReader {
+ public:
+  explicit SectionContext(const Context& ctx) : ctx_(ctx) {}
+  void fields(const YNode& n, const std::string& path, const std::vector<std::string_view>& allowed) const override {
+    const MapReader check(ctx_, n, path, allowed);
+  }
+  double number(const YNode& n, const std::string& path) const override { return as_number(ctx_, n, path); }
+  Vec3 vector(const YNode& n, const std::string& path, int entries, double fill) const override {
+    return as_vector(ctx_, n, path, entries, fill);
+  }
+  std::string text(const YNode& n, const std::string& path) const override {
+    ctx_.note(n, path);
+    return as_string(ctx_, n, path);
+  }
+  std::string file_path(const std::string& written) const override { return resolve_mesh_path(ctx_.file(), written); }
+  [[noreturn]] void fail(const YNode& n, const std::string& path, const std::string& problem) const override {
+    ctx_.fail(n, path, problem);
+  }
+
+ private:
+  const Context& ctx_;
+};
+
 void read_root(const Context& ctx, const YNode& root, Scenario& sc) {
   if (root.is_null() || !root.defined()) {
     throw InputError({ctx.file(), 0, 0}, "", "the scenario file is empty");
@@ -35,7 +60,7 @@ void read_root(const Context& ctx, const YNode& root, Scenario& sc) {
   const MapReader m(ctx, root, "",
                     {"name", "description", "seed", "dimension", "duration", "controller",
                      "collision", "physics", "record", "metrics", "graph", "robots", "expect",
-                     "sensing", "disturbances", "maneuver"});
+                     "sensing", "disturbances", "maneuver", "obstacles", "arena"});
   sc.source = ctx.file();
   {
     const YNode nm = m.required("name");
@@ -103,6 +128,7 @@ void read_root(const Context& ctx, const YNode& root, Scenario& sc) {
   if (const YNode sn = m.optional("sensing")) read_sensing(ctx, sn, sc);
   if (const YNode ds = m.optional("disturbances")) read_disturbances(ctx, ds, sc);
   if (const YNode mv = m.optional("maneuver")) read_maneuver(ctx, mv, sc);
+  scenario_sections::read_obstacles(SectionContext(ctx), root, sc);
 }
 
 // Old Mac files end lines with a lone CR, which YAML does not read as a line break.

@@ -23,6 +23,10 @@ void read_maneuver(const Context& ctx, const YNode& n, Scenario& sc);
 void read_dynamics(const Context& ctx, const YNode& n, const std::string& path, RobotSpec& r);
 LeaderMotion read_motion(const Context& ctx, const YNode& n, const std::string& path, int d);
 
+// A mesh file named in the scenario: relative to the scenario file's folder, then the working
+// directory; kept absolute when found (read_robot.cpp).
+std::string resolve_mesh_path(const std::string& source, const std::string& written);
+
 // --set key=value, applied to the YAML tree before it is read.
 void apply_override(Context& ctx, yaml_doc::Tree& tree, const Override& ov);
 

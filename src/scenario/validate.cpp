@@ -18,6 +18,7 @@
 #include "bfsim/scenario/noise_models.hpp"
 #include "checks.hpp"
 #include "motion_kinds.hpp"
+#include "obstacles_io.hpp"
 #include "text.hpp"
 
 namespace bfsim {
@@ -557,6 +558,7 @@ void validate(const Scenario& sc) {
   check_expect(ck, sc);
   check_sensing(ck, sc);
   check_disturbances(ck, sc);
+  scenario_sections::validate_obstacles(sc);
 }
 
 }  // namespace bfsim

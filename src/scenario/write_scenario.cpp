@@ -5,6 +5,7 @@
 
 #include "bfsim/scenario/noise_models.hpp"
 #include "motion_kinds.hpp"
+#include "obstacles_io.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -198,6 +199,7 @@ std::string scenario_yaml(const Scenario& sc) {
       << mv.rotate_deg_s << YAML::Key << "from" << YAML::Value << mv.from << YAML::Key << "until" << YAML::Value
       << mv.until << YAML::EndMap;
   }
+  scenario_sections::emit_obstacles(y, sc);
   if (!sc.expect.empty()) {
     const Expectation& e = sc.expect;
     y << YAML::Key << "expect" << YAML::Value << YAML::BeginMap;
