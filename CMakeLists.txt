@@ -142,6 +142,7 @@ add_library(bfsim_core STATIC
   src/app/batch.cpp
   src/app/generate.cpp
   src/app/sweep.cpp
+  src/app/sweep_expand.cpp
   src/app/sweep_gather.cpp
 )
 add_library(bfsim::core ALIAS bfsim_core)

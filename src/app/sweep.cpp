@@ -12,7 +12,6 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <random>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -105,12 +104,6 @@ void refuse_seed_path(const std::string& p, const Location& at, const std::strin
   throw InputError(at, field,
                    "the runs' seeds derive from random.seed (run i: sweep_run_seed(seed, i)); set "
                    "random.seed, and random.replicates for several seeds per grid point");
-}
-
-std::string num17(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
 }
 
 std::string num10(double v) {
@@ -332,258 +325,6 @@ std::uint64_t sweep_run_seed(std::uint64_t sweep_seed, int run_id) {
   return splitmix64(splitmix64(sweep_seed) ^ static_cast<std::uint64_t>(run_id)) >> 1;
 }
 
-namespace {
-
-// Follower names of a scenario (the perturbed robots).
-std::vector<int> followers(const Scenario& sc) {
-  std::vector<int> f;
-  for (int i = 0; i < sc.n(); ++i) {
-    if (sc.robots[i].role == Role::follower) f.push_back(i);
-  }
-  return f;
-}
-
-struct Site {
-  std::string prefix;  // "--set 'path=" or "--set 'path=value'"
-  Location at;
-  std::string field;
-};
-
-// An error raised by an override is moved to where the sweep file wrote that override.
-[[noreturn]] void relocate(const InputError& e, const std::vector<Site>& sites,
-                           const Location* fallback, const std::string& fallback_field,
-                           const std::string& context) {
-  for (const auto& s : sites) {
-    if (e.where().file.rfind(s.prefix, 0) == 0) {
-      throw InputError(s.at, s.field,
-                       context + "makes the scenario invalid: " + e.field() + ": " + e.problem());
-    }
-  }
-  if (fallback)
-    throw InputError(*fallback, fallback_field,
-                     context + "makes the scenario invalid: " + e.what());
-  throw e;
-}
-
-std::vector<Override> with(std::vector<Override> base, const std::vector<Override>& more) {
-  base.insert(base.end(), more.begin(), more.end());
-  return base;
-}
-
-double unit_uniform(std::mt19937_64& eng) {
-  return static_cast<double>(eng() >> 11) * 0x1.0p-53;
-}
-
-}  // namespace
-
-std::vector<std::string> sweep_draw_columns(const SweepSpec& spec) {
-  std::vector<std::string> cols;
-  for (const auto& d : spec.draws) cols.push_back(d.path);
-  if (spec.perturb_starts > 0) {
-    const Scenario base = parse_scenario(spec.scenario_texts[0], spec.scenario_paths[0]);
-    for (int i : followers(base)) cols.push_back("robots." + base.robots[i].name + ".start");
-  }
-  return cols;
-}
-
-std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs,
-                                   std::vector<std::string>* mesh_files) {
-  std::set<std::string> meshes;
-  std::vector<Site> sites;
-  std::vector<Override> set_ov;
-  for (const auto& ax : spec.grid) {
-    if (ax.path == "scenario") continue;
-    for (const auto& v : ax.values)
-      sites.push_back({"--set '" + v.path + "=" + v.value + "'", v.at, "grid." + ax.path});
-  }
-  for (const auto& d : spec.draws)
-    sites.push_back({"--set '" + d.path + "=", d.at, "random.fields." + d.path});
-  for (const auto& s : spec.set) {
-    sites.push_back({"--set '" + s.path + "=", s.at, "set." + s.path});
-    set_ov.push_back({s.path + "=" + s.value});
-  }
-  if (spec.perturb_starts > 0)
-    sites.push_back({"--set 'robots.", spec.perturb_at, "random.perturb_starts"});
-
-  // The scenario with the fixed overrides, then each axis value on its own: the first bad
-  // value is reported where it was written.
-  for (std::size_t k = 0; k < spec.scenario_paths.size(); ++k) {
-    try {
-      make_model(parse_scenario(spec.scenario_texts[k], spec.scenario_paths[k], set_ov));
-    } catch (const InputError& e) {
-      relocate(e, sites, nullptr, "", "");
-    }
-  }
-  for (const auto& ax : spec.grid) {
-    if (ax.path == "scenario") continue;
-    for (const auto& v : ax.values) {
-      try {
-        parse_scenario(spec.scenario_texts[0], spec.scenario_paths[0],
-                       with(set_ov, {{v.path + "=" + v.value}}));
-      } catch (const InputError& e) {
-        relocate(e, sites, &v.at, "grid." + ax.path, "");
-      }
-    }
-  }
-
-  const std::vector<std::string> draw_cols = sweep_draw_columns(spec);
-  struct Check {
-    std::size_t run;
-    const Location* first;
-    std::string context;
-  };
-  std::vector<Check> checks;
-  std::vector<SweepRun> runs;
-  const int points = spec.points();
-  runs.reserve(static_cast<std::size_t>(points) * spec.replicates);
-  for (int p = 0; p < points; ++p) {
-    // Mixed-radix digits of p, first axis slowest.
-    std::vector<const SweepSetting*> vals(spec.grid.size());
-    int rest = p, file = 0;
-    for (int a = static_cast<int>(spec.grid.size()) - 1; a >= 0; --a) {
-      const int k = static_cast<int>(spec.grid[a].values.size());
-      vals[a] = &spec.grid[a].values[rest % k];
-      if (spec.grid[a].path == "scenario") file = rest % k;
-      rest /= k;
-    }
-    std::vector<Override> point_ov = set_ov;
-    std::string point_desc;
-    for (const auto* v : vals) {
-      if (v->path != "scenario") point_ov.push_back({v->path + "=" + v->value});
-      point_desc += (point_desc.empty() ? "" : ", ") + v->path + "=" + v->value;
-    }
-    const std::string context =
-        spec.grid.empty() ? "" : "grid point " + std::to_string(p) + " (" + point_desc + ") ";
-    const Location* first = vals.empty() ? nullptr : &vals.front()->at;
-    Scenario point_sc;
-    std::uint64_t point_bytes = 0;
-    try {
-      point_sc = parse_scenario(spec.scenario_texts[file], spec.scenario_paths[file], point_ov);
-      point_bytes = estimate_run_bytes(make_model(point_sc));
-    } catch (const InputError& e) {
-      // A combination of values: at the value the scenario reader blamed, else at the point's
-      // first value; the message names the whole point.
-      relocate(e, sites, first, "grid", context);
-    }
-    const std::vector<int> fol = followers(point_sc);
-    for (const auto& r : point_sc.robots) {
-      if (r.mesh) meshes.insert(*r.mesh);
-    }
-
-    for (int r = 0; r < spec.replicates; ++r) {
-      SweepRun run;
-      run.id = p * spec.replicates + r;
-      run.point = p;
-      run.replicate = r;
-      run.scenario = file;
-      run.seed = sweep_run_seed(spec.seed, run.id);
-      run.kept_bytes = point_bytes;
-      for (const auto* v : vals) run.grid_values.push_back(v->value);
-      run.overrides = point_ov;
-      std::mt19937_64 eng(splitmix64(run.seed ^ 0x5eed000000000000ULL));
-      for (const auto& d : spec.draws) {
-        std::string text;
-        if (d.vector) text = "[";
-        for (std::size_t k = 0; k < d.lo.size(); ++k) {
-          const double x = d.lo[k] + (d.hi[k] - d.lo[k]) * unit_uniform(eng);
-          if (k > 0) text += ", ";
-          text += num17(std::clamp(x, d.lo[k], d.hi[k]));
-        }
-        if (d.vector) text += "]";
-        run.drawn.push_back(text);
-        run.overrides.push_back({d.path + "=" + text});
-      }
-      if (spec.perturb_starts > 0) {
-        // Uniform in the ball (rejection from the cube); redrawn while two bodies would overlap.
-        const int dim = point_sc.dimension;
-        std::vector<Vec3> starts;
-        bool ok = false;
-        for (int attempt = 0; attempt < 1000 && !ok; ++attempt) {
-          Scenario trial = point_sc;
-          for (int i : fol) {
-            Vec3 off = Vec3::Zero();
-            for (;;) {
-              for (int k = 0; k < dim; ++k) off[k] = 2.0 * unit_uniform(eng) - 1.0;
-              if (off.squaredNorm() <= 1.0) break;
-            }
-            trial.robots[i].start_W = point_sc.robots[i].start_W + spec.perturb_starts * off;
-          }
-          ok = true;
-          for (int i = 0; i < trial.n() && ok; ++i) {
-            for (int j = i + 1; j < trial.n() && ok; ++j) {
-              if ((trial.robots[i].start_W - trial.robots[j].start_W).norm() <
-                  trial.bounding_radius(i) + trial.bounding_radius(j)) {
-                ok = false;
-              }
-            }
-          }
-          if (!ok) {
-            ++run.redraws;
-            continue;
-          }
-          starts.clear();
-          for (int i : fol) starts.push_back(trial.robots[i].start_W);
-        }
-        if (!ok) {
-          throw InputError(
-              spec.perturb_at, "random.perturb_starts",
-              context + "run " + std::to_string(run.id) +
-                  ": 1000 draws of the starts all made bodies overlap; use a smaller radius");
-        }
-        for (std::size_t f = 0; f < fol.size(); ++f) {
-          std::string text = "[";
-          for (int k = 0; k < dim; ++k) text += (k ? ", " : "") + num17(starts[f][k]);
-          text += "]";
-          run.drawn.push_back(text);
-          run.overrides.push_back({"robots." + point_sc.robots[fol[f]].name + ".start=" + text});
-        }
-      }
-      if (!spec.draws.empty() || spec.perturb_starts > 0) {
-        checks.push_back({runs.size(), first, context + "run " + std::to_string(run.id) + " "});
-      }
-      runs.push_back(std::move(run));
-    }
-  }
-  // Every drawn run's scenario and model, `jobs` threads at a time; the first bad run (by id)
-  // is the one reported.
-  std::vector<std::exception_ptr> errors(checks.size());
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t k = next++; k < checks.size(); k = next++) {
-      try {
-        SweepRun& run = runs[checks[k].run];
-        run.kept_bytes = estimate_run_bytes(make_model(sweep_scenario(spec, run)));
-      } catch (...) {
-        errors[k] = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int j = 0; j < std::clamp(jobs, 1, 256) && j < static_cast<int>(checks.size()); ++j)
-    pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  for (std::size_t k = 0; k < checks.size(); ++k) {
-    if (!errors[k]) continue;
-    try {
-      std::rethrow_exception(errors[k]);
-    } catch (const InputError& e) {
-      relocate(e, sites, checks[k].first, "grid", checks[k].context);
-    }
-  }
-  if (!runs.empty() && runs.front().drawn.size() != draw_cols.size()) {
-    throw std::logic_error("sweep: draw columns do not match the draws");
-  }
-  if (mesh_files) mesh_files->assign(meshes.begin(), meshes.end());
-  return runs;
-}
-
-Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run) {
-  Scenario sc = parse_scenario(spec.scenario_texts.at(run.scenario),
-                               spec.scenario_paths.at(run.scenario), run.overrides);
-  sc.seed = run.seed;
-  return sc;
-}
-
 std::string csv_field(const std::string& s) {
   std::string clean = s;
   std::replace(clean.begin(), clean.end(), '\n', ' ');
@@ -645,7 +386,7 @@ std::string manifest_csv(const SweepSpec& spec, const std::vector<SweepRun>& run
     f.insert(f.end(), r.grid_values.begin(), r.grid_values.end());
     f.push_back(std::to_string(r.seed));
     std::string ov;
-    for (const auto& x : r.overrides) ov += (ov.empty() ? "" : "; ") + x.text;
+    for (const auto& x : r.overrides) ov += (ov.empty() ? "" : "; ") + x.path + "=" + x.yaml;
     f.push_back(ov);
     o += csv_line(f);
   }
@@ -694,13 +435,12 @@ std::optional<std::vector<std::string>> run_row(const SweepSpec& spec, const Swe
   std::string status, sha, message;
   std::vector<std::string> metrics(13);  // error_at_T .. max_control_norm
   try {
-    const Scenario sc = sweep_scenario(spec, run);
-    sha = sha256_hex(scenario_yaml(sc));
     RunOptions ro;
     ro.stop = opt.stop;
     if (opt.jobs > 1) ro.threads = 1;  // the cores already run other runs
-    Prepared prep = prepare(sc, {}, ro.threads);  // the world built beside the checks
+    Prepared prep = prepare_run(run, ro.threads);  // what expand_sweep checked, not parsed again
     const Model& m = prep.model;
+    sha = sha256_hex(scenario_yaml(m.scenario));
     if (spec.keep_full) {
       char id[16];
       std::snprintf(id, sizeof id, "%05d", run.id);

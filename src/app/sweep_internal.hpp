@@ -6,7 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "bfsim/app/sweep.hpp"
+#include "bfsim/sim/prepare.hpp"
+
 namespace bfsim {
+
+// The run's model and first State from what expand_sweep checked (sweep_expand.cpp): built here
+// only for a run with perturbed starts and no draws (`threads` as for prepare()).
+Prepared prepare_run(const SweepRun& run, int threads);
 
 std::string csv_field(const std::string& s);              // quoted when it holds , or "
 std::string csv_line(const std::vector<std::string>& f);  // fields joined, with a newline

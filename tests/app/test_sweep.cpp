@@ -1,6 +1,7 @@
 // Sweeps in the library: sweep files, their expansion (seeds, draws, validation), the gathered
 // aggregates checked by hand.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -16,6 +17,37 @@ namespace {
 std::string sweep_file(const test::TempDir& dir, const std::string& body) {
   const std::string scen = test::source_path("scenarios/paper_square.yaml");
   return dir.write("s.yaml", "sweep: t\nscenario: " + scen + "\n" + body).string();
+}
+
+// A sweep of the paper scenario with `body` after its scenario line, loaded and expanded.
+struct Expanded {
+  explicit Expanded(const std::string& body)
+      : file(sweep_file(dir, body)), spec(bfsim::load_sweep(file)), runs(bfsim::expand_sweep(spec)) {}
+  test::TempDir dir;
+  std::string file;
+  bfsim::SweepSpec spec;
+  std::vector<bfsim::SweepRun> runs;
+};
+
+// Runs every run of `s` into its folder out/ (`jobs` threads); the rows' statuses.
+std::vector<std::string> run_all(const Expanded& s, int jobs) {
+  const auto out = s.dir.path() / "out";
+  bfsim::prepare_sweep_dir(s.spec, s.runs, out, false);
+  std::vector<int> todo;
+  for (const auto& r : s.runs) todo.push_back(r.id);
+  bfsim::SweepRunOptions opt;
+  opt.out = out;
+  opt.jobs = jobs;
+  bfsim::run_sweep_runs(s.spec, s.runs, todo, opt);
+  const auto header = bfsim::results_header(s.spec);
+  const auto status = static_cast<std::size_t>(
+      std::find(header.begin(), header.end(), "status") - header.begin());
+  std::vector<std::string> statuses;
+  for (int id : todo) {
+    const auto row = bfsim::split_csv_line(test::read_text(out / "rows" / (std::to_string(id) + ".csv")));
+    statuses.push_back(row.at(status));
+  }
+  return statuses;
 }
 
 // The one-line message of the InputError the sweep file raises.
@@ -77,7 +109,7 @@ TEST_CASE("a sweep expands into grid x replicates runs with seeds from (seed, ru
   std::set<double> as;
   for (const auto& r : runs) {
     REQUIRE(r.drawn.size() == 4u);
-    const bfsim::Scenario sc = bfsim::sweep_scenario(spec, r);
+    const bfsim::Scenario sc = bfsim::sweep_scenario(r);
     CHECK(sc.seed == r.seed);
     CHECK(sc.duration == 2);
     CHECK(sc.controller.a >= 1.0);
@@ -102,22 +134,70 @@ TEST_CASE("a sweep expands into grid x replicates runs with seeds from (seed, ru
 }
 
 TEST_CASE("sweep: perturbed starts that would overlap are redrawn deterministically", "[sweep]") {
-  test::TempDir dir;
   // F1 starts 0.45 m from L1 (bodies of radius 0.2): a 0.5 m ball often makes them overlap.
-  const std::string f = sweep_file(dir,
-                                   "set: {duration: 2, robots.F1.start: [1.45, 0]}\n"
-                                   "random: {replicates: 30, seed: 3, perturb_starts: 0.5}\n");
-  const auto spec = bfsim::load_sweep(f);
-  const auto runs = bfsim::expand_sweep(spec);
+  const Expanded s("set: {duration: 2, robots.F1.start: [1.45, 0]}\n"
+                   "random: {replicates: 30, seed: 3, perturb_starts: 0.5}\n");
   int redraws = 0;
-  for (const auto& r : runs) {
+  const std::string paper = test::source_path("scenarios/paper_square.yaml");
+  for (const auto& r : s.runs) {
     redraws += r.redraws;
-    const bfsim::Scenario sc = bfsim::sweep_scenario(spec, r);  // valid: no overlap
+    const bfsim::Scenario sc = bfsim::sweep_scenario(r);  // valid: no overlap
     CHECK((sc.robots[2].start_W - sc.robots[0].start_W).norm() >= 0.4);
+    // The starts set as numbers give the scenario their manifest text gives as --set overrides.
+    std::vector<bfsim::Override> ov;
+    for (const auto& v : r.overrides) ov.push_back({v.path + "=" + v.yaml});
+    bfsim::Scenario parsed = bfsim::load_scenario(paper, ov);
+    parsed.seed = r.seed;
+    CHECK(bfsim::scenario_yaml(parsed) == bfsim::scenario_yaml(sc));
   }
   CHECK(redraws > 0);
-  const auto again = bfsim::expand_sweep(bfsim::load_sweep(f));
-  for (std::size_t k = 0; k < runs.size(); ++k) CHECK(again[k].drawn == runs[k].drawn);
+  const auto again = bfsim::expand_sweep(bfsim::load_sweep(s.file));
+  for (std::size_t k = 0; k < s.runs.size(); ++k) CHECK(again[k].drawn == s.runs[k].drawn);
+}
+
+TEST_CASE("sweep: each run is parsed and built once, its check kept for its run", "[sweep]") {
+  // Issue #24: the check and the run each parsed and built the run (84 parses and 82 models for
+  // tools/bench_sweep.sh's 40 runs). Counted here: parses = the file's check, each axis value
+  // (kept as its grid point), each run with draws, the perturbed followers' names (expansion,
+  // columns); models = the file's check, each point, and each run once.
+  SECTION("replicates of a grid point share its model") {
+    const auto w0 = bfsim::sweep_work();
+    const Expanded s("set: {duration: 0.2}\ngrid: {controller.T: [20, 30]}\nrandom: {replicates: 3}\n");
+    CHECK(run_all(s, 2) == std::vector<std::string>(6, "completed"));
+    const auto w1 = bfsim::sweep_work();
+    CHECK(w1.parses - w0.parses == 1 + 2);
+    CHECK(w1.builds - w0.builds == 1 + 2);
+  }
+  SECTION("perturbed starts: each run built once, when it runs") {
+    const auto w0 = bfsim::sweep_work();
+    const Expanded s("set: {duration: 0.2}\ngrid: {controller.T: [20, 30]}\n"
+                     "random: {replicates: 3, seed: 2, perturb_starts: 0.3}\n");
+    const auto w1 = bfsim::sweep_work();
+    CHECK(w1.parses - w0.parses == 1 + 2 + 1);
+    CHECK(w1.builds - w0.builds == 1 + 2);
+    CHECK(run_all(s, 2) == std::vector<std::string>(6, "completed"));
+    const auto w2 = bfsim::sweep_work();
+    CHECK(w2.parses - w1.parses == 2);  // the columns' follower names (prepare_sweep_dir, run_all)
+    CHECK(w2.builds - w1.builds == 6);
+  }
+  SECTION("draws: each run parsed and built once, by its check") {
+    const auto w0 = bfsim::sweep_work();
+    const Expanded s("set: {duration: 0.2}\ngrid: {controller.T: [20, 30]}\n"
+                     "random: {replicates: 2, seed: 4, perturb_starts: 0.3,\n"
+                     "         fields: {controller.a: {uniform: [1, 3]}}}\n");
+    const auto w1 = bfsim::sweep_work();
+    CHECK(w1.parses - w0.parses == 1 + 2 + 4 + 1);
+    CHECK(w1.builds - w0.builds == 1 + 2 + 4);
+    for (const auto& r : s.runs) {
+      REQUIRE(r.own_model);
+      CHECK(r.checked->scenario.seed == r.seed);
+      CHECK(r.checked->scenario.robots[2].start_W == r.starts.at(0).second);
+    }
+    CHECK(run_all(s, 1) == std::vector<std::string>(4, "completed"));
+    const auto w2 = bfsim::sweep_work();
+    CHECK(w2.parses - w1.parses == 2);  // the columns, as above
+    CHECK(w2.builds - w1.builds == 0);
+  }
 }
 
 TEST_CASE("sweep: bad sweep files are located errors", "[sweep]") {
@@ -255,11 +335,11 @@ TEST_CASE("sweep: a list of scenario files is the first grid axis", "[sweep]") {
   CHECK(spec.grid[0].path == "scenario");
   const auto runs = bfsim::expand_sweep(spec);
   REQUIRE(runs.size() == 8u);
-  CHECK(bfsim::sweep_scenario(spec, runs[0]).name == "paper_square");
-  CHECK(bfsim::sweep_scenario(spec, runs[3]).controller.T == 6);
-  CHECK(bfsim::sweep_scenario(spec, runs[4]).name == "theorem_square");
-  CHECK(bfsim::sweep_scenario(spec, runs[7]).name == "theorem_square");
-  CHECK(bfsim::sweep_scenario(spec, runs[7]).controller.T == 6);
+  CHECK(bfsim::sweep_scenario(runs[0]).name == "paper_square");
+  CHECK(bfsim::sweep_scenario(runs[3]).controller.T == 6);
+  CHECK(bfsim::sweep_scenario(runs[4]).name == "theorem_square");
+  CHECK(bfsim::sweep_scenario(runs[7]).name == "theorem_square");
+  CHECK(bfsim::sweep_scenario(runs[7]).controller.T == 6);
   // Perturbed starts name one scenario's followers: refused with several files.
   const auto g = dir.write("g.yaml", "sweep: files\nscenario: [" + paper + ", " + theorem +
                                          "]\nrandom: {perturb_starts: 0.1}\n");
@@ -281,21 +361,13 @@ TEST_CASE("regression: the sweep row of a numerical failure is not converged", "
   // The run stopped at t = 0.5 s with every error before it 0 (<= tolerance): its row said
   // converged 1, convergence_time 0.
   bfsim::register_law("test_nan_later", [](const bfsim::LawDesign&) { return std::make_unique<NanLaterLaw>(); });
-  test::TempDir dir;
-  const std::string f = sweep_file(dir,
-                                   "set: {duration: 1, controller.law: test_nan_later, robots.F1.start: [1, -4], "
-                                   "robots.F2.start: [5, -4]}\ngrid: {controller.T: [20]}\n");
-  const auto spec = bfsim::load_sweep(f);
-  const auto runs = bfsim::expand_sweep(spec);
-  const auto out = dir.path() / "out";
-  bfsim::prepare_sweep_dir(spec, runs, out, false);
-  bfsim::SweepRunOptions opt;
-  opt.out = out;
-  bfsim::run_sweep_runs(spec, runs, {0}, opt);
-  std::string line = test::read_text(out / "rows" / "0.csv");
+  const Expanded s("set: {duration: 1, controller.law: test_nan_later, robots.F1.start: [1, -4], "
+                   "robots.F2.start: [5, -4]}\ngrid: {controller.T: [20]}\n");
+  REQUIRE(run_all(s, 1) == std::vector<std::string>{"numerical_failure"});
+  std::string line = test::read_text(s.dir.path() / "out" / "rows" / "0.csv");
   line.erase(line.find('\n'));
   const auto row = bfsim::split_csv_line(line);
-  const auto header = bfsim::results_header(spec);
+  const auto header = bfsim::results_header(s.spec);
   REQUIRE(row.size() == header.size());
   auto cell = [&](const std::string& c) {
     return row[static_cast<std::size_t>(std::find(header.begin(), header.end(), c) - header.begin())];

@@ -10,10 +10,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bfsim/core/error.hpp"
+#include "bfsim/model/model.hpp"
 #include "bfsim/scenario/scenario.hpp"
 
 namespace bfsim {
@@ -62,6 +65,13 @@ struct SweepSpec {
 // The most runs (grid points x replicates) one sweep may have; load_sweep refuses more.
 inline constexpr long kMaxSweepRuns = 1'000'000;
 
+// One value a run sets, its path and its value apart (the manifest joins them as "path=value";
+// nothing splits that text again).
+struct SweepValue {
+  std::string path;  // dotted --set path
+  std::string yaml;  // as the sweep file wrote it, or as drawn (17 significant digits: exact)
+};
+
 struct SweepRun {
   int id = 0;
   int point = 0;  // grid point index (first axis slowest)
@@ -70,9 +80,18 @@ struct SweepRun {
   std::uint64_t seed = 0;
   std::vector<std::string> grid_values;  // per axis, YAML text
   std::vector<std::string> drawn;        // per draw column (sweep_draw_columns), YAML text
-  std::vector<Override> overrides;       // set + grid + draws, in that order
+  std::vector<SweepValue> overrides;     // set + grid + draws + perturbed starts, in that order
+  // The perturbed followers' starts as numbers (robot index, start [m]), set on the scenario as
+  // they are (also in `drawn` and `overrides`, as text, for the manifest and the rows).
+  std::vector<std::pair<int, Vec3>> starts;
   int redraws = 0;                       // perturbed starts redrawn because bodies overlapped
   std::uint64_t kept_bytes = 0;          // estimate_run_bytes of its model (keep: full)
+  // What expand_sweep's checks parsed and built, used by the run so that it is parsed and built
+  // once: with draws the run's own model (`own_model`: its draws, starts and seed applied),
+  // otherwise its grid point's, shared by the point's runs (a run takes it with its own seed; one
+  // with perturbed starts is built from its scenario and `starts` when it runs).
+  std::shared_ptr<const Model> checked;
+  bool own_model = false;
 };
 
 // Reads and checks a sweep file. Throws InputError (FILE:LINE:COL: FIELD: problem).
@@ -84,17 +103,28 @@ std::uint64_t sweep_run_seed(std::uint64_t sweep_seed, int run_id);
 // The draw columns: each random field, then "robots.NAME.start" per follower when perturbing.
 std::vector<std::string> sweep_draw_columns(const SweepSpec& spec);
 
-// Every run, in id order (id = point * replicates + replicate). Builds every run's scenario and
-// model (validation, Assumption 1) before returning: a value that makes a scenario invalid is an
-// InputError located at that value in the sweep file. Perturbed starts that would make bodies
-// overlap are redrawn from the run's own random stream (deterministic; up to 1000 tries).
-// The runs' checks use `jobs` threads (the result does not depend on it). `mesh_files`, when
-// given, receives every mesh file the runs read (absolute paths, sorted, once each).
+// Every run, in id order (id = point * replicates + replicate). Checks every run before
+// returning: each grid point's scenario and model (validation, Assumption 1), each run with
+// draws its own, each run with perturbed starts its scenario (validate: make_model refuses
+// nothing for a start). A value that makes a scenario invalid is an InputError located at that
+// value in the sweep file. Perturbed starts that would make bodies overlap are redrawn from the
+// run's own random stream (deterministic; up to 1000 tries). The checks of runs with draws use
+// `jobs` threads (the result does not depend on it). The runs keep what was built (`checked`):
+// memory for one model per grid point and per run with draws. `mesh_files`, when given,
+// receives every mesh file the runs read (absolute paths, sorted, once each).
 std::vector<SweepRun> expand_sweep(const SweepSpec& spec, int jobs = 1,
                                    std::vector<std::string>* mesh_files = nullptr);
 
-// The run's scenario (overrides applied, seed = run seed), validated.
-Scenario sweep_scenario(const SweepSpec& spec, const SweepRun& run);
+// The run's scenario (overrides applied, seed = run seed), validated; from its check, not parsed
+// again.
+Scenario sweep_scenario(const SweepRun& run);
+
+// The scenarios this process's sweeps parsed and the models they built (the checks and the
+// runs), since it started: each run is parsed and built once (tests count them).
+struct SweepWork {
+  long parses = 0, builds = 0;
+};
+SweepWork sweep_work();
 
 std::string manifest_csv(const SweepSpec& spec, const std::vector<SweepRun>& runs);
 std::vector<std::string> results_header(const SweepSpec& spec);
