@@ -116,6 +116,7 @@ add_library(bfsim_core STATIC
   src/scenario/motions/velocity.cpp
   src/scenario/motions/waypoints.cpp
   src/scenario/motions/circle.cpp
+  src/scenario/motions/ellipse.cpp
   src/scenario/read_graph.cpp
   src/scenario/read_expect.cpp
   src/scenario/read_sensing.cpp

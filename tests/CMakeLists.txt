@@ -10,6 +10,7 @@ add_executable(bfsim_tests
   core/test_random.cpp
   scenario/test_scenario.cpp scenario/test_validate.cpp scenario/test_limits.cpp scenario/test_bound.cpp
   scenario/test_mesh.cpp scenario/test_classes.cpp scenario/test_yaml_doc.cpp scenario/test_noise_models.cpp
+  scenario/test_motion_kinds.cpp
   formation/test_formation.cpp
   formation/test_eigen.cpp
   formation/test_motion.cpp

@@ -13,6 +13,8 @@
 #include <stdexcept>
 
 #include "bfsim/app/sweep.hpp"
+#include "bfsim/core/error.hpp"
+#include "bfsim/scenario/scenario.hpp"
 
 namespace test {
 
@@ -146,6 +148,15 @@ const std::string kBumpScenario =
     "  - {name: L1, role: leader, start: [0, 0]}\n"
     "  - {name: L2, role: leader, start: [3, -2]}\n"
     "  - {name: F, role: follower, start: [0.05, 2], target: [0, -2]}\n";
+
+std::string error_of(const std::string& yaml, const std::string& source) {
+  try {
+    bfsim::parse_scenario(yaml, source);
+  } catch (const bfsim::InputError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
 
 std::string edit(std::string s, const std::string& from, const std::string& to) {
   const auto at = s.find(from);

@@ -50,6 +50,8 @@ std::vector<std::vector<std::string>> sweep_results_without_wall(const std::file
 extern const std::string kBase;
 // L1 sits on F's straight path to its target: F touches L1 at t = 0.45 s and goes round it.
 extern const std::string kBumpScenario;
+// parse_scenario(yaml, source)'s InputError as its one line, or "(accepted)".
+std::string error_of(const std::string& yaml, const std::string& source = "s.yaml");
 // `s` with the first `from` replaced by `to` (the test fails if `from` is absent).
 std::string edit(std::string s, const std::string& from, const std::string& to);
 std::string source_path(const std::string& rel);  // path inside the source tree

@@ -15,11 +15,12 @@ namespace motion_kinds {
 extern const MotionSchema kVelocity;
 extern const MotionSchema kWaypoints;
 extern const MotionSchema kCircle;
+extern const MotionSchema kEllipse;
 
 namespace {
 
 // In kMotionKinds' order (a test checks each entry's kind and that every kind has one).
-constexpr std::array<const MotionSchema*, 3> kTable = {&kVelocity, &kWaypoints, &kCircle};
+constexpr std::array<const MotionSchema*, 4> kTable = {&kVelocity, &kWaypoints, &kCircle, &kEllipse};
 static_assert(kTable.size() == std::size(kMotionKinds), "one table entry per motion kind");
 
 }  // namespace

@@ -118,7 +118,7 @@ TEST_CASE("bad motion input is one located line and exit 2", "[motion][cli]") {
        "start: [5, 0], motion: {circle: {centre: [5, 1], radius: 2, period: 10}}}",
        "robots.L2.motion.circle.radius: the leader starts on its circle"},
       {"start: [5, 0], motion: {velocity: [0.2, 0]}}", "start: [5, 0], motion: {velocity: [0.2, 0], circle: {}}}",
-       "robots.L2.motion: give exactly one of velocity, waypoints or circle"},
+       "robots.L2.motion: give exactly one of velocity, waypoints, circle or ellipse"},
       {"start: [5, 0], motion: {velocity: [0.2, 0]}}", "start: [5, 0], body: static, motion: {velocity: [0.2, 0]}}",
        "robots.L2.body: a leader with motion is a kinematic body, got body: static"},
       {"graph: complete", "graph: complete\nmaneuver: {scale_rate: -0.1, until: 20}",
@@ -138,4 +138,45 @@ TEST_CASE("bad motion input is one located line and exit 2", "[motion][cli]") {
     CHECK(r.err.rfind(file.string() + ":", 0) == 0);  // FILE:LINE:COL: first
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   }
+}
+
+TEST_CASE("leaders on an ellipse: trajectory.csv has the closed form, the followers track", "[motion][cli]") {
+  // The convoy_tracking square, its leaders on congruent ellipses (semi-axes 2 and 1, one turn
+  // in 120 s) whose centres are their starts less (2, 0): the whole square moves along one
+  // ellipse, so its bearings g* hold. The tracking (PI) law lags a reference that accelerates by
+  // about |p''| / ki (0.19 m at a 60 s turn and ki = 1, 3.4e-3 m at 120 s and ki = 16).
+  test::TempDir dir;
+  std::string y = test::read_text(test::source_path("scenarios/convoy_tracking.yaml"));
+  y = test::edit(y, "start: [1, 0], motion: {velocity: [0.2, 0]}",
+                 "start: [1, 0], motion: {ellipse: {centre: [-1, 0], semi_axes: [2, 1], period: 120}}");
+  y = test::edit(y, "start: [5, 0], motion: {velocity: [0.2, 0]}",
+                 "start: [5, 0], motion: {ellipse: {centre: [3, 0], semi_axes: [2, 1], period: 120}}");
+  y = test::edit(y, "  ki: 1\n", "  ki: 16\n");
+  const auto file = dir.write("ellipse.yaml", y);
+  const auto out = dir.path() / "ellipse";
+  const auto r = run({"run", file.string(), "-q", "--out", out.string()});
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(test::read_text(out / "summary.json"));
+  CHECK(j["moving_leaders"]["kind"] == "paths");
+  CHECK(j["error_initial"].get<double>() > 4);
+  CHECK(j["error_final"].get<double>() < 1e-2);
+  const bfsim::Scenario sc = bfsim::load_scenario((out / "scenario.yaml").string());
+  REQUIRE(sc.robots[1].motion.kind == bfsim::MotionKind::ellipse);
+  const bfsim::TrajectoryData traj = bfsim::read_trajectory(out / "trajectory.csv", sc);
+  REQUIRE(traj.t.size() > 100);
+  CHECK(traj.t.back() == Approx(80));
+  // p(t) = centre + (2 cos(2 pi t / 120), sin(2 pi t / 120)): both start at phase 0.
+  double worst = 0;
+  for (std::size_t k = 0; k < traj.t.size(); ++k) {
+    const double ph = 2 * 3.14159265358979323846 * traj.t[k] / 120;
+    const bfsim::Vec3 e(2 * std::cos(ph), std::sin(ph), 0);
+    worst = std::max(worst, (traj.p_W[k][0] - (bfsim::Vec3(-1, 0, 0) + e)).norm());
+    worst = std::max(worst, (traj.p_W[k][1] - (bfsim::Vec3(3, 0, 0) + e)).norm());
+  }
+  CHECK(worst < 1e-9);
+  // The followers end on their moving targets (the square's corners below the leaders).
+  const double ph = 2 * 3.14159265358979323846 * traj.t.back() / 120;
+  const bfsim::Vec3 shift(2 * std::cos(ph) - 2, std::sin(ph), 0);
+  CHECK((traj.p_W.back()[2] - (bfsim::Vec3(1, -4, 0) + shift)).norm() < 1e-2);
+  CHECK((traj.p_W.back()[3] - (bfsim::Vec3(5, -4, 0) + shift)).norm() < 1e-2);
 }

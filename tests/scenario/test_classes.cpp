@@ -10,14 +10,7 @@ using namespace bfsim;
 
 namespace {
 
-std::string error_of(const std::string& yaml) {
-  try {
-    parse_scenario(yaml, "s.yaml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(accepted)";
-}
+using test::error_of;
 
 // 3-D: two leaders, four followers.
 std::string team(const std::string& f2, const std::string& f3, const std::string& f4) {

@@ -13,20 +13,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using test::error_of;
+
 std::string mesh_file(const std::string& name) { return test::source_path("assets/meshes/" + name); }
 
 // test::kBase (2-D, L1 L2 F1) with F1 given `extra` fields (a flow-map fragment).
 std::string with_f1(const std::string& extra) {
   return test::edit(test::kBase, "target: [0, -4]}", "target: [0, -4], " + extra + "}");
-}
-
-std::string error_of(const std::string& yaml, const std::string& source = "s.yaml") {
-  try {
-    parse_scenario(yaml, source);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(accepted)";
 }
 
 }  // namespace

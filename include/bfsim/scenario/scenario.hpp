@@ -2,6 +2,7 @@
 // A Scenario never changes during a run; everything derived from it lives in Formation.
 #pragma once
 
+#include <array>
 #include <Eigen/Core>
 #include <cstdint>
 #include <string_view>
@@ -46,8 +47,9 @@ inline constexpr const char* kTrackingLaw = "tracking";  // PI bearing-only law 
 // How a leader moves (robots[].motion): a kinematic body driven along a path, never teleported.
 // Each kind but none is one entry of the motion table (src/scenario/motion_kinds.cpp), its code
 // in src/scenario/motions/<kind>.cpp: name, reading, writing, checks, position(t).
-enum class MotionKind { none, velocity, waypoints, circle };
-inline constexpr MotionKind kMotionKinds[] = {MotionKind::velocity, MotionKind::waypoints, MotionKind::circle};
+enum class MotionKind { none, velocity, waypoints, circle, ellipse };
+inline constexpr MotionKind kMotionKinds[] = {MotionKind::velocity, MotionKind::waypoints, MotionKind::circle,
+                                               MotionKind::ellipse};
 struct Waypoint {
   double t = 0;             // [s]
   Vec3 p_W = Vec3::Zero();  // [m]
@@ -57,9 +59,10 @@ struct LeaderMotion {
   Vec3 velocity_W = Vec3::Zero();   // [m/s] velocity: p(t) = start + v t
   std::vector<Waypoint> waypoints;  // waypoints: held before the first and after the last
   bool smooth = false;              // waypoints: C1 cubic Hermite instead of piecewise linear
-  Vec3 centre_W = Vec3::Zero();     // [m] circle: centre (start lies on the circle)
+  Vec3 centre_W = Vec3::Zero();     // [m] circle, ellipse: centre (start lies on the path)
   double radius = 0;                // [m] circle
-  double period = 0;                // [s] circle: one turn; > 0 counter-clockwise, < 0 clockwise
+  double period = 0;                // [s] circle, ellipse: one turn; > 0 counter-clockwise, < 0 clockwise
+  std::array<double, 2> semi_axes{};  // [m] ellipse: along x and y (in the plane z = start z)
   bool present() const { return kind != MotionKind::none; }
   // [m] where the motion puts a leader that starts at start_W, at t [s] (start_W without motion).
   Vec3 position(const Vec3& start_W, double t) const;
