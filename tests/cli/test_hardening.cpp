@@ -123,7 +123,13 @@ TEST_CASE("bfsim test --jobs 1 and --jobs 2 write identical runs", "[determinism
     CHECK(stable_summary(e.path()) == stable_summary(other));
     ++compared;
   }
-  CHECK(compared == 13);  // the shipped scenarios with an expect: block
+  // Every shipped scenario with an expect: block (16 files, 15 of them with one).
+  int with_expect = 0;
+  for (const auto& e : fs::directory_iterator(scen)) {
+    if (e.path().extension() == ".yaml" && test::read_text(e.path()).find("\nexpect:") != std::string::npos) ++with_expect;
+  }
+  CHECK(with_expect == 15);
+  CHECK(compared == with_expect);
   // Sensed runs' own files too (seeded noise: identical across --jobs).
   CHECK(test::read_text(dir.path() / "j1" / "paper_camera" / "sensing.csv") ==
         test::read_text(dir.path() / "j2" / "paper_camera" / "sensing.csv"));
