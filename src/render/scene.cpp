@@ -1,5 +1,7 @@
 #include "render/scene.hpp"
 
+#include "bfsim/scenario/body_shape.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -31,12 +33,17 @@ void Scene::make_classes() {
   const Scenario& sc = run.scenario;
   class_of.resize(static_cast<std::size_t>(sc.n()));
   for (int i = 0; i < sc.n(); ++i) {
-    const Shape s = sc.shape_of(i);
-    const Vec3 dims = s == Shape::box ? sc.box_size_of(i)
-                      : s == Shape::mesh ? Vec3::Ones()
-                      : s == Shape::cylinder
-                          ? Vec3(sc.radius_of(i), sc.radius_of(i), sc.cylinder_height_of(i))
-                          : Vec3::Constant(sc.radius_of(i));
+    // The body's one resolved description (scenario/body_shape.hpp), as Bullet and FCL build
+    // theirs; a mesh is drawn from its file (meshes.cpp), its triangles not needed here.
+    const BodyShape shape = sc.shape_of(i) == Shape::mesh ? BodyShape{Shape::mesh} : body_shape(sc, i);
+    const Shape s = shape.kind;
+    Vec3 dims = Vec3::Ones();  // mesh: drawn at its own size
+    switch (s) {
+      case Shape::box: dims = shape.size; break;
+      case Shape::cylinder: dims = Vec3(shape.radius, shape.radius, shape.height); break;
+      case Shape::sphere: dims = Vec3::Constant(shape.radius); break;
+      case Shape::mesh: break;
+    }
     const std::string mesh = s == Shape::mesh && sc.robots[i].mesh ? *sc.robots[i].mesh : "";
     const std::optional<Vec3>& color = sc.robots[i].color;
     int k = 0;

@@ -14,9 +14,9 @@ namespace bfsim {
 // One body's shape, resolved once (body_shape() below for a robot; built by hand for static
 // world geometry): what every back-end builds its own geometry from — the Bullet world
 // (physics/shapes.cpp), the FCL clearance monitor (sim/clearance.cpp), the robot classes
-// (scenario/classes.cpp). Each of them has one switch over `kind` without a default, so a new
-// Shape does not compile until every back-end handles it. (The renderer still reads
-// shape_of/box_size_of/...; it is to consume this descriptor once its split is done.)
+// (scenario/classes.cpp), the renderer's body classes (src/render/scene.cpp). Each of them has
+// one switch over `kind` without a default, so a new Shape does not compile until every back-end
+// handles it.
 // In the body frame: centred on the body's position, axes the world's (turned by its yaw, if any).
 struct BodyShape {
   Shape kind = Shape::sphere;
