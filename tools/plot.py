@@ -20,6 +20,7 @@ import sys
 try:
     import matplotlib
     matplotlib.use("Agg")
+    import matplotlib.patches
     import matplotlib.pyplot as plt
     from matplotlib.collections import LineCollection
     from mpl_toolkits.mplot3d.art3d import Line3DCollection
@@ -209,6 +210,17 @@ def main():
             if lea:
                 ax.scatter(*tracks[0, lea][:, dims].T, s=ms * 3, color=c, marker="*",
                            label=f"{label} ({len(lea)})", zorder=3)
+    obstacles = summary.get("obstacles", []) if not three_d else []
+    for k, o in enumerate(obstacles):  # runs with obstacles or an arena (summary.json)
+        x, y = o["position"][0], o["position"][1]
+        kw = dict(facecolor="0.6", edgecolor="0.35", alpha=0.6, zorder=0, label="obstacles" if k == 0 else None)
+        if o["shape"] == "box":
+            sx, sy = o["size"][0], o["size"][1]
+            c, s_ = np.cos(o["yaw"]), np.sin(o["yaw"])
+            corner = (x - (c * sx - s_ * sy) / 2, y - (s_ * sx + c * sy) / 2)
+            ax.add_patch(matplotlib.patches.Rectangle(corner, sx, sy, angle=np.degrees(o["yaw"]), **kw))
+        else:
+            ax.add_patch(matplotlib.patches.Circle((x, y), o["radius"], **kw))
     pts = tracks[:, :, dims].reshape(-1, 3 if three_d else 2)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.05 * max(float(np.max(hi - lo)), 1e-9)

@@ -62,6 +62,24 @@ std::string summary_json(const Model& m, const Summary& s) {
     j["min_obstacle_clearance_pair"] = {robot >= 0 ? name(robot) : "", k >= 0 ? obstacle[k] : ""};
     j["min_obstacle_clearance_time"] = s.min_obstacle_clearance_time;
     j["obstacle_contacts"] = s.obstacle_contacts;
+    // Their geometry, for plots (tools/plot.py draws them in fig. 1): the resolved static bodies,
+    // arena walls included; a mesh by its bounding radius.
+    json bodies = json::array();
+    const std::vector<StaticBody> statics = static_bodies(sc);
+    for (std::size_t b_k = 0; b_k < statics.size(); ++b_k) {
+      const StaticBody& b = statics[b_k];
+      json o = {{"name", obstacle[b_k]},
+                {"shape", to_string(b.shape.kind)},
+                {"position", {b.position_W.x(), b.position_W.y(), b.position_W.z()}},
+                {"yaw", b.yaw}};
+      if (b.shape.kind == Shape::box) {
+        o["size"] = {b.shape.size.x(), b.shape.size.y(), b.shape.size.z()};
+      } else {
+        o["radius"] = b.shape.kind == Shape::mesh ? b.shape.bounding_radius(sc.dimension) : b.shape.radius;
+      }
+      bodies.push_back(o);
+    }
+    j["obstacles"] = bodies;
   }
   j["motor_saturations"] = s.saturation_events;
   j["bearing_undefined"] = s.bearing_undefined;

@@ -208,6 +208,23 @@ TEST_CASE("arena: the team crosses the room, the pillars hide bearings, nobody t
   CHECK(j["min_obstacle_clearance"].get<double>() > 0.25);  // lanes 0.75 m from the pillars' centres
   CHECK(j["min_obstacle_clearance"].get<double>() < 0.4);
   CHECK(j["error_final"].get<double>() < 1e-5);
+  // Their geometry for plots: three pillars, then the four walls (0.5 m thick, inner faces on the
+  // region's edges: arena_xmin's centre at x = -7 - 0.25).
+  const auto& obs = j["obstacles"];
+  REQUIRE(obs.size() == 7u);
+  CHECK(obs[1]["name"] == "P2");
+  CHECK(obs[1]["shape"] == "cylinder");
+  CHECK(obs[1]["radius"].get<double>() == 0.25);
+  CHECK(obs[2]["position"][1].get<double>() == 1.5);
+  CHECK(obs[3]["name"] == "arena_xmin");
+  CHECK(obs[3]["shape"] == "box");
+  CHECK(obs[3]["position"][0].get<double>() == Approx(-7.25).epsilon(1e-12));
+  CHECK(obs[3]["size"][0].get<double>() == Approx(0.5).epsilon(1e-12));
+  // bfsim plot draws them (fig. 1) and writes its four figures.
+  const auto plot = test::run_bfsim({"plot", (dir.path() / "run").string()});
+  INFO(plot.err);
+  CHECK(plot.exit_code == 0);
+  CHECK(fs::file_size(dir.path() / "run" / "fig1_trajectories.png") > 20000);
   auto occluded = [](const std::string& csv) {
     std::size_t n = 0;
     for (const auto& row : rows(csv)) n += row.ends_with(",0,occluded") ? 1 : 0;

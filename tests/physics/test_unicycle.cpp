@@ -145,13 +145,9 @@ TEST_CASE("a unicycle team in a run: skid events counted, yaw in the State, byte
 TEST_CASE("bad unicycle input is one located error", "[unicycle][scenario]") {
   const std::string paper = test::read_text(test::source_path("scenarios/paper_unicycle.yaml"));
   auto refused = [&](const std::string& text, const std::string& needle) {
-    try {
-      (void)make_model(parse_scenario(text, "bad.yaml", {}));
-      FAIL("accepted: " << needle);
-    } catch (const InputError& e) {
-      CHECK_THAT(std::string(e.what()), Catch::Contains(needle));
-      CHECK_THAT(std::string(e.what()), Catch::StartsWith("bad.yaml:"));
-    }
+    const std::string e = test::error_of(text, "bad.yaml");  // one located line
+    CHECK_THAT(e, Catch::Contains(needle));
+    CHECK_THAT(e, Catch::StartsWith("bad.yaml:"));
   };
   refused(test::edit(paper, "offset: 0.05", "offset: 0"), "robots.F1.dynamics.offset");
   refused(test::edit(paper, "offset: 0.05", "offset: -1"), "robots.F1.dynamics.offset");

@@ -96,12 +96,7 @@ TEST_CASE("compass noise and drift: seeded, byte-identical reruns, as documented
 
 TEST_CASE("compass input errors are located", "[compass][scenario]") {
   auto refused = [&](const std::string& text, const std::string& needle) {
-    try {
-      (void)make_model(parse_scenario(text, "c.yaml", {}));
-      FAIL("accepted: " << needle);
-    } catch (const InputError& e) {
-      CHECK_THAT(std::string(e.what()), Catch::Contains(needle));
-    }
+    CHECK_THAT(test::error_of(text, "c.yaml"), Catch::Contains(needle));
   };
   refused(test::edit(kOne, "frame: body, ", ""), "c.yaml:7:");  // a compass without frame: body
   refused(test::edit(kOne, "bias_deg: 5", "sigma_deg: -1"), "sensing.compass.sigma_deg");
