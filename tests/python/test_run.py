@@ -72,7 +72,15 @@ def test_every_metric_column_of_a_sensed_run_by_name(scenarios, tmp_path):
     assert all(c["unit"] and c["doc"] and c["when"] for c in bfsim.METRIC_COLUMNS)
     run = bfsim.run(bfsim.load(scenarios / "paper_camera.yaml", set={"duration": 1}), out=tmp_path / "r")
     head, rows = read_csv(tmp_path / "r" / "metrics.csv")
-    assert head == ["t"] + names  # every column of the table is present in a sensed run
+    sensed = [c["name"] for c in bfsim.METRIC_COLUMNS if c["when"] in ("every run", "runs with a sensing block")]
+    assert head == ["t"] + sensed  # every column a sensed run has, in the table's order
+    assert "min_obstacle_clearance" in names and "min_obstacle_clearance" not in head
+    arena = bfsim.run(bfsim.load(scenarios / "arena.yaml", set={"duration": 1}), out=tmp_path / "a")
+    a_head, a_rows = read_csv(tmp_path / "a" / "metrics.csv")
+    assert a_head == ["t"] + names  # the arena has obstacles and a sensing block: every column
+    k = a_head.index("min_obstacle_clearance")
+    np.testing.assert_array_equal(arena.metrics["min_obstacle_clearance"], [float(r[k]) for r in a_rows])
+    assert 1.0 < arena.metrics["min_obstacle_clearance"].min() < 1.2  # the nearest body starts 1.1 m from a wall
     back = bfsim.load_run(tmp_path / "r")
     for k, col in enumerate(head):
         want = [float(r[k]) for r in rows]
