@@ -481,7 +481,6 @@ PYBIND11_MODULE(_bfsim, mod) {
       "run_model",
       [](const PyModel& pm, const std::string& out, bool force) {
         RunResult r = run_model(pm, out, force);
-        const auto ticks = static_cast<py::ssize_t>(r.t.size());
         const auto records = static_cast<py::ssize_t>(r.rec_t.size());
         py::dict metrics = metrics_dict(std::move(r.t), std::move(r.metrics), r.present);
         return py::make_tuple(r.summary_json, metrics, take_vector(std::move(r.rec_t), {records}),

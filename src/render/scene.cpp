@@ -35,7 +35,9 @@ void Scene::make_classes() {
   for (int i = 0; i < sc.n(); ++i) {
     // The body's one resolved description (scenario/body_shape.hpp), as Bullet and FCL build
     // theirs; a mesh is drawn from its file (meshes.cpp), its triangles not needed here.
-    const BodyShape shape = sc.shape_of(i) == Shape::mesh ? BodyShape{Shape::mesh} : body_shape(sc, i);
+    BodyShape shape;
+    shape.kind = Shape::mesh;
+    if (sc.shape_of(i) != Shape::mesh) shape = body_shape(sc, i);
     const Shape s = shape.kind;
     Vec3 dims = Vec3::Ones();  // mesh: drawn at its own size
     switch (s) {
