@@ -112,10 +112,9 @@ SenseReason CameraSensor::classify(int i, int j, const std::vector<Vec3>& p, con
 }
 
 void CameraSensor::classify_slots(const Formation& f, const SenseInput& in, SensorState& st, SenseOutput& out,
-                                  std::size_t s0, std::size_t s1, int lane,
+                                  const std::vector<Vec3>& axes, std::size_t s0, std::size_t s1, int lane,
                                   std::vector<std::size_t>& deferred) const {
   const std::vector<Vec3>& p = *in.p_W;
-  const std::vector<Vec3>& axes = turning_.empty() ? heading_ : out.axis_scratch;  // axes_now(), by sense()
   const bool exact = exact_;
   const bool occlusion = spec_.occlusion && in.world;
   for (std::size_t s = s0; s < s1; ++s) {
@@ -188,7 +187,6 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
   // the same value, computed here without its branches.
   const bool exact = exact_;
   const std::vector<Vec3>& axes = axes_now(in, out);
-  if (!turning_.empty() && &axes != &out.axis_scratch) out.axis_scratch = heading_;  // classify_slots reads it
   const bool body_frame = spec_.frame == Frame::body;
   // Readings go straight into the output rows (their capacity is kept from tick to tick), or,
   // with latency, into the newest entry of the delay line.
@@ -353,11 +351,11 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
         std::lower_bound(offset.begin(), offset.end(),
                          static_cast<std::size_t>(kCameraMainShare * static_cast<double>(offset[slots]))) -
         offset.begin());
-    const std::function<void()> side_job = [&] { classify_slots(f, in, st, out, mid, slots, 1, deferred); };
+    const std::function<void()> side_job = [&] { classify_slots(f, in, st, out, axes, mid, slots, 1, deferred); };
     std::vector<std::size_t> none;  // slot 0 on: nothing waits for another thread
     in.side->fork(side_job);
     try {
-      classify_slots(f, in, st, out, 0, mid, 0, none);
+      classify_slots(f, in, st, out, axes, 0, mid, 0, none);
       ordered(0, mid);
     } catch (...) {
       try {
@@ -379,7 +377,7 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
     }
     ordered(mid, slots);
   } else {
-    classify_slots(f, in, st, out, 0, slots, 0, deferred);
+    classify_slots(f, in, st, out, axes, 0, slots, 0, deferred);
     ordered(0, slots);
   }
 

@@ -169,9 +169,11 @@ class CameraSensor final : public SensorModel {
                             std::uint8_t* los, int lane, int memo = -1) const;
   // Classifies the graph edges of slots s0 .. s1 - 1 into out.edge_scratch (thread `lane`); an
   // edge in view whose other end is a follower of a slot below s0 is left pending (its line of
-  // sight is decided after that follower's, as on one thread), its index in `deferred`.
+  // sight is decided after that follower's, as on one thread), its index in `deferred`. `axes`:
+  // the camera axes of this tick (axes_now()).
   void classify_slots(const Formation& f, const SenseInput& in, SensorState& st, SenseOutput& out,
-                      std::size_t s0, std::size_t s1, int lane, std::vector<std::size_t>& deferred) const;
+                      const std::vector<Vec3>& axes, std::size_t s0, std::size_t s1, int lane,
+                      std::vector<std::size_t>& deferred) const;
   Bearing perturb(const Bearing& g, RandomStreams& rng) const;
 
   SensingSpec spec_;
