@@ -48,7 +48,7 @@ inline Vec3 plant_command(const Plant& p, const Vec3& u, const PlantState& st) {
   (void)st;
   switch (p.kind) {
     case DynamicsKind::omni: return omni::command(p, u);
-    case DynamicsKind::unicycle: return p.S.cwiseProduct(u);  // held; mapped every physics step
+    case DynamicsKind::unicycle: return omni::command(p, u);  // S u capped at max_speed, held; mapped every step
   }
   return omni::command(p, u);  // not reached
 }
