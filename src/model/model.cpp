@@ -93,7 +93,7 @@ Model make_model_alongside(Scenario sc, const ModelOptions& opt, const std::func
     m.dynamics.push_back(m.plants.back().kind);
     m.motors.push_back(make_motor(sc, i));  // per robot, else physics.*
     if (sc.body_of(i) == BodyKind::dynamic) m.driven.push_back(i);
-    if (sc.robots[i].dynamics == DynamicsKind::unicycle && sc.body_of(i) == BodyKind::dynamic) {
+    if (sc.turns(i)) {
       m.unicycles.resize(sc.robots.size());
       m.unicycles[i] = make_unicycle(sc, i);
       m.turning.push_back(i);

@@ -111,7 +111,7 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
       body->setActivationState(DISABLE_DEACTIVATION);  // a resting follower must still obey
       body->setLinearFactor(planar ? btVector3(1, 1, 0) : btVector3(1, 1, 1));
       // Omni robots never turn; a unicycle turns about z alone (its drive sets the yaw rate).
-      const bool turns = planar && spec.dynamics == DynamicsKind::unicycle;
+      const bool turns = sc.turns(i);
       body->setAngularFactor(turns ? btVector3(0, 0, 1) : btVector3(0, 0, 0));
       body->setFlags(body->getFlags() & ~BT_ENABLE_GYROSCOPIC_FORCE_IMPLICIT_BODY);  // no gyroscopic terms
       if (turns && spec.heading) {

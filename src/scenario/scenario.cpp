@@ -133,9 +133,13 @@ double BodyShape::bounding_radius(int dimension) const {
   return radius;
 }
 
+bool Scenario::turns(int i) const {
+  return dimension == 2 && robots[i].dynamics == DynamicsKind::unicycle && body_of(i) == BodyKind::dynamic;
+}
+
 bool Scenario::has_unicycles() const {
   for (int i = 0; i < n(); ++i) {
-    if (robots[i].dynamics == DynamicsKind::unicycle && body_of(i) == BodyKind::dynamic) return true;
+    if (turns(i)) return true;
   }
   return false;
 }

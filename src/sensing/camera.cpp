@@ -55,9 +55,7 @@ CameraSensor::CameraSensor(const Scenario& sc, const Formation& f)
     : spec_(sc.sensing), d_(sc.dimension), tick_(sc.controller.tick), p_star_(f.p_star_W) {
   for (const RobotSpec& r : sc.robots) heading_.push_back(r.heading ? r.heading->normalized() : Vec3::UnitX());
   for (int i = 0; i < sc.n(); ++i) {
-    if (sc.dimension == 2 && sc.robots[i].dynamics == DynamicsKind::unicycle && sc.body_of(i) == BodyKind::dynamic) {
-      turning_.push_back(i);
-    }
+    if (sc.turns(i)) turning_.push_back(i);
   }
   cos_half_fov_ = spec_.fov_deg >= 360 ? -2.0 : std::cos(spec_.fov_deg / 2 * kDeg);
   latency_ticks_ = std::lround(spec_.latency / tick_);

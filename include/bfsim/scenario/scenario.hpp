@@ -288,7 +288,10 @@ struct Scenario {
   double bounding_radius(int i) const;
   // Every robot has the same shape and size, and it is not a mesh (a mesh team always takes the
   // clearance monitor's exact mixed-body path).
-  // Some robot is a unicycle with a dynamic body (it turns; trajectory.csv has `yaw`).
+  // Robot i turns: a unicycle (d = 2) with a dynamic body, whose drive sets its yaw rate. The one
+  // rule for the Model's turning list, the World's free rotation and the camera's turning axis.
+  bool turns(int i) const;
+  // Some robot turns (trajectory.csv has `yaw`).
   bool has_unicycles() const;
   bool uniform_bodies() const;
   // shape: mesh — the robot's mesh, read once per process (scenario/mesh.hpp; throws MeshError).
