@@ -30,6 +30,29 @@ std::vector<Vec3> starts(const Scenario& sc) {
 // sweep of paper-sized runs filling those pools was the largest single cost of a run (page
 // faults that two threads take in turn). Beyond a pool, Bullet allocates from the heap (same
 // results); teams of 1 024 robots and more keep the defaults.
+// Bullet's broadphase keeps the bodies' fat boxes in a dynamic AABB tree (btDbvt) grown by
+// inserting one leaf at a time, each where it costs the least against the leaves already in.
+// Inserted in a team's order (rows of a lattice, say) it grows into long chains: a tree depth of
+// 37 at 10 000 robots and 238 at 100 000. Every step each body that left its fat box is taken
+// out, put back from the root and queried against the tree from the root, so at 100 000 robots
+// those walks were half of a physics step (docs/scale.md). Rebuilding the tree top down (Bullet's
+// own optimizeTopDown: split at the centre along the axis that halves the leaves best) whenever
+// the count of bodies in it has doubled keeps it balanced (depth 18 at 10 000, 24 at 100 000)
+// at O(n log n) in all; its small groups of leaves are paired bottom up, O(k^3) in the group
+// size, hence the group of 8 instead of Bullet's 128. The leaves, and so the set of pairs the
+// broadphase reports, are the same; the order in which a query meets several new pairs at once
+// follows the tree, and where many bodies touch, the solver's order with it (such runs then
+// differ from an unbalanced tree's by rounding, which contact chains amplify). Below 4 096
+// bodies the tree stays as Bullet grows it: at 1 000 robots a step costs the same either way
+// (bench_sim), and small teams keep their contact order.
+constexpr int kBalanceFrom = 4096;
+constexpr int kBottomUpGroup = 8;
+void balance(btDbvtBroadphase& bp) {
+  for (btDbvt& tree : bp.m_sets) {
+    if (tree.m_root) tree.optimizeTopDown(kBottomUpGroup);
+  }
+}
+
 btDefaultCollisionConstructionInfo pool_sizes(std::size_t robots) {
   btDefaultCollisionConstructionInfo info;
   const int n = static_cast<int>(std::min<std::size_t>(robots, 1 << 20));
@@ -126,6 +149,7 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     }
     w.world.addRigidBody(body);
     w.bodies.push_back(body);
+    if (const int in = i + 1; in >= kBalanceFrom && (in & (in - 1)) == 0) balance(w.broadphase);
     // Line of sight: a radius around the centre that holds everything Bullet's ray test can hit
     // (the bounding radius plus the collision margin, with slack).
     w.los.add_reach(bound * 1.01 + 2 * shape->getMargin() + 1e-6);
@@ -146,6 +170,7 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     w.world.addRigidBody(body);
     w.los.add_static(body);
   }
+  if (sc.n() + static_cast<int>(obstacles.size()) >= kBalanceFrom) balance(w.broadphase);
   w.world.seal(true);
 }
 
@@ -220,5 +245,14 @@ int World::lanes(int wanted) const { return impl_->los.lanes(wanted); }
 void World::memo_keys(std::size_t keys) const { impl_->los.memo_keys(keys); }
 void World::use_line_of_sight_memo(bool on) { impl_->los.use_memo(on); }
 World::LineOfSightStats World::line_of_sight_stats() const { return impl_->los.stats(); }
+
+World::BroadphaseStats World::broadphase_stats() const {
+  BroadphaseStats st;
+  for (const btDbvt& tree : impl_->broadphase.m_sets) {
+    st.leaves += tree.m_leaves;
+    st.depth = std::max(st.depth, btDbvt::maxdepth(tree.m_root));
+  }
+  return st;
+}
 
 }  // namespace bfsim

@@ -613,3 +613,35 @@ TEST_CASE("regression: yaw and yaw rate are reported and accepted, 0 and unchang
   CHECK(w.yaw(1) == Approx(0.3 + 2.0 * 10 * dt).margin(1e-9));
   CHECK(w.position(1).z() == 0.0);  // still in the plane
 }
+
+TEST_CASE("a big team's broadphase tree is balanced when built and stays so as the team moves", "[world][scale]") {
+  // 4 096 robots in rows of 64, 1 m apart, in the order a generated lattice lists them: grown one
+  // leaf at a time, Bullet's tree over them had depth 127 (physics/world.cpp balances it).
+  Scenario sc;
+  sc.dimension = 2;
+  sc.collision = {0.1, 0.2};
+  constexpr int side = 64, n = side * side;
+  for (int i = 0; i < n; ++i) {
+    RobotSpec r;
+    r.name = "R" + std::to_string(i);
+    r.role = i < 3 ? Role::leader : Role::follower;
+    r.start_W = r.target_W = Vec3(i % side, i / side, 0);
+    sc.robots.push_back(r);
+  }
+  World w(sc);
+  const int balanced = static_cast<int>(std::ceil(std::log2(n))) + 2;  // a perfect tree: log2(n) + 1
+  CHECK(w.broadphase_stats().leaves == n);
+  CHECK(w.broadphase_stats().depth <= balanced);
+  // Every follower pulled toward the lattice's centre for 1 s: most leave their fat boxes and
+  // are put back into the tree many times.
+  std::vector<Vec3> f_W(n, Vec3::Zero());
+  const Vec3 centre(side / 2.0, side / 2.0, 0);
+  for (int k = 0; k < 200; ++k) {
+    for (int i = 3; i < n; ++i) f_W[i] = 2.0 * (centre - w.position(i)).normalized() - 0.5 * w.velocity(i);
+    w.step(f_W, 0.005);
+  }
+  INFO("depth after moving: " << w.broadphase_stats().depth);
+  CHECK(w.broadphase_stats().leaves == n);
+  CHECK(w.broadphase_stats().depth <= 2 * balanced);
+  CHECK((w.position(n - 1) - Vec3(side - 1, side - 1, 0)).norm() > 0.3);  // the corner robot did move
+}

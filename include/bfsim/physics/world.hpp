@@ -87,6 +87,12 @@ class World final : public WorldQuery {
     long memo_hits = 0, memo_hits_blocked = 0, exact = 0, kept = 0;
   };
   LineOfSightStats line_of_sight_stats() const;
+  // The broadphase's tree of fat boxes (physics/world.cpp): leaves and depth (the longest path
+  // from the root to a leaf, the root alone being 1) of its dynamic and its fixed set.
+  struct BroadphaseStats {
+    int leaves = 0, depth = 0;
+  };
+  BroadphaseStats broadphase_stats() const;
 
  private:
   struct Impl;
