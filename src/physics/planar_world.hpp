@@ -27,6 +27,16 @@ namespace bfsim::detail {
 //    predictive contacts): the solver has no constraint rows, and what it does to each body is
 //    v += F / m dt (and the same for w). Islands (union-find and sort of all bodies) are then
 //    not built either: they only group the solver's work.
+//  * AABBs (updateAabbs): for a sphere, an upright box or an upright cylinder, Bullet's getAabb
+//    is the centre minus and plus one half extent per shape (btTransformAabb with the identity
+//    basis), taken once at seal() and checked there against getAabb itself; other shapes and
+//    turned bodies go through Bullet's updateSingleAabb.
+//  * A step in which no body can be swept for CCD (known from the previous step's integration:
+//    each body's motion v dt against its CCD threshold, see integrateTransforms) does the
+//    prediction and the AABB update of each object in one pass over the objects instead of two:
+//    without a sweep, a body's prediction reads nothing but itself, and the broadphase gets the
+//    same AABBs in the same order. At 100 000 robots a pass over the bodies (1 304 bytes each) is
+//    a pass over memory.
 //  * Gravity is zero and applied by World::step with the command (same additions, same order);
 //    damping is zero (v * pow(1, dt) = v); no motion states to synchronise; DISABLE_DEACTIVATION
 //    bodies make updateActivationState a no-op.
@@ -65,6 +75,9 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
            same(predicted.getOrigin(), probe->getWorldTransform().getOrigin() + probe->getLinearVelocity() * btScalar(0.005));
     }
     sealed_ = ok;
+    motion_known_ = false;
+    if (ok) take_extents();
+    fusable_ = ok && m_collisionObjects.size() >= kFuseFrom && same_order();
     // Sealed, World::step clears the forces before applying them rather than Bullet after the
     // step: either way none may be left over at the switch.
     for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) m_nonStaticRigidBodies[i]->clearForces();
@@ -94,25 +107,47 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     if (!sealed_) return btDiscreteDynamicsWorld::createPredictiveContacts(dt);
     releasePredictiveContacts();
     const bool ccd = getDispatchInfo().m_useContinuous;
-    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
-      btRigidBody* b = m_nonStaticRigidBodies[i];
-      const bool dynamic = !b->isStaticOrKinematicObject();
-      btTransform& interp = b->getInterpolationWorldTransform();
-      const bool up = dynamic && upright(*b);
-      if (up) {
-        interp.setOrigin(b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
-        interp.setBasis(identity());
-      } else if (dynamic) {
-        b->predictIntegratedTransform(dt, interp);
+    const bool fused = fusable_ && motion_known_ && !sweep_next_ && known_ccd_ == ccd &&
+                       std::memcmp(&known_dt_, &dt, sizeof dt) == 0;
+    motion_known_ = false;
+    aabbs_done_ = fused;
+    if (fused) {
+      ++one_pass_steps_;
+      const btVector3 margin = aabb_margin();
+      for (int i = 0; i < m_collisionObjects.size(); ++i) {
+        btCollisionObject* o = m_collisionObjects[i];
+        if (!o->isStaticObject()) predict(*static_cast<btRigidBody*>(o), dt, ccd);
+        update_aabb(i, o, margin, ccd);
       }
-      b->setHitFraction(1.f);
-      if (!b->isActive() || !dynamic) continue;
-      // For an upright body the predicted origin is the one just written.
-      if (!up || (ccd && b->getCcdSquareMotionThreshold() != 0 &&
-                  b->getCcdSquareMotionThreshold() < (interp.getOrigin() - b->getWorldTransform().getOrigin()).length2())) {
-        createPredictiveContactsInternal(&b, 1, dt);
-      }
+      return;
     }
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) predict(*m_nonStaticRigidBodies[i], dt, ccd);
+  }
+
+  // createPredictiveContacts' work on one body (dynamic or kinematic): its interpolation transform
+  // and, if it moves more than its CCD threshold, Bullet's sweep.
+  void predict(btRigidBody& body, btScalar dt, bool ccd) {
+    btRigidBody* b = &body;
+    const bool dynamic = !b->isStaticOrKinematicObject();
+    btTransform& interp = b->getInterpolationWorldTransform();
+    const bool up = dynamic && upright(*b);
+    if (up) {
+      interp.setOrigin(b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
+      interp.setBasis(identity());
+    } else if (dynamic) {
+      b->predictIntegratedTransform(dt, interp);
+    }
+    b->setHitFraction(1.f);
+    if (!b->isActive() || !dynamic) return;
+    // For an upright body the predicted origin is the one just written.
+    if (!up || sweeps(*b, interp.getOrigin(), ccd)) createPredictiveContactsInternal(&b, 1, dt);
+  }
+
+  // Bullet's test for a CCD sweep of a body whose predicted origin is `predicted`
+  // (createPredictiveContactsInternal, integrateTransformsInternal).
+  static bool sweeps(const btRigidBody& b, const btVector3& predicted, bool ccd) {
+    return ccd && b.getCcdSquareMotionThreshold() != 0 &&
+           b.getCcdSquareMotionThreshold() < (predicted - b.getWorldTransform().getOrigin()).length2();
   }
 
   void calculateSimulationIslands() override {
@@ -149,31 +184,78 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   // (write_back_free) just before moving it: the same operations in the same order per body, and
   // the CCD sweeps of integrateTransformsInternal read the other bodies' world transforms only
   // (which, as in Bullet, are moved for the bodies before this one and not after).
+  // Also finds whether the next step's prediction can sweep a body: its origin and velocity are
+  // final here, and nothing between the steps changes them (World::step adds forces, set_yaw_rate
+  // sets the angular velocity, which the test does not read; set_yaw calls forget_motion()).
   void integrateTransforms(btScalar dt) override {
     if (!sealed_) return btDiscreteDynamicsWorld::integrateTransforms(dt);
     const btVector3 zero(0, 0, 0);
     const bool ccd = getDispatchInfo().m_useContinuous;
+    bool sweep_next = false;
     for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
       btRigidBody* b = m_nonStaticRigidBodies[i];
       const bool dynamic = !b->isStaticOrKinematicObject();
       if (free_step_ && dynamic) write_back_free(*b, dt, zero);
       b->setHitFraction(1.f);
       if (!b->isActive() || !dynamic) continue;
-      if (!upright(*b)) {
-        integrateTransformsInternal(&b, 1, dt);
-        continue;
-      }
       const btTransform moved(identity(), b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
-      if (ccd && b->getCcdSquareMotionThreshold() != 0 &&
-          b->getCcdSquareMotionThreshold() < (moved.getOrigin() - b->getWorldTransform().getOrigin()).length2()) {
+      if (!upright(*b) || sweeps(*b, moved.getOrigin(), ccd)) {
         integrateTransformsInternal(&b, 1, dt);
-        continue;
+      } else {
+        // proceedToTransform without updateInertiaTensor (the basis did not change).
+        b->setInterpolationWorldTransform(moved);
+        b->setInterpolationLinearVelocity(b->getLinearVelocity());
+        b->setInterpolationAngularVelocity(b->getAngularVelocity());
+        b->setWorldTransform(moved);
       }
-      // proceedToTransform without updateInertiaTensor (the basis did not change).
-      b->setInterpolationWorldTransform(moved);
-      b->setInterpolationLinearVelocity(b->getLinearVelocity());
-      b->setInterpolationAngularVelocity(b->getAngularVelocity());
-      b->setWorldTransform(moved);
+      if (fusable_) sweep_next = sweep_next || sweeps(*b, b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt, ccd);
+    }
+    motion_known_ = true;
+    sweep_next_ = sweep_next;
+    known_ccd_ = ccd;
+    known_dt_ = dt;
+  }
+
+ public:
+  // Velocities or poses were set from outside: the next step predicts in two passes.
+  void forget_motion() { motion_known_ = false; }
+  long one_pass_steps() const { return one_pass_steps_; }
+
+ protected:
+
+  // btCollisionWorld::updateAabbs and updateSingleAabb, with the shape's getAabb replaced by the
+  // extent taken at seal() where it is the same (see extent_of); the object's AABB grown by the
+  // contact breaking threshold, joined with the one at its interpolation transform for CCD, and
+  // given to the broadphase in the same order.
+  void updateAabbs() override {
+    if (!sealed_) return btDiscreteDynamicsWorld::updateAabbs();
+    if (aabbs_done_) {  // in createPredictiveContacts' pass
+      aabbs_done_ = false;
+      return;
+    }
+    const btVector3 margin = aabb_margin();
+    const bool ccd = getDispatchInfo().m_useContinuous;
+    for (int i = 0; i < m_collisionObjects.size(); ++i) update_aabb(i, m_collisionObjects[i], margin, ccd);
+  }
+
+  static btVector3 aabb_margin() {
+    return btVector3(gContactBreakingThreshold, gContactBreakingThreshold, gContactBreakingThreshold);
+  }
+
+  // updateAabbs' work on object i.
+  void update_aabb(int i, btCollisionObject* o, const btVector3& margin, bool ccd) {
+    if (!m_forceUpdateAllAabbs && !o->isActive()) return;
+    btVector3 lo, hi, lo2, hi2;
+    if (!box_of(i, o->getWorldTransform(), margin, lo, hi)) return updateSingleAabb(o);
+    if (ccd && o->getInternalType() == btCollisionObject::CO_RIGID_BODY && !o->isStaticOrKinematicObject()) {
+      if (!box_of(i, o->getInterpolationWorldTransform(), margin, lo2, hi2)) return updateSingleAabb(o);
+      lo.setMin(lo2);
+      hi.setMax(hi2);
+    }
+    if (o->isStaticObject() || (hi - lo).length2() < btScalar(1e12)) {
+      getBroadphase()->setAabb(o->getBroadphaseHandle(), lo, hi, m_dispatcher1);
+    } else {
+      updateSingleAabb(o);  // Bullet's own: it takes the runaway object out and says so once
     }
   }
 
@@ -240,6 +322,69 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     b.setAngularVelocity(w + torque_impulse);
   }
 
+  // How an object's AABB is found: by Bullet's getAabb, or as centre -/+ extent_ (a sphere at any
+  // basis, a box or a cylinder at the identity basis).
+  enum class Aabb : unsigned char { bullet, any_basis, identity_basis };
+  void take_extents() {
+    kinds_.assign(m_collisionObjects.size(), Aabb::bullet);
+    extents_.assign(m_collisionObjects.size(), btVector3(0, 0, 0));
+    for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      const btCollisionObject* o = m_collisionObjects[i];
+      const btCollisionShape* shape = o->getCollisionShape();
+      const int type = shape->getShapeType();
+      const Aabb kind = type == SPHERE_SHAPE_PROXYTYPE ? Aabb::any_basis
+                        : type == BOX_SHAPE_PROXYTYPE || type == CYLINDER_SHAPE_PROXYTYPE ? Aabb::identity_basis
+                                                                                           : Aabb::bullet;
+      if (kind == Aabb::bullet) continue;
+      btVector3 lo, hi;
+      shape->getAabb(btTransform::getIdentity(), lo, hi);
+      // The shortcut holds only if getAabb is centre -/+ that extent, bit for bit: checked at the
+      // origin and at the object's own position (which then must have the identity basis).
+      bool exact = same(lo, -hi);
+      if (same_basis(o->getWorldTransform().getBasis(), identity())) {
+        btVector3 lo1, hi1;
+        shape->getAabb(o->getWorldTransform(), lo1, hi1);
+        const btVector3& c = o->getWorldTransform().getOrigin();
+        exact = exact && same(lo1, c - hi) && same(hi1, c + hi);
+      }
+      if (!exact) continue;
+      kinds_[i] = kind;
+      extents_[i] = hi;
+    }
+  }
+  // The AABB of object i at transform t, grown by `margin`, as updateSingleAabb computes it;
+  // false where getAabb must be called.
+  bool box_of(int i, const btTransform& t, const btVector3& margin, btVector3& lo, btVector3& hi) const {
+    const Aabb kind = static_cast<std::size_t>(i) < kinds_.size() ? kinds_[i] : Aabb::bullet;
+    if (kind == Aabb::bullet || (kind == Aabb::identity_basis && !same_basis(t.getBasis(), identity()))) return false;
+    lo = t.getOrigin() - extents_[i];
+    hi = t.getOrigin() + extents_[i];
+    lo -= margin;
+    hi += margin;
+    return true;
+  }
+
+  // One pass instead of two pays where the bodies do not fit in the caches (4 096 bodies are
+  // 5 MB); below, the test in integrateTransforms would only add work.
+  static constexpr int kFuseFrom = 4096;
+  // The non-static bodies appear in m_collisionObjects in the order of m_nonStaticRigidBodies
+  // (as addRigidBody puts them), so one pass over the objects predicts them in Bullet's order.
+  bool same_order() const {
+    int k = 0;
+    for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      const btCollisionObject* o = m_collisionObjects[i];
+      if (o->isStaticObject()) continue;
+      if (k >= m_nonStaticRigidBodies.size() || m_nonStaticRigidBodies[k] != o) return false;
+      ++k;
+    }
+    return k == m_nonStaticRigidBodies.size();
+  }
+
+  std::vector<Aabb> kinds_;
+  bool fusable_ = false, motion_known_ = false, sweep_next_ = true, known_ccd_ = false, aabbs_done_ = false;
+  btScalar known_dt_ = 0;
+  long one_pass_steps_ = 0;
+  std::vector<btVector3> extents_;
   bool sealed_ = false, free_step_ = false;
   std::vector<btRigidBody*> kinematic_;
 };

@@ -221,12 +221,13 @@ void World::set_yaw(int i, double yaw) {
   b.setWorldTransform(tr);
   b.setInterpolationWorldTransform(tr);
   b.updateInertiaTensor();  // the world-frame inertia follows the basis
+  impl_->world.forget_motion();
 }
 
 void World::set_yaw_rate(int i, double rate) {
   btRigidBody& b = *impl_->bodies[i];
   const btVector3 w = b.getAngularVelocity();
-  b.setAngularVelocity(btVector3(w.x(), w.y(), rate));
+  b.setAngularVelocity(btVector3(w.x(), w.y(), rate));  // the CCD test reads v and the origin only
 }
 
 int World::robots() const { return static_cast<int>(impl_->bodies.size()); }
@@ -246,12 +247,18 @@ void World::memo_keys(std::size_t keys) const { impl_->los.memo_keys(keys); }
 void World::use_line_of_sight_memo(bool on) { impl_->los.use_memo(on); }
 World::LineOfSightStats World::line_of_sight_stats() const { return impl_->los.stats(); }
 
+std::pair<Vec3, Vec3> World::broadphase_box(int i) const {
+  const btBroadphaseProxy* proxy = impl_->bodies[i]->getBroadphaseHandle();
+  return {eig(proxy->m_aabbMin), eig(proxy->m_aabbMax)};
+}
+
 World::BroadphaseStats World::broadphase_stats() const {
   BroadphaseStats st;
   for (const btDbvt& tree : impl_->broadphase.m_sets) {
     st.leaves += tree.m_leaves;
     st.depth = std::max(st.depth, btDbvt::maxdepth(tree.m_root));
   }
+  st.one_pass_steps = impl_->world.one_pass_steps();
   return st;
 }
 

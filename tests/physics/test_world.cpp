@@ -237,6 +237,10 @@ Scenario crowd(int d) {
     const double a = 2 * M_PI * i / 24;
     f.start_W = Vec3(1.2 * std::cos(a) + 0.05 * u(rng), 1.2 * std::sin(a) + 0.05 * u(rng), d == 3 ? 0.3 * u(rng) : 0.0);
     f.mass = 1.0 + 0.5 * (i % 3);
+    if (i % 6 == 5) {  // a few boxes among the cylinders (spheres in d = 3)
+      f.shape = Shape::box;
+      f.size = Vec3(0.3, 0.4, 0.35);
+    }
     sc.robots.push_back(f);
   }
   return sc;
@@ -277,6 +281,9 @@ TEST_CASE("bfsim's stepping shortcuts give Bullet's own trajectory bit for bit, 
           if (!same_bits(w->position(ii), reference.position(ii)) || !same_bits(w->velocity(ii), reference.velocity(ii))) {
             ++differing;
           }
+          const auto [lo, hi] = w->broadphase_box(ii);
+          const auto [lo_ref, hi_ref] = reference.broadphase_box(ii);
+          if (!same_bits(lo, lo_ref) || !same_bits(hi, hi_ref)) ++differing;  // the AABB shortcut
         }
         for (std::size_t j = 0; j < i; ++j) {
           closest = std::min(closest, (fast.position(ii) - fast.position(static_cast<int>(j))).norm());
@@ -644,4 +651,72 @@ TEST_CASE("a big team's broadphase tree is balanced when built and stays so as t
   CHECK(w.broadphase_stats().leaves == n);
   CHECK(w.broadphase_stats().depth <= 2 * balanced);
   CHECK((w.position(n - 1) - Vec3(side - 1, side - 1, 0)).norm() > 0.3);  // the corner robot did move
+}
+
+TEST_CASE("a big team's one-pass prediction and AABB update give Bullet's own trajectory bit for bit",
+          "[world][scale]") {
+  // 4 096 robots (the size from which PlanarWorld fuses the passes), 1 m apart: random shoves,
+  // then a few robots fast enough for CCD sweeps (each such step takes the two passes), then
+  // rows pushed into each other (contacts).
+  Scenario sc;
+  sc.dimension = 2;
+  const double radius = 0.1, dt = 0.005;  // CCD sweeps a body moving more than radius / 2 per step
+  sc.collision = {0.05, radius};
+  constexpr int side = 64, n = side * side;
+  for (int i = 0; i < n; ++i) {
+    RobotSpec r;
+    r.name = "R" + std::to_string(i);
+    r.role = i < 3 ? Role::leader : Role::follower;
+    r.start_W = r.target_W = Vec3(i % side, i / side, 0);
+    sc.robots.push_back(r);
+  }
+  World fast(sc), reference(sc);
+  reference.use_reference_stepping(true);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Vec3> f_W(n, Vec3::Zero());
+  long differing = 0, differing_boxes = 0;
+  double fastest = 0;
+  bool touched = false;
+  constexpr int steps = 240;
+  for (int k = 0; k < steps; ++k) {
+    for (int i = 3; i < n; ++i) {
+      const Vec3 v = fast.velocity(i);
+      if (k < 80) {
+        f_W[i] = Vec3(u(rng), u(rng), 0) - 0.2 * v;
+      } else if (k < 120) {
+        // A kick to 15 m/s and back to rest, 0.15 m in all (the neighbours are 0.8 m away).
+        const double kick = k == 100 || k == 101 ? 1500.0 : k == 102 || k == 103 ? -1500.0 : 0.0;
+        f_W[i] = i % 509 == 0 && kick != 0 ? Vec3(kick, 0, 0) : -2.0 * v;
+      } else {
+        f_W[i] = Vec3(0, (i / side) % 2 == 0 ? 10.0 : -10.0, 0) - 2.0 * v;  // rows 2k and 2k+1 meet
+      }
+    }
+    fast.step(f_W, dt);
+    reference.step(f_W, dt);
+    for (int i = 0; i < n; ++i) {
+      if (!same_bits(fast.position(i), reference.position(i)) || !same_bits(fast.velocity(i), reference.velocity(i))) {
+        ++differing;
+      }
+      const auto [lo, hi] = fast.broadphase_box(i);
+      const auto [lo_ref, hi_ref] = reference.broadphase_box(i);
+      if (!same_bits(lo, lo_ref) || !same_bits(hi, hi_ref)) ++differing_boxes;
+      fastest = std::max(fastest, fast.velocity(i).norm());
+    }
+    if (k == steps - 1) {
+      for (int i = 0; i + side < n && !touched; i += 2 * side) {
+        touched = (fast.position(i + side) - fast.position(i)).norm() < 2 * radius + 1e-3;
+      }
+    }
+  }
+  const long one_pass = fast.broadphase_stats().one_pass_steps;
+  INFO(one_pass << " of " << steps << " steps in one pass; fastest " << fastest << " m/s");
+  CHECK(differing == 0);
+  CHECK(differing_boxes == 0);
+  // Two passes in the first step (no motion known yet) and in the one step that sweeps the
+  // kicked robots (at 15 m/s, 0.075 m a step); one pass in every other, contacts included.
+  CHECK(one_pass == steps - 2);
+  CHECK(fastest * dt > radius / 2);  // some robot did move more than its CCD threshold in a step
+  CHECK(touched);                   // the rows met
+  CHECK(reference.broadphase_stats().one_pass_steps == 0);
 }

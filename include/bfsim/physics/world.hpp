@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "bfsim/core/vec.hpp"
@@ -88,11 +89,16 @@ class World final : public WorldQuery {
   };
   LineOfSightStats line_of_sight_stats() const;
   // The broadphase's tree of fat boxes (physics/world.cpp): leaves and depth (the longest path
-  // from the root to a leaf, the root alone being 1) of its dynamic and its fixed set.
+  // from the root to a leaf, the root alone being 1) of its dynamic and its fixed set; and the
+  // steps that predicted and updated the AABBs in one pass over the bodies (planar_world.hpp).
   struct BroadphaseStats {
     int leaves = 0, depth = 0;
+    long one_pass_steps = 0;
   };
   BroadphaseStats broadphase_stats() const;
+  // The box the broadphase was last given for body i (its AABB grown by Bullet's contact
+  // threshold and joined with its predicted pose's), as (min, max).
+  std::pair<Vec3, Vec3> broadphase_box(int i) const;
 
  private:
   struct Impl;
