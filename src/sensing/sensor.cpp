@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include <functional>
 #include <stdexcept>
 
 namespace bfsim {
@@ -22,10 +23,34 @@ SensorState IdealBearingSensor::initial_state(const Formation& f) const {
 
 void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorState& state,
                                RandomStreams&, SenseOutput& out) const {
-  const std::vector<Vec3>& p_W = *in.p_W;
   out.undefined.clear();
   out.measured.resize(f.followers.size());
-  for (std::size_t s = 0; s < f.followers.size(); ++s) {
+  const std::size_t slots = f.followers.size();
+  if (!in.side || slots < kIdealSplitFollowers) return sense_slots(f, in, state, out, 0, slots, out.undefined);
+  // Two threads, each its half of the followers (each slot's readings are its own); the side
+  // thread's undefined bearings come after this thread's, as in one pass.
+  const std::size_t mid = slots / 2;
+  std::vector<std::pair<int, int>> later;
+  const std::function<void()> side_job = [&] { sense_slots(f, in, state, out, mid, slots, later); };
+  in.side->fork(side_job);
+  try {
+    sense_slots(f, in, state, out, 0, mid, out.undefined);
+  } catch (...) {
+    try {
+      in.side->join();
+    } catch (...) {
+    }
+    throw;
+  }
+  in.side->join();
+  out.undefined.insert(out.undefined.end(), later.begin(), later.end());
+}
+
+void IdealBearingSensor::sense_slots(const Formation& f, const SenseInput& in, SensorState& state,
+                                     SenseOutput& out, std::size_t begin, std::size_t end,
+                                     std::vector<std::pair<int, int>>& undefined) const {
+  const std::vector<Vec3>& p_W = *in.p_W;
+  for (std::size_t s = begin; s < end; ++s) {
     const int i = f.followers[s];
     const std::vector<Neighbor>& nbs = f.neighbors[i];
     std::vector<Measurement>& row = out.measured[s];
@@ -45,7 +70,7 @@ void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorS
         held[k] = g->g();
         meas[k].g = *g;
       } else {
-        out.undefined.push_back({i, nb[k].j});  // report the previous reading
+        undefined.push_back({i, nb[k].j});  // report the previous reading
         meas[k].g = Bearing::from_unit(held[k]);
       }
     }

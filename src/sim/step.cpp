@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iterator>
 #include <limits>
 #include <numbers>
@@ -54,25 +55,46 @@ void detail::Stages::command(const Model& m, State& s, SideThread* side) {
   if (m.moving) m.moving->targets_at(m.scenario, t, s.p_star_W);  // p*(t)
   const Mat3 R_star = m.g_star_rotates ? g_star_rotation(m.scenario, t) : Mat3::Identity();
   const int memory = m.law->memory_size();
-  for (std::size_t slot = 0; slot < f.followers.size(); ++slot) {
-    const int i = f.followers[slot];
-    std::span<const Measurement> measured = s.sensed_.measured[slot];
-    if (m.g_star_rotates) {
-      // g*_ij(t) = R(t) g*_ij(0): the sensors report the desired bearings of the formation at
-      // t = 0; the law gets them as eq. (9) writes them, at time t.
-      s.rotated_.assign(measured.begin(), measured.end());
-      for (Measurement& mm : s.rotated_) {
-        if (const auto g = Bearing::from_unit(R_star * mm.g_star.g())) mm.g_star = *g;
+  // Followers [begin, end): each slot reads its own readings and writes its own u, command and
+  // memory (s.rotated_ is one scratch row, so a rotating g* keeps one thread).
+  const auto command_slots = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t slot = begin; slot < end; ++slot) {
+      const int i = f.followers[slot];
+      std::span<const Measurement> measured = s.sensed_.measured[slot];
+      if (m.g_star_rotates) {
+        // g*_ij(t) = R(t) g*_ij(0): the sensors report the desired bearings of the formation at
+        // t = 0; the law gets them as eq. (9) writes them, at time t.
+        s.rotated_.assign(measured.begin(), measured.end());
+        for (Measurement& mm : s.rotated_) {
+          if (const auto g = Bearing::from_unit(R_star * mm.g_star.g())) mm.g_star = *g;
+        }
+        measured = s.rotated_;
       }
-      measured = s.rotated_;
+      Vec3 u = memory > 0 ? m.law->command_with_memory(static_cast<int>(slot), measured, t,
+                                                       std::span<double>(s.law_memory).subspan(slot * memory, memory))
+                          : m.law->command(static_cast<int>(slot), measured, t);
+      if (f.d == 2) u.z() = 0;
+      s.u[i] = u;
+      // The plant (physics/dynamics.hpp) maps u_i to what its drive tracks: S_i u_i for omni.
+      s.v_cmd_W[i] = plant_command(m.plants[i], u, {s.v_W[i], s.yaw[i]});
     }
-    Vec3 u = memory > 0 ? m.law->command_with_memory(static_cast<int>(slot), measured, t,
-                                                     std::span<double>(s.law_memory).subspan(slot * memory, memory))
-                        : m.law->command(static_cast<int>(slot), measured, t);
-    if (f.d == 2) u.z() = 0;
-    s.u[i] = u;
-    // The plant (physics/dynamics.hpp) maps u_i to what its drive tracks: S_i u_i for omni.
-    s.v_cmd_W[i] = plant_command(m.plants[i], u, {s.v_W[i], s.yaw[i]});
+  };
+  const std::size_t slots = f.followers.size();
+  if (side && slots >= kIdealSplitFollowers && m.law->concurrent() && !m.g_star_rotates) {
+    const std::function<void()> side_job = [&] { command_slots(slots / 2, slots); };
+    side->fork(side_job);
+    try {
+      command_slots(0, slots / 2);
+    } catch (...) {
+      try {
+        side->join();
+      } catch (...) {
+      }
+      throw;
+    }
+    side->join();
+  } else {
+    command_slots(0, slots);
   }
   // Motor saturation over the control period that just ended.
   for (int i : m.driven) {

@@ -337,6 +337,31 @@ TEST_CASE("two threads give every tick of a large occluded team bit-identical to
   }
 }
 
+TEST_CASE("two threads give every tick of a 5 000-robot team bit-identical to one thread", "[simulation][threads]") {
+  // Enough followers that the ideal sensor and the law split them over both threads
+  // (kIdealSplitFollowers); the finite-time law with a finish (memory per follower), and the
+  // tracking law (an integrator per follower).
+  GenerateOptions g;
+  g.robots = 5000;
+  g.leaders = 50;
+  for (const char* law : {kFiniteTimeLaw, kTrackingLaw}) {
+    INFO(law);
+    Scenario sc = parse_scenario(generate_scenario(g), "lattice.yaml");
+    sc.duration = 0.2;
+    sc.controller.law = law;
+    if (sc.finite_time()) sc.controller.finish = Finish::chebyshev;
+    const Model m = make_model(std::move(sc));
+    REQUIRE(m.formation.followers.size() >= kIdealSplitFollowers);
+    REQUIRE(m.law->concurrent());
+    const Observed a = observe(m, 1), b = observe(m, 2);
+    REQUIRE(a.p.size() == static_cast<std::size_t>(m.ticks + 1));
+    REQUIRE(b.p.size() == a.p.size());
+    CHECK(test::differing_ticks(a, b) == 0);
+    CHECK(a.summary.error_final == b.summary.error_final);
+    CHECK(a.summary.error_final < a.summary.error_initial);  // the team did move toward its targets
+  }
+}
+
 TEST_CASE("an observer that throws under two threads stops the run at that tick", "[simulation][threads]") {
   const Model m = make_model(paper({{"duration=2"}}));
   RunControl ctl;

@@ -55,6 +55,11 @@ class ControlLaw {
     (void)t;
     return std::nullopt;
   }
+
+  // True if command() / command_with_memory() may run for different slots on two threads at
+  // once (a big team's tick splits its followers, sim/step.cpp). A law that calls out (Python),
+  // keeps a cache or reads thread-local data leaves it false.
+  virtual bool concurrent() const { return false; }
 };
 
 // mu(t) = (T / (T - t))^h for t < T, 1 for t >= T, eq. (8) (the paper prints the exponent as n).
@@ -75,6 +80,8 @@ class FiniteTimeLaw final : public ControlLaw {
                            std::span<double> memory) const override;
   std::optional<TickCoefficients> linear_coefficients(double t) const override;
 
+  bool concurrent() const override { return true; }  // no state of its own
+
  private:
   LawDesign d_;
 };
@@ -88,6 +95,8 @@ class ProportionalLaw final : public ControlLaw {
   std::optional<TickCoefficients> linear_coefficients(double) const override {
     return TickCoefficients{0.0, d_.controller.a};  // -P_g g* = g - g* to first order
   }
+
+  bool concurrent() const override { return true; }  // no state of its own
 
  private:
   LawDesign d_;
@@ -111,6 +120,8 @@ class TrackingLaw final : public ControlLaw {
   int memory_size() const override { return 3; }  // z_i (x, y, z)
   Vec3 command_with_memory(int slot, std::span<const Measurement> measured, double t,
                            std::span<double> memory) const override;
+
+  bool concurrent() const override { return true; }  // no state of its own
 
  private:
   LawDesign d_;

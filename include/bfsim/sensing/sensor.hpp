@@ -132,7 +132,17 @@ class IdealBearingSensor final : public SensorModel {
   SensorState initial_state(const Formation& f) const override;
   void sense(const Formation& f, const SenseInput& in, SensorState& state, RandomStreams& rng,
              SenseOutput& out) const override;
+
+ private:
+  // Slots [begin, end): their readings, and their undefined bearings appended to `undefined`.
+  void sense_slots(const Formation& f, const SenseInput& in, SensorState& state, SenseOutput& out,
+                   std::size_t begin, std::size_t end, std::vector<std::pair<int, int>>& undefined) const;
 };
+
+// Followers from which the ideal sensor and the control law of a tick, given a SideThread, split
+// the followers over both threads (sim/step.cpp): below it, a hand-over costs more than the half
+// it saves (at 100 000 robots the two take ~10 ms a tick on one thread).
+inline constexpr std::size_t kIdealSplitFollowers = 4096;
 
 // Followers from which the camera, given a SideThread and occlusion, splits its per-edge
 // classification over both threads: below it, handing the work over costs more than it wins.
