@@ -37,6 +37,10 @@ namespace bfsim::detail {
 //    without a sweep, a body's prediction reads nothing but itself, and the broadphase gets the
 //    same AABBs in the same order. At 100 000 robots a pass over the bodies (1 304 bytes each) is
 //    a pass over memory.
+//  * In worlds of 4 096 bodies and more, the passes over the bodies ask for the cache lines of
+//    the body a few places ahead (prefetch): a body is 21 lines, of which a pass reads up to 16
+//    at scattered offsets, too many streams for the hardware's own prefetcher. No result depends
+//    on it.
 //  * Gravity is zero and applied by World::step with the command (same additions, same order);
 //    damping is zero (v * pow(1, dt) = v); no motion states to synchronise; DISABLE_DEACTIVATION
 //    bodies make updateActivationState a no-op.
@@ -78,6 +82,7 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     motion_known_ = false;
     if (ok) take_extents();
     fusable_ = ok && m_collisionObjects.size() >= kFuseFrom && same_order();
+    prefetch_ = m_collisionObjects.size() >= kFuseFrom;
     // Sealed, World::step clears the forces before applying them rather than Bullet after the
     // step: either way none may be left over at the switch.
     for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) m_nonStaticRigidBodies[i]->clearForces();
@@ -114,8 +119,10 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     if (fused) {
       ++one_pass_steps_;
       const btVector3 margin = aabb_margin();
-      for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      const int n = m_collisionObjects.size();
+      for (int i = 0; i < n; ++i) {
         btCollisionObject* o = m_collisionObjects[i];
+        if (prefetch_ && i + kAhead < n) prefetch(m_collisionObjects[i + kAhead], 0, kPredictLines);
         if (!o->isStaticObject()) predict(*static_cast<btRigidBody*>(o), dt, ccd);
         update_aabb(i, o, margin, ccd);
       }
@@ -192,8 +199,10 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     const btVector3 zero(0, 0, 0);
     const bool ccd = getDispatchInfo().m_useContinuous;
     bool sweep_next = false;
-    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+    const int n = m_nonStaticRigidBodies.size();
+    for (int i = 0; i < n; ++i) {
       btRigidBody* b = m_nonStaticRigidBodies[i];
+      if (prefetch_ && i + kAhead < n) prefetch(m_nonStaticRigidBodies[i + kAhead], 0, kIntegrateLines);
       const bool dynamic = !b->isStaticOrKinematicObject();
       if (free_step_ && dynamic) write_back_free(*b, dt, zero);
       b->setHitFraction(1.f);
@@ -219,6 +228,18 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
  public:
   // Velocities or poses were set from outside: the next step predicts in two passes.
   void forget_motion() { motion_known_ = false; }
+  bool prefetching() const { return prefetch_; }
+  // Asks for `lines` cache lines of object `o` from line `first` on (64 bytes each).
+  static void prefetch(const btCollisionObject* o, int first, int lines) {
+    const char* p = reinterpret_cast<const char*>(o) + 64 * first;
+    for (int l = 0; l < lines; ++l) __builtin_prefetch(p + 64 * l);
+  }
+  // How far ahead, and which lines of a btRigidBody (double precision, 1 304 bytes): the
+  // prediction and AABB pass reads the transforms, the collision object's flags and the
+  // velocities (lines 0-11), the integration also the inertia and the forces (to line 15),
+  // World::step's forces lines 11-15. Measured at 100 000 robots (bench_sim world loop): 4 to 8
+  // bodies ahead gave the same, 1 or 2 less.
+  static constexpr int kAhead = 6, kPredictLines = 12, kIntegrateLines = 16;
   long one_pass_steps() const { return one_pass_steps_; }
 
  protected:
@@ -384,6 +405,7 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   bool fusable_ = false, motion_known_ = false, sweep_next_ = true, known_ccd_ = false, aabbs_done_ = false;
   btScalar known_dt_ = 0;
   long one_pass_steps_ = 0;
+  bool prefetch_ = false;
   std::vector<btVector3> extents_;
   bool sealed_ = false, free_step_ = false;
   std::vector<btRigidBody*> kinematic_;

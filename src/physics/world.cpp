@@ -182,8 +182,13 @@ void World::step(const std::vector<Vec3>& force_W, double dt) {
   // PlanarWorld (sealed): the forces are cleared here, before the command, instead of after the
   // previous step, and gravity is added right after it as stepSimulation's applyGravity would.
   const bool sealed = impl_->world.sealed();
-  for (std::size_t i = 0; i < impl_->bodies.size(); ++i) {
+  const bool prefetch = impl_->world.prefetching();
+  const std::size_t n = impl_->bodies.size();
+  for (std::size_t i = 0; i < n; ++i) {
     btRigidBody& b = *impl_->bodies[i];
+    if (prefetch && i + detail::PlanarWorld::kAhead < n) {
+      detail::PlanarWorld::prefetch(impl_->bodies[i + detail::PlanarWorld::kAhead], 11, 5);
+    }
     if (b.getInvMass() > 0) {
       if (sealed) b.clearForces();
       b.applyCentralForce(bt(force_W[i]));
@@ -207,6 +212,23 @@ void World::set_kinematic_position(int i, const Vec3& p_W) {
 
 Vec3 World::position(int i) const { return eig(impl_->bodies[i]->getWorldTransform().getOrigin()); }
 Vec3 World::velocity(int i) const { return eig(impl_->bodies[i]->getLinearVelocity()); }
+
+void World::motion(std::vector<Vec3>& p_W, std::vector<Vec3>& v_W) const {
+  const std::vector<btRigidBody*>& bodies = impl_->bodies;
+  const std::size_t n = bodies.size();
+  p_W.resize(n);
+  v_W.resize(n);
+  const bool prefetch = impl_->world.prefetching();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (prefetch && i + detail::PlanarWorld::kAhead < n) {
+      const btRigidBody* ahead = bodies[i + detail::PlanarWorld::kAhead];
+      __builtin_prefetch(&ahead->getWorldTransform().getOrigin());
+      __builtin_prefetch(&ahead->getLinearVelocity());
+    }
+    p_W[i] = eig(bodies[i]->getWorldTransform().getOrigin());
+    v_W[i] = eig(bodies[i]->getLinearVelocity());
+  }
+}
 
 double World::yaw(int i) const {
   const btMatrix3x3& m = impl_->bodies[i]->getWorldTransform().getBasis();

@@ -210,7 +210,6 @@ void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Ve
                              std::vector<Vec3>& v_W, std::vector<double>& yaw, std::vector<double>& yaw_rate,
                              double& impulse) {
   detail::Engine& eng = engine(m, s);
-  const int n = m.formation.n;
   const double dt = m.scenario.physics.step;
   for (int i : m.driven) {
     switch (m.dynamics[i]) {
@@ -245,10 +244,7 @@ void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Ve
     for (int i : m.formation.leaders) eng.world.set_kinematic_position(i, s.leader_p_[i]);
   }
   eng.world.step(s.force_W_, dt);
-  for (int i = 0; i < n; ++i) {
-    p_W[i] = eng.world.position(i);
-    v_W[i] = eng.world.velocity(i);
-  }
+  eng.world.motion(p_W, v_W);
   for (int i : m.turning) {
     yaw[i] = eng.world.yaw(i);
     yaw_rate[i] = eng.world.yaw_rate(i);

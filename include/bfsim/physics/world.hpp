@@ -46,6 +46,8 @@ class World final : public WorldQuery {
 
   Vec3 position(int i) const;  // [m] centre, world frame
   Vec3 velocity(int i) const;  // [m/s]
+  // Every robot's position and velocity at once (resized to robots()): one pass over the bodies.
+  void motion(std::vector<Vec3>& p_W, std::vector<Vec3>& v_W) const;
 
   // Orientation about z (for d = 2 the only rotation a body may have). Today's robots never turn
   // (angular factor 0: no contact or force turns them), so the yaw stays what it was set to, 0
