@@ -4,6 +4,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <cstdint>
 #include <cstring>
 #include <vector>
 
@@ -315,8 +316,14 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
 
  private:
   static const btMatrix3x3& identity() { return btMatrix3x3::getIdentity(); }
+  // Bit for bit (-0 is not +0), as three integer compares: GCC calls memcmp for 24 bytes, 2 %
+  // of a 100 000-robot step.
   static bool same(const btVector3& a, const btVector3& b) {
-    return std::memcmp(&a[0], &b[0], 3 * sizeof(btScalar)) == 0;
+    static_assert(sizeof(btScalar) == sizeof(std::uint64_t));
+    std::uint64_t x[3], y[3];
+    std::memcpy(x, &a[0], sizeof x);
+    std::memcpy(y, &b[0], sizeof y);
+    return ((x[0] ^ y[0]) | (x[1] ^ y[1]) | (x[2] ^ y[2])) == 0;
   }
   static bool same_basis(const btMatrix3x3& a, const btMatrix3x3& b) {
     return same(a[0], b[0]) && same(a[1], b[1]) && same(a[2], b[2]);
