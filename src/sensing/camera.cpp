@@ -357,20 +357,13 @@ void CameraSensor::sense(const Formation& f, const SenseInput& in, SensorState& 
         std::lower_bound(offset.begin(), offset.end(),
                          static_cast<std::size_t>(kCameraMainShare * static_cast<double>(offset[slots]))) -
         offset.begin());
-    const std::function<void()> side_job = [&] { classify_slots(f, in, st, out, axes, mid, slots, 1, deferred); };
     std::vector<std::size_t> none;  // slot 0 on: nothing waits for another thread
-    in.side->fork(side_job);
-    try {
-      classify_slots(f, in, st, out, axes, 0, mid, 0, none);
-      ordered(0, mid);
-    } catch (...) {
-      try {
-        in.side->join();
-      } catch (...) {
-      }
-      throw;
-    }
-    in.side->join();
+    run_beside(
+        *in.side, [&] { classify_slots(f, in, st, out, axes, mid, slots, 1, deferred); },
+        [&] {
+          classify_slots(f, in, st, out, axes, 0, mid, 0, none);
+          ordered(0, mid);
+        });
     // The side thread's edges to robots of the first half, in its order: their line of sight
     // after the first half's queries (which may have settled it for both directions).
     for (const std::size_t e : deferred) {

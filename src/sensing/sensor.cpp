@@ -21,6 +21,20 @@ SensorState IdealBearingSensor::initial_state(const Formation& f) const {
   return st;
 }
 
+void run_beside(SideThread& side, const std::function<void()>& beside, const std::function<void()>& here) {
+  side.fork(beside);
+  try {
+    here();
+  } catch (...) {
+    try {
+      side.join();
+    } catch (...) {  // this thread's exception is the one to report
+    }
+    throw;
+  }
+  side.join();
+}
+
 void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorState& state,
                                RandomStreams&, SenseOutput& out) const {
   out.undefined.clear();
@@ -31,18 +45,9 @@ void IdealBearingSensor::sense(const Formation& f, const SenseInput& in, SensorS
   // thread's undefined bearings come after this thread's, as in one pass.
   const std::size_t mid = slots / 2;
   std::vector<std::pair<int, int>> later;
-  const std::function<void()> side_job = [&] { sense_slots(f, in, state, out, mid, slots, later); };
-  in.side->fork(side_job);
-  try {
-    sense_slots(f, in, state, out, 0, mid, out.undefined);
-  } catch (...) {
-    try {
-      in.side->join();
-    } catch (...) {
-    }
-    throw;
-  }
-  in.side->join();
+  run_beside(
+      *in.side, [&] { sense_slots(f, in, state, out, mid, slots, later); },
+      [&] { sense_slots(f, in, state, out, 0, mid, out.undefined); });
   out.undefined.insert(out.undefined.end(), later.begin(), later.end());
 }
 

@@ -81,18 +81,7 @@ void detail::Stages::command(const Model& m, State& s, SideThread* side) {
   };
   const std::size_t slots = f.followers.size();
   if (side && slots >= kIdealSplitFollowers && m.law->concurrent() && !m.g_star_rotates) {
-    const std::function<void()> side_job = [&] { command_slots(slots / 2, slots); };
-    side->fork(side_job);
-    try {
-      command_slots(0, slots / 2);
-    } catch (...) {
-      try {
-        side->join();
-      } catch (...) {
-      }
-      throw;
-    }
-    side->join();
+    run_beside(*side, [&] { command_slots(slots / 2, slots); }, [&] { command_slots(0, slots / 2); });
   } else {
     command_slots(0, slots);
   }

@@ -621,20 +621,29 @@ TEST_CASE("regression: yaw and yaw rate are reported and accepted, 0 and unchang
   CHECK(w.position(1).z() == 0.0);  // still in the plane
 }
 
-TEST_CASE("a big team's broadphase tree is balanced when built and stays so as the team moves", "[world][scale]") {
-  // 4 096 robots in rows of 64, 1 m apart, in the order a generated lattice lists them: grown one
-  // leaf at a time, Bullet's tree over them had depth 127 (physics/world.cpp balances it).
+namespace {
+// side x side robots 1 m apart, listed row by row as a generated lattice lists them (the first
+// three leaders), of the given radius.
+Scenario rows(int side, double radius) {
   Scenario sc;
   sc.dimension = 2;
-  sc.collision = {0.1, 0.2};
-  constexpr int side = 64, n = side * side;
-  for (int i = 0; i < n; ++i) {
+  sc.collision = {radius / 2, radius};
+  for (int i = 0; i < side * side; ++i) {
     RobotSpec r;
     r.name = "R" + std::to_string(i);
     r.role = i < 3 ? Role::leader : Role::follower;
     r.start_W = r.target_W = Vec3(i % side, i / side, 0);
     sc.robots.push_back(r);
   }
+  return sc;
+}
+}  // namespace
+
+TEST_CASE("a big team's broadphase tree is balanced when built and stays so as the team moves", "[world][scale]") {
+  // 4 096 robots in rows of 64, 1 m apart, in the order a generated lattice lists them: grown one
+  // leaf at a time, Bullet's tree over them had depth 127 (physics/world.cpp balances it).
+  constexpr int side = 64, n = side * side;
+  const Scenario sc = rows(side, 0.2);
   World w(sc);
   const int balanced = static_cast<int>(std::ceil(std::log2(n))) + 2;  // a perfect tree: log2(n) + 1
   CHECK(w.broadphase_stats().leaves == n);
@@ -658,18 +667,9 @@ TEST_CASE("a big team's one-pass prediction and AABB update give Bullet's own tr
   // 4 096 robots (the size from which PlanarWorld fuses the passes), 1 m apart: random shoves,
   // then a few robots fast enough for CCD sweeps (each such step takes the two passes), then
   // rows pushed into each other (contacts).
-  Scenario sc;
-  sc.dimension = 2;
   const double radius = 0.1, dt = 0.005;  // CCD sweeps a body moving more than radius / 2 per step
-  sc.collision = {0.05, radius};
   constexpr int side = 64, n = side * side;
-  for (int i = 0; i < n; ++i) {
-    RobotSpec r;
-    r.name = "R" + std::to_string(i);
-    r.role = i < 3 ? Role::leader : Role::follower;
-    r.start_W = r.target_W = Vec3(i % side, i / side, 0);
-    sc.robots.push_back(r);
-  }
+  const Scenario sc = rows(side, radius);
   World fast(sc), reference(sc);
   reference.use_reference_stepping(true);
   std::mt19937 rng(5);

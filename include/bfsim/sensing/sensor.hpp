@@ -32,6 +32,10 @@ class SideThread {
   virtual void join() = 0;
 };
 
+// Runs `beside` on the side thread and `here` on this one, and returns once both are done: what
+// `here` threw is rethrown after the side job has ended, else what the side job threw.
+void run_beside(SideThread& side, const std::function<void()>& beside, const std::function<void()>& here);
+
 struct SenseInput {
   double t = 0;                          // [s] time of the tick
   long tick = 0;                         // its index: with the seed and the edge, it keys the draws
