@@ -29,6 +29,10 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(assimp 5 REQUIRED)    # robot meshes (OBJ, STL): libassimp-dev
+# CHOLMOD (libsuitesparse-dev): lambda_min of large teams' B_ff. SuiteSparse 5 ships neither a
+# CMake package nor a pkg-config file.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 # Off-screen GL: OSMesa (removed from Mesa 25.1) and/or EGL on Mesa; at least one.
 pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL IMPORTED_TARGET egl)
@@ -145,6 +149,7 @@ add_library(bfsim_core STATIC
   src/scenario/mesh.cpp
   src/scenario/classes.cpp
   src/formation/formation.cpp
+  src/formation/lanczos.cpp
   src/formation/motion.cpp
   src/formation/diagnose.cpp
   src/formation/linearised.cpp
@@ -211,7 +216,8 @@ target_include_directories(bfsim_core
 target_compile_features(bfsim_core PUBLIC cxx_std_20)
 target_link_libraries(bfsim_core
   PUBLIC Eigen3::Eigen
-  PRIVATE PkgConfig::BULLET fcl yaml-cpp PkgConfig::LIBYAML PkgConfig::ZSTD protobuf::libprotobuf nlohmann_json::nlohmann_json Threads::Threads assimp::assimp)
+  PRIVATE PkgConfig::BULLET fcl yaml-cpp PkgConfig::LIBYAML PkgConfig::ZSTD protobuf::libprotobuf nlohmann_json::nlohmann_json Threads::Threads assimp::assimp
+          ${CHOLMOD_LIBRARY})
 bfsim_warnings(bfsim_core)
 # With -fPIC (above) GCC treats every exported function as interposable and never inlines it within
 # its own file (mu_dot_over_mu into the law's command, formation_error into control_tick, each
@@ -220,7 +226,7 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(bfsim_core PRIVATE -fno-semantic-interposition)
 endif()
 # Third-party headers are system headers: their warnings are not ours.
-target_include_directories(bfsim_core SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+target_include_directories(bfsim_core SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS} ${CHOLMOD_INCLUDE_DIR})
 
 # ---- renderer (OpenGL off-screen, video) ------------------------------------------
 add_library(bfsim_render STATIC src/render/renderer.cpp src/render/video.cpp src/render/gl_context.cpp

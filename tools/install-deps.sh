@@ -8,6 +8,7 @@ PACKAGES=(
   libbullet-dev            # Bullet 3.24, incl. the double-precision (bullet-float64) build
   libfcl-dev libccd-dev liboctomap-dev   # FCL 0.7 and what its CMake config requires
   libeigen3-dev libspectra-dev
+  libsuitesparse-dev       # CHOLMOD: lambda_min of large teams (formation.cpp)
   libassimp-dev            # robot meshes (OBJ, STL)
   libyaml-cpp-dev libyaml-dev libcli11-dev nlohmann-json3-dev
   libzstd-dev              # zstd-compressed MCAP chunks (bfsim export)

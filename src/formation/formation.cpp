@@ -1,7 +1,9 @@
 // Formation model: H, g*, B, B_ff and the checks of Lemma 1 and Theorem 1.
 #include "bfsim/formation/formation.hpp"
 #include "bfsim/core/point_span.hpp"
+#include "formation/lanczos.hpp"
 
+#include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -49,6 +51,11 @@ constexpr double kWideTol = 1e-11;
 // still puts an eigenvalue within 1e-6 max|a_ii| of the value.
 constexpr double kMaxTol = 1e-7;
 constexpr double kMaxResidualTol = 1e-6;
+// lambda_min on matrices of more rows than this (d = 3 coordinates of 10 000 robots) factors
+// A - sigma I with CHOLMOD and runs Spectra with kCholmodKrylov vectors; smaller ones keep
+// Eigen's SimplicialLDLT and 20 vectors, and so their values to the last bit.
+constexpr Eigen::Index kCholmodRows = 30000;
+constexpr int kCholmodKrylov = 10;
 
 double dense_extreme(const SpMat& A, bool smallest) {
   const Eigen::MatrixXd D(A);
@@ -155,132 +162,6 @@ std::optional<std::pair<double, Eigen::VectorXd>> run_spectra(Solver& eigs, Spec
     return std::nullopt;
   }
 }
-
-// lambda_max (and its eigenvector) of the symmetric tridiagonal T_j = tridiag(beta, alpha, beta)
-// of the first j Lanczos steps. The value by bisection on Sturm counts (O(j) per halving, to a
-// few ulps), the vector by inverse iteration with the shift just above it: T - sigma I is then
-// negative definite and the pivots of its LDL^T, without pivoting, all negative (stable).
-double tridiagonal_top(const std::vector<double>& alpha, const std::vector<double>& beta, int j,
-                       Eigen::VectorXd& s) {
-  double lo = alpha[0], hi = alpha[0];
-  for (int i = 0; i < j; ++i) {
-    const double r = (i > 0 ? std::abs(beta[i - 1]) : 0.0) + (i + 1 < j ? std::abs(beta[i]) : 0.0);
-    lo = std::min(lo, alpha[i] - r);
-    hi = std::max(hi, alpha[i] + r);
-  }
-  // Number of eigenvalues of T_j below x (Sturm: the negative pivots of T - x I).
-  auto below = [&](double x) {
-    int count = 0;
-    double q = 1;
-    for (int i = 0; i < j; ++i) {
-      const double b2 = i > 0 ? beta[i - 1] * beta[i - 1] : 0.0;
-      q = alpha[i] - x - (i > 0 ? b2 / q : 0.0);
-      if (q == 0) q = -std::numeric_limits<double>::epsilon() * (std::abs(x) + 1e-300);
-      if (q < 0) ++count;
-    }
-    return count;
-  };
-  // The top eigenvalue: the smallest x with j eigenvalues below it.
-  for (int it = 0; it < 200 && hi - lo > 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(lo), std::abs(hi)); ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid <= lo || mid >= hi) break;
-    (below(mid) == j ? hi : lo) = mid;
-  }
-  const double theta = hi;
-  const double sigma = theta + 1e-13 * std::max({std::abs(theta), hi - lo, 1e-300});
-  s = Eigen::VectorXd::Ones(j);
-  Eigen::VectorXd piv(j), x(j);
-  for (int pass = 0; pass < 3; ++pass) {
-    piv[0] = alpha[0] - sigma;
-    x[0] = s[0];
-    for (int i = 1; i < j; ++i) {
-      const double m = beta[i - 1] / piv[i - 1];
-      piv[i] = alpha[i] - sigma - m * beta[i - 1];
-      x[i] = s[i] - m * x[i - 1];
-    }
-    x[j - 1] /= piv[j - 1];
-    for (int i = j - 2; i >= 0; --i) x[i] = (x[i] - beta[i] * x[i + 1]) / piv[i];
-    const double nx = x.norm();
-    if (!(nx > 0) || !std::isfinite(nx)) break;
-    s = x / nx;
-  }
-  return theta;
-}
-
-// lambda_max by plain (unrestarted) Lanczos: the three-term recurrence from a random unit vector,
-// the largest eigenvalue of the tridiagonal T_j every 8 steps and the residual estimate
-// beta_j |s_j| of its Ritz pair; stops once that estimate is <= tol |theta| (Spectra's
-// criterion, kMaxTol). Unlike Spectra's restarted Lanczos (ncv 20), the Krylov space keeps
-// growing: on a lattice, whose top spectrum is clustered, the 10 000-robot B_ff needs ~680
-// products either way, but a step costs one product and a few vector operations instead of the
-// restarts' n ncv^2 work (and restarts that grow with the team: 42 s at 100 000 robots).
-// No reorthogonalisation: it stops at a residual of ~1e-7 |theta|, where the loss of
-// orthogonality against the converging Ritz vector is ~ eps ||A|| / residual ~ 1e-9 (Paige), so
-// no ghost copy has formed. The Ritz vector x = V_j s comes from a second, identical run of the
-// recurrence (keeping V_j, 109 MB at 10 000 robots, was slower: page faults and copies), and the
-// caller's `verify` recomputes its true residual ||A x - theta x||: the accepted bound, as
-// before, is that an eigenvalue lies within that residual (<= 1e-6 max|a_ii|) of theta, and
-// theta, a Rayleigh quotient, is <= lambda_max (it need not be the top of a tight cluster: at
-// 100 000 robots two start vectors gave values 1.6e-9 relative apart). On the generated lattices
-// the steps grow with the team as the top gap shrinks: B_ff 680 at 10 000 robots, 1 248 at
-// 100 000.
-std::optional<std::pair<double, Eigen::VectorXd>> lanczos_max(const SpMat& A, const Bounds& bounds,
-                                                             double tol, std::string& why) {
-  const Eigen::Index n = A.rows();
-  const double nnz = static_cast<double>(A.nonZeros() + n);
-  // Steps: at most n (the Krylov space is then all of R^n) and ~2e10 multiply-adds.
-  const int max_steps = static_cast<int>(std::min<double>(static_cast<double>(n), std::max(200.0, 2e10 / nnz)));
-  // The products by a row-major copy: each row a gather and a dot product (no scatter).
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> R(A);
-  const Eigen::VectorXd v0 = start_vector(n, 2468).normalized();
-  std::vector<double> alpha, beta;
-  Eigen::VectorXd v_prev = Eigen::VectorXd::Zero(n), v = v0, w(n), s;
-  double theta = 0, est = 0;
-  bool converged = false;
-  int j = 0;
-  for (j = 1; j <= max_steps; ++j) {
-    w.noalias() = R * v;
-    const double a = v.dot(w);
-    w -= a * v;
-    if (j > 1) w -= beta.back() * v_prev;
-    alpha.push_back(a);
-    const double b = w.norm();
-    if (!std::isfinite(b)) break;
-    // An invariant subspace (b ~ 0): T_j's eigenvalues are eigenvalues of A.
-    const bool exhausted = b <= 1e-13 * bounds.radius || j == n;
-    if (j % 8 == 0 || exhausted || j == max_steps) {
-      theta = tridiagonal_top(alpha, beta, j, s);
-      est = b * std::abs(s[j - 1]);
-      if (est <= tol * std::abs(theta) || exhausted) {
-        converged = true;
-        break;
-      }
-    }
-    beta.push_back(b);
-    v_prev.swap(v);
-    v = w / b;
-  }
-  if (!converged) {
-    std::ostringstream o;
-    o << "no convergence in " << std::min(j, max_steps) << " steps (residual estimate " << est << ")";
-    why = o.str();
-    return std::nullopt;
-  }
-  // The Ritz vector x = V_j s by the same recurrence again (same operations, same vectors).
-  Eigen::VectorXd x = s[0] * v0;
-  v_prev.setZero();
-  v = v0;
-  for (int i = 1; i < j; ++i) {
-    w.noalias() = R * v;
-    w -= alpha[i - 1] * v;
-    if (i > 1) w -= beta[i - 2] * v_prev;
-    v_prev.swap(v);
-    v = w / beta[i - 1];
-    x += s[i] * v;
-  }
-  return std::make_pair(theta, std::move(x));
-}
-
 int krylov_size(Eigen::Index n) { return static_cast<int>(std::min<Eigen::Index>(n, 20)); }
 int wide_krylov_size(Eigen::Index n) { return static_cast<int>(std::min<Eigen::Index>(n, 64)); }
 
@@ -337,6 +218,43 @@ class LdltShiftSolve {
  private:
   const SpMat& A_;
   Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt_;
+};
+
+// The same operator by CHOLMOD's simplicial LDL^T (AMD ordering), for large teams: on the
+// 200 000-row B_ff of 100 000 robots it factors in 1.8 s of CPU against 2.1 s for Eigen's
+// SimplicialLDLT and solves in 29 ms against 48 ms. (Its supernodal factorisation was no faster
+// there with Debian's reference BLAS: a planar lattice's supernodes are small.) The numbers
+// differ from the LDL^T above in the last digits, so it is used only above kCholmodRows.
+class CholmodShiftSolve {
+ public:
+  using Scalar = double;
+  explicit CholmodShiftSolve(const SpMat& A) : A_(A) {
+    cholmod_common& c = chol_.cholmod();
+    c.nmethods = 1;  // AMD only: METIS' ordering saves a fifth of the flops but costs more than that
+    c.method[0].ordering = CHOLMOD_AMD;
+    c.supernodal = CHOLMOD_SIMPLICIAL;
+    c.print = 0;  // failures are reported by info() and our own message, not on stderr
+  }
+  Eigen::Index rows() const { return A_.rows(); }
+  Eigen::Index cols() const { return A_.cols(); }
+  void set_shift(double sigma) {
+    SpMat I(A_.rows(), A_.cols());
+    I.setIdentity();
+    const SpMat M = A_ - sigma * I;
+    chol_.compute(M);
+    if (chol_.info() != Eigen::Success) {
+      throw std::runtime_error("CHOLMOD LDL^T of A - sigma I failed (not positive definite?)");
+    }
+  }
+  void perform_op(const double* x_in, double* y_out) const {
+    Eigen::Map<const Eigen::VectorXd> x(x_in, A_.rows());
+    Eigen::Map<Eigen::VectorXd> y(y_out, A_.rows());
+    y.noalias() = chol_.solve(x);
+  }
+
+ private:
+  const SpMat& A_;
+  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> chol_;
 };
 
 // The closest pair of points and its distance, as the x-sweep of build_formation finds it: the
@@ -440,9 +358,9 @@ EigenEstimate lambda_max_impl(const SpMat& A, int dense_limit, std::vector<std::
   const Bounds b = bounds_of(A);
   if (b.radius == 0) return {0, 0, EigenMethod::trivial};
   std::string why;
-  if (auto got = lanczos_max(A, b, kMaxTol, why)) {
-    if (auto r = verify(A, b, got->first, got->second, false, why, kMaxResidualTol)) {
-      return {got->first, *r, EigenMethod::lanczos_unrestarted};
+  if (auto got = detail::lanczos_top(A, start_vector(n, 2468).normalized(), b.radius, kMaxTol, why)) {
+    if (auto r = verify(A, b, got->theta, got->x, false, why, kMaxResidualTol)) {
+      return {got->theta, *r, EigenMethod::lanczos_unrestarted};
     }
   }
   trail.push_back("unrestarted Lanczos: " + why);
@@ -520,6 +438,25 @@ EigenEstimate lambda_min_psd_verified(const SpMat& A, int dense_limit) {
   // positive definite for a singular A (its smallest eigenvalue 1e-8 radius, far above the
   // rounding of A's entries, ~1e-16 radius), and the answer is verified on A itself as before.
   const double ldlt_sigma = -1e-8 * b.radius;
+  // Above three coordinates of 10 000 robots, CHOLMOD's factorisation and 10 Lanczos vectors
+  // instead of 20: on the 100 000-robot lattice Spectra converges in one pass either way (the
+  // shift-inverted spectrum is well separated), so 11 solves instead of 21; 2.15 s instead of
+  // 3.1 s of CPU. The value moves in the last digits (4.2618635466725233e-06 against
+  // ...6455995e-06 there) and is verified like every other.
+  if (sparse_rows && n > kCholmodRows) {
+    try {
+      CholmodShiftSolve op(A);
+      Spectra::SymEigsShiftSolver<CholmodShiftSolve> eigs(op, 1, kCholmodKrylov, ldlt_sigma);
+      if (auto got = run_spectra(eigs, Spectra::SortRule::LargestMagn, 2000, 1e-12, nullptr, why)) {
+        if (auto r = verify(A, b, got->first, got->second, true, why)) {
+          return {got->first, *r, EigenMethod::lanczos};
+        }
+      }
+    } catch (const std::exception& e) {
+      why = std::string("threw: ") + e.what();
+    }
+    trail.push_back("Spectra shift-invert, CHOLMOD LDL^T (ncv " + std::to_string(kCholmodKrylov) + "): " + why);
+  }
   if (sparse_rows) {
     try {
       LdltShiftSolve op(A);

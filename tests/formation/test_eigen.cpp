@@ -310,3 +310,67 @@ TEST_CASE("a non-finite entry: unrestarted Lanczos fails first, every fallback r
   CHECK(at("power iteration") != std::string::npos);
   CHECK(at("Gershgorin's upper bound") != std::string::npos);
 }
+
+namespace {
+
+// The Dirichlet Laplacian of an m x m grid (a planar lattice's fill pattern): eigenvalues
+// 4 sin^2(pi a / (2 (m + 1))) + 4 sin^2(pi b / (2 (m + 1))), a, b = 1..m.
+SpMat grid_laplacian(int m) {
+  std::vector<Eigen::Triplet<double>> t;
+  const auto at = [m](int i, int j) { return i * m + j; };
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < m; ++j) {
+      t.emplace_back(at(i, j), at(i, j), 4.0);
+      if (i + 1 < m) {
+        t.emplace_back(at(i, j), at(i + 1, j), -1.0);
+        t.emplace_back(at(i + 1, j), at(i, j), -1.0);
+      }
+      if (j + 1 < m) {
+        t.emplace_back(at(i, j), at(i, j + 1), -1.0);
+        t.emplace_back(at(i, j + 1), at(i, j), -1.0);
+      }
+    }
+  }
+  SpMat A(m * m, m * m);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+}  // namespace
+
+TEST_CASE("lambda_min of a grid Laplacian on either side of 30 000 rows (CHOLMOD above)",
+          "[formation][eigen]") {
+  // 170^2 = 28 900 rows: Eigen's SimplicialLDLT; 180^2 = 32 400: CHOLMOD's LDL^T, 10 vectors.
+  for (int m : {170, 180}) {
+    const SpMat A = grid_laplacian(m);
+    const double exact = 2 * one_minus_cos2(kPi / (m + 1));
+    const EigenEstimate e = lambda_min_psd_verified(A, 400);
+    INFO("m = " << m << " rows = " << A.rows());
+    CHECK(e.method == EigenMethod::lanczos);
+    CHECK(rel_err(e.value, exact) <= 1e-9);
+    CHECK(e.residual <= 1e-10 * 4.0);
+    CHECK(std::abs(e.value - exact) <= e.residual + 1e-15);
+  }
+}
+
+TEST_CASE("lambda_min above 30 000 rows: a matrix no method can solve names CHOLMOD's attempt first",
+          "[formation][eigen]") {
+  // A non-finite entry: every factorisation's answer fails verify (or the factorisation fails),
+  // and lambda_min throws, its trail naming CHOLMOD first and Eigen's LDL^T after it.
+  const int n = 30001;
+  SpMat A(n, n);
+  A.setIdentity();
+  A.coeffRef(17, 17) = std::nan("");
+  std::string what;
+  try {
+    (void)lambda_min_psd_verified(A, 400);
+  } catch (const std::runtime_error& x) {
+    what = x.what();
+  }
+  INFO(what);
+  const auto at = [&](const char* s) { return what.find(s); };
+  REQUIRE(at("CHOLMOD LDL^T (ncv 10)") != std::string::npos);
+  REQUIRE(at("Spectra shift-invert, LDL^T (ncv 20)") != std::string::npos);
+  CHECK(at("CHOLMOD LDL^T (ncv 10)") < at("Spectra shift-invert, LDL^T (ncv 20)"));
+  CHECK(at("too large for the dense fallback") != std::string::npos);
+}
