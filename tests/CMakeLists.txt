@@ -12,9 +12,10 @@ add_executable(bfsim_tests
   scenario/test_scenario.cpp
   scenario/test_write_scenario.cpp scenario/test_validate.cpp scenario/test_obstacles.cpp scenario/test_limits.cpp scenario/test_bound.cpp
   scenario/test_mesh.cpp scenario/test_classes.cpp scenario/test_yaml_doc.cpp scenario/test_noise_models.cpp
-  scenario/test_motion_kinds.cpp
+  scenario/test_motion_kinds.cpp scenario/test_source_map.cpp
   formation/test_formation.cpp
   formation/test_eigen.cpp
+  formation/test_lanczos.cpp
   formation/test_motion.cpp
   formation/test_diagnose.cpp
   model/test_model.cpp

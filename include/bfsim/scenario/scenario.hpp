@@ -225,7 +225,7 @@ class SourceMap {
   std::optional<Location> find(const std::string& path) const;
   bool has(const std::string& path) const { return lookup(path) != nullptr; }
   bool empty() const { return sites_.empty(); }
-  std::size_t size() const { return sites_.size(); }
+  std::size_t size() const { return sites_.size(); }  // sites recorded (a path noted twice: two)
   // Records where `path` was written; the first location recorded for a path wins.
   void note(const std::string& path, const Location& where) { note(path, where.file, where.line, where.column); }
   void note(std::string_view path, std::string_view file, int line, int column);
@@ -233,10 +233,11 @@ class SourceMap {
   void reserve(std::size_t paths, std::size_t path_bytes);
 
  private:
-  // Compact on purpose: a 10 000-robot scenario records ~140 000 paths. One string holds every
-  // path back to back and an open-addressing table indexes the sites (three allocations in
-  // all, ~10 MB; a node-based map took ~50 MB in ~280 000 small blocks, and the heap they
-  // fragmented slowed the physics built after them by up to 30 %: tools/bench_sim.cpp).
+  // Compact on purpose: a 100 000-robot scenario records ~1.4 million paths. One string holds
+  // every path back to back and an array the sites, in recording order (two allocations; a
+  // node-based map took ~50 MB in ~280 000 small blocks at 10 000 robots, and the heap they
+  // fragmented slowed the physics built after them by up to 30 %: tools/bench_sim.cpp). Noting is
+  // two appends; a lookup scans (source_map.cpp says why).
   struct Site {
     std::uint32_t file;        // index in files_
     std::uint32_t key_offset;  // the path: keys_[key_offset, key_offset + key_size)
@@ -245,11 +246,9 @@ class SourceMap {
     int column;
   };
   const Site* lookup(const std::string& path) const;
-  std::size_t probe(std::string_view path, std::uint64_t hash) const;
   std::vector<std::string> files_;  // the distinct file names: the scenario file, --set arguments
   std::string keys_;
-  std::vector<Site> sites_;            // in recording order
-  std::vector<std::uint64_t> slots_;   // hash tag | 1 + index in sites_, 0 = empty; a power of two in size
+  std::vector<Site> sites_;  // in recording order
 };
 
 struct Scenario {
