@@ -191,71 +191,53 @@ std::optional<EigenEstimate> power_max(const SpMat& A, const Bounds& b, std::str
 }
 
 // Spectra's shift-and-invert operator y = (A - sigma I)^-1 x by a sparse Cholesky (LDL^T)
-// factorisation: for sigma < 0 and A >= 0, A - sigma I is positive definite. Cheaper than the
+// factorisation, Eigen's SimplicialLDLT or CHOLMOD's (below): for sigma < 0 and A >= 0,
+// A - sigma I is positive definite. Eigen's is cheaper than the
 // SparseLU of Spectra's SparseSymShiftSolve (one triangle, no pivoting): 0.17 s against 0.48 s
 // of CPU for lambda_min(B_ff) of the 10 000-robot lattice (one run, side by side).
+template <class Factor>
 class LdltShiftSolve {
  public:
   using Scalar = double;
-  explicit LdltShiftSolve(const SpMat& A) : A_(A) {}
+  // `name` says which factorisation failed, in the trail of a failed solve.
+  LdltShiftSolve(const SpMat& A, const char* name) : A_(A), name_(name) {}
+  Factor& factor() { return factor_; }
   Eigen::Index rows() const { return A_.rows(); }
   Eigen::Index cols() const { return A_.cols(); }
   void set_shift(double sigma) {
     SpMat I(A_.rows(), A_.cols());
     I.setIdentity();
     const SpMat M = A_ - sigma * I;
-    ldlt_.compute(M);
-    if (ldlt_.info() != Eigen::Success) {
-      throw std::runtime_error("SimplicialLDLT of A - sigma I failed (not positive definite?)");
+    factor_.compute(M);
+    if (factor_.info() != Eigen::Success) {
+      throw std::runtime_error(std::string(name_) + " of A - sigma I failed (not positive definite?)");
     }
   }
   void perform_op(const double* x_in, double* y_out) const {
     Eigen::Map<const Eigen::VectorXd> x(x_in, A_.rows());
     Eigen::Map<Eigen::VectorXd> y(y_out, A_.rows());
-    y.noalias() = ldlt_.solve(x);
+    y.noalias() = factor_.solve(x);
   }
 
  private:
   const SpMat& A_;
-  Eigen::SimplicialLDLT<SpMat, Eigen::Lower> ldlt_;
+  const char* name_;
+  Factor factor_;
 };
+using EigenLdlt = Eigen::SimplicialLDLT<SpMat, Eigen::Lower>;
 
 // The same operator by CHOLMOD's simplicial LDL^T (AMD ordering), for large teams: on the
 // 200 000-row B_ff of 100 000 robots it factors in 1.8 s of CPU against 2.1 s for Eigen's
 // SimplicialLDLT and solves in 29 ms against 48 ms. (Its supernodal factorisation was no faster
 // there with Debian's reference BLAS: a planar lattice's supernodes are small.) The numbers
-// differ from the LDL^T above in the last digits, so it is used only above kCholmodRows.
-class CholmodShiftSolve {
- public:
-  using Scalar = double;
-  explicit CholmodShiftSolve(const SpMat& A) : A_(A) {
-    cholmod_common& c = chol_.cholmod();
-    c.nmethods = 1;  // AMD only: METIS' ordering saves a fifth of the flops but costs more than that
-    c.method[0].ordering = CHOLMOD_AMD;
-    c.supernodal = CHOLMOD_SIMPLICIAL;
-    c.print = 0;  // failures are reported by info() and our own message, not on stderr
-  }
-  Eigen::Index rows() const { return A_.rows(); }
-  Eigen::Index cols() const { return A_.cols(); }
-  void set_shift(double sigma) {
-    SpMat I(A_.rows(), A_.cols());
-    I.setIdentity();
-    const SpMat M = A_ - sigma * I;
-    chol_.compute(M);
-    if (chol_.info() != Eigen::Success) {
-      throw std::runtime_error("CHOLMOD LDL^T of A - sigma I failed (not positive definite?)");
-    }
-  }
-  void perform_op(const double* x_in, double* y_out) const {
-    Eigen::Map<const Eigen::VectorXd> x(x_in, A_.rows());
-    Eigen::Map<Eigen::VectorXd> y(y_out, A_.rows());
-    y.noalias() = chol_.solve(x);
-  }
-
- private:
-  const SpMat& A_;
-  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> chol_;
-};
+// differ from Eigen's LDL^T in the last digits, so it is used only above kCholmodRows.
+using CholmodLdlt = Eigen::CholmodDecomposition<SpMat, Eigen::Lower>;
+void configure(cholmod_common& c) {
+  c.nmethods = 1;  // AMD only: METIS' ordering saves a fifth of the flops but costs more than that
+  c.method[0].ordering = CHOLMOD_AMD;
+  c.supernodal = CHOLMOD_SIMPLICIAL;
+  c.print = 0;  // failures are reported by info() and our own message, not on stderr
+}
 
 // The closest pair of points and its distance, as the x-sweep of build_formation finds it: the
 // minimum of (p_b - p_a).norm() over pairs, and of the pairs at that distance the one first in
@@ -445,8 +427,9 @@ EigenEstimate lambda_min_psd_verified(const SpMat& A, int dense_limit) {
   // ...6455995e-06 there) and is verified like every other.
   if (sparse_rows && n > kCholmodRows) {
     try {
-      CholmodShiftSolve op(A);
-      Spectra::SymEigsShiftSolver<CholmodShiftSolve> eigs(op, 1, kCholmodKrylov, ldlt_sigma);
+      LdltShiftSolve<CholmodLdlt> op(A, "CHOLMOD LDL^T");
+      configure(op.factor().cholmod());
+      Spectra::SymEigsShiftSolver<LdltShiftSolve<CholmodLdlt>> eigs(op, 1, kCholmodKrylov, ldlt_sigma);
       if (auto got = run_spectra(eigs, Spectra::SortRule::LargestMagn, 2000, 1e-12, nullptr, why)) {
         if (auto r = verify(A, b, got->first, got->second, true, why)) {
           return {got->first, *r, EigenMethod::lanczos};
@@ -459,8 +442,8 @@ EigenEstimate lambda_min_psd_verified(const SpMat& A, int dense_limit) {
   }
   if (sparse_rows) {
     try {
-      LdltShiftSolve op(A);
-      Spectra::SymEigsShiftSolver<LdltShiftSolve> eigs(op, 1, krylov_size(n), ldlt_sigma);
+      LdltShiftSolve<EigenLdlt> op(A, "SimplicialLDLT");
+      Spectra::SymEigsShiftSolver<LdltShiftSolve<EigenLdlt>> eigs(op, 1, krylov_size(n), ldlt_sigma);
       if (auto got = run_spectra(eigs, Spectra::SortRule::LargestMagn, 2000, 1e-12, nullptr, why)) {
         if (auto r = verify(A, b, got->first, got->second, true, why)) {
           return {got->first, *r, EigenMethod::lanczos};

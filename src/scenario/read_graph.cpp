@@ -39,10 +39,14 @@ void read_graph(const Context& ctx, const YNode& n, Scenario& sc) {
   check_length(ctx, edges, "graph.edges", limits::kMaxEdges, "edges");
   std::unordered_map<std::string, int> by_name;  // edges of large teams: no O(n) lookups
   for (int k = 0; k < sc.n(); ++k) by_name.emplace(sc.robots[k].name, k);
-  auto index_of = [&](const YNode& e, const std::string& path) {
-    const std::string nm = as_string(ctx, e, path);
+  // An end's path ("graph.edges[k][0]") is spelled only for its error: 600 000 strings too long
+  // to be stored in place at 100 000 robots.
+  auto index_of = [&](const YNode& e, const std::string& edge_path, int end) {
+    const auto path = [&] { return edge_path + (end == 0 ? "[0]" : "[1]"); };
+    if (!e.is_scalar()) (void)as_string(ctx, e, path());  // fails
+    const std::string nm = e.str();
     const auto it = by_name.find(nm);
-    if (it == by_name.end()) ctx.fail(e, path, "unknown robot " + quoted(nm));
+    if (it == by_name.end()) ctx.fail(e, path(), "unknown robot " + quoted(nm));
     return it->second;
   };
   sc.edges.reserve(edges.size());
@@ -53,8 +57,8 @@ void read_graph(const Context& ctx, const YNode& n, Scenario& sc) {
     if (!e.is_sequence() || e.size() != 2) {
       ctx.fail(e, path, "an edge is a pair of robot names [A, B]");
     }
-    const int i = index_of(e[0], path + "[0]");
-    const int j = index_of(e[1], path + "[1]");
+    const int i = index_of(e[0], path, 0);
+    const int j = index_of(e[1], path, 1);
     sc.edges.push_back({i, j});
   }
 }

@@ -224,6 +224,14 @@ Formation generated_lattice(int robots, int d, int dense_limit) {
 
 double max_diagonal(const SpMat& A) { return A.diagonal().cwiseAbs().maxCoeff(); }
 
+// The n x n identity with a NaN at (k, k): no method can give a verified eigenvalue.
+SpMat identity_with_nan(int n, int k) {
+  SpMat A(n, n);
+  A.setIdentity();
+  A.coeffRef(k, k) = std::nan("");
+  return A;
+}
+
 }  // namespace
 
 TEST_CASE("unrestarted Lanczos: lambda_max of a generated lattice's B_ff and L against the dense solver",
@@ -290,10 +298,7 @@ TEST_CASE("unrestarted Lanczos stops on an invariant subspace: two distinct eige
 
 TEST_CASE("a non-finite entry: unrestarted Lanczos fails first, every fallback runs, a bound is reported",
           "[formation][eigen]") {
-  const int n = 500;
-  SpMat A(n, n);
-  A.setIdentity();
-  A.coeffRef(7, 7) = std::nan("");
+  const SpMat A = identity_with_nan(500, 7);
   const EigenEstimate e = lambda_max_psd_verified(A, 10);
   CHECK(e.is_bound());
   std::string what;
@@ -357,10 +362,7 @@ TEST_CASE("lambda_min above 30 000 rows: a matrix no method can solve names CHOL
           "[formation][eigen]") {
   // A non-finite entry: every factorisation's answer fails verify (or the factorisation fails),
   // and lambda_min throws, its trail naming CHOLMOD first and Eigen's LDL^T after it.
-  const int n = 30001;
-  SpMat A(n, n);
-  A.setIdentity();
-  A.coeffRef(17, 17) = std::nan("");
+  const SpMat A = identity_with_nan(30001, 17);
   std::string what;
   try {
     (void)lambda_min_psd_verified(A, 400);
