@@ -224,6 +224,14 @@ Formation generated_lattice(int robots, int d, int dense_limit) {
 
 double max_diagonal(const SpMat& A) { return A.diagonal().cwiseAbs().maxCoeff(); }
 
+// The n x n identity with a NaN at (k, k): no method can give a verified eigenvalue.
+SpMat identity_with_nan(int n, int k) {
+  SpMat A(n, n);
+  A.setIdentity();
+  A.coeffRef(k, k) = std::nan("");
+  return A;
+}
+
 }  // namespace
 
 TEST_CASE("unrestarted Lanczos: lambda_max of a generated lattice's B_ff and L against the dense solver",
@@ -290,10 +298,7 @@ TEST_CASE("unrestarted Lanczos stops on an invariant subspace: two distinct eige
 
 TEST_CASE("a non-finite entry: unrestarted Lanczos fails first, every fallback runs, a bound is reported",
           "[formation][eigen]") {
-  const int n = 500;
-  SpMat A(n, n);
-  A.setIdentity();
-  A.coeffRef(7, 7) = std::nan("");
+  const SpMat A = identity_with_nan(500, 7);
   const EigenEstimate e = lambda_max_psd_verified(A, 10);
   CHECK(e.is_bound());
   std::string what;
@@ -309,4 +314,65 @@ TEST_CASE("a non-finite entry: unrestarted Lanczos fails first, every fallback r
   CHECK(at("unrestarted Lanczos: ") < at("Spectra (ncv 20)"));
   CHECK(at("power iteration") != std::string::npos);
   CHECK(at("Gershgorin's upper bound") != std::string::npos);
+}
+
+namespace {
+
+// The Dirichlet Laplacian of an m x m grid (a planar lattice's fill pattern): eigenvalues
+// 4 sin^2(pi a / (2 (m + 1))) + 4 sin^2(pi b / (2 (m + 1))), a, b = 1..m.
+SpMat grid_laplacian(int m) {
+  std::vector<Eigen::Triplet<double>> t;
+  const auto at = [m](int i, int j) { return i * m + j; };
+  for (int i = 0; i < m; ++i) {
+    for (int j = 0; j < m; ++j) {
+      t.emplace_back(at(i, j), at(i, j), 4.0);
+      if (i + 1 < m) {
+        t.emplace_back(at(i, j), at(i + 1, j), -1.0);
+        t.emplace_back(at(i + 1, j), at(i, j), -1.0);
+      }
+      if (j + 1 < m) {
+        t.emplace_back(at(i, j), at(i, j + 1), -1.0);
+        t.emplace_back(at(i, j + 1), at(i, j), -1.0);
+      }
+    }
+  }
+  SpMat A(m * m, m * m);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+}  // namespace
+
+TEST_CASE("lambda_min of a grid Laplacian on either side of 30 000 rows (CHOLMOD above)",
+          "[formation][eigen]") {
+  // 170^2 = 28 900 rows: Eigen's SimplicialLDLT; 180^2 = 32 400: CHOLMOD's LDL^T, 10 vectors.
+  for (int m : {170, 180}) {
+    const SpMat A = grid_laplacian(m);
+    const double exact = 2 * one_minus_cos2(kPi / (m + 1));
+    const EigenEstimate e = lambda_min_psd_verified(A, 400);
+    INFO("m = " << m << " rows = " << A.rows());
+    CHECK(e.method == EigenMethod::lanczos);
+    CHECK(rel_err(e.value, exact) <= 1e-9);
+    CHECK(e.residual <= 1e-10 * 4.0);
+    CHECK(std::abs(e.value - exact) <= e.residual + 1e-15);
+  }
+}
+
+TEST_CASE("lambda_min above 30 000 rows: a matrix no method can solve names CHOLMOD's attempt first",
+          "[formation][eigen]") {
+  // A non-finite entry: every factorisation's answer fails verify (or the factorisation fails),
+  // and lambda_min throws, its trail naming CHOLMOD first and Eigen's LDL^T after it.
+  const SpMat A = identity_with_nan(30001, 17);
+  std::string what;
+  try {
+    (void)lambda_min_psd_verified(A, 400);
+  } catch (const std::runtime_error& x) {
+    what = x.what();
+  }
+  INFO(what);
+  const auto at = [&](const char* s) { return what.find(s); };
+  REQUIRE(at("CHOLMOD LDL^T (ncv 10)") != std::string::npos);
+  REQUIRE(at("Spectra shift-invert, LDL^T (ncv 20)") != std::string::npos);
+  CHECK(at("CHOLMOD LDL^T (ncv 10)") < at("Spectra shift-invert, LDL^T (ncv 20)"));
+  CHECK(at("too large for the dense fallback") != std::string::npos);
 }
