@@ -240,13 +240,12 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   // velocities (lines 0-11), the integration also the inertia and the forces (to line 15),
   // World::step's forces lines 11-15. Measured at 100 000 robots (bench_sim world loop): 4 to 8
   // bodies ahead gave the same, 1 or 2 less.
-  static constexpr int kAhead = 6, kPredictLines = 12, kIntegrateLines = 16;
+  static constexpr int kAhead = 6, kPredictLines = 12, kIntegrateLines = 16, kForceLine = 11, kForceLines = 5;
   long one_pass_steps() const { return one_pass_steps_; }
 
  protected:
-
   // btCollisionWorld::updateAabbs and updateSingleAabb, with the shape's getAabb replaced by the
-  // extent taken at seal() where it is the same (see extent_of); the object's AABB grown by the
+  // extent taken at seal() where it is the same (take_extents, box_of); the object's AABB grown by the
   // contact breaking threshold, joined with the one at its interpolation transform for CCD, and
   // given to the broadphase in the same order.
   void updateAabbs() override {
@@ -408,12 +407,13 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     return k == m_nonStaticRigidBodies.size();
   }
 
-  std::vector<Aabb> kinds_;
+  std::vector<Aabb> kinds_;          // per collision object (its world array index)
+  std::vector<btVector3> extents_;   // and its half extent, where kinds_ is not `bullet`
+  // The one-pass step: allowed (fusable_), and what the last integration found for the next step.
   bool fusable_ = false, motion_known_ = false, sweep_next_ = true, known_ccd_ = false, aabbs_done_ = false;
   btScalar known_dt_ = 0;
   long one_pass_steps_ = 0;
   bool prefetch_ = false;
-  std::vector<btVector3> extents_;
   bool sealed_ = false, free_step_ = false;
   std::vector<btRigidBody*> kinematic_;
 };

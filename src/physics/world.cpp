@@ -25,11 +25,6 @@ std::vector<Vec3> starts(const Scenario& sc) {
   return p;
 }
 
-// Bullet's pools of contact manifolds and collision algorithms (4096 of each by default, ~3 MB
-// written at construction) sized to the team: a small team's world is built per run, and in a
-// sweep of paper-sized runs filling those pools was the largest single cost of a run (page
-// faults that two threads take in turn). Beyond a pool, Bullet allocates from the heap (same
-// results); teams of 1 024 robots and more keep the defaults.
 // Bullet's broadphase keeps the bodies' fat boxes in a dynamic AABB tree (btDbvt) grown by
 // inserting one leaf at a time, each where it costs the least against the leaves already in.
 // Inserted in a team's order (rows of a lattice, say) it grows into long chains: a tree depth of
@@ -53,6 +48,11 @@ void balance(btDbvtBroadphase& bp) {
   }
 }
 
+// Bullet's pools of contact manifolds and collision algorithms (4096 of each by default, ~3 MB
+// written at construction) sized to the team: a small team's world is built per run, and in a
+// sweep of paper-sized runs filling those pools was the largest single cost of a run (page
+// faults that two threads take in turn). Beyond a pool, Bullet allocates from the heap (same
+// results); teams of 1 024 robots and more keep the defaults.
 btDefaultCollisionConstructionInfo pool_sizes(std::size_t robots) {
   btDefaultCollisionConstructionInfo info;
   const int n = static_cast<int>(std::min<std::size_t>(robots, 1 << 20));
@@ -187,7 +187,8 @@ void World::step(const std::vector<Vec3>& force_W, double dt) {
   for (std::size_t i = 0; i < n; ++i) {
     btRigidBody& b = *impl_->bodies[i];
     if (prefetch && i + detail::PlanarWorld::kAhead < n) {
-      detail::PlanarWorld::prefetch(impl_->bodies[i + detail::PlanarWorld::kAhead], 11, 5);
+      detail::PlanarWorld::prefetch(impl_->bodies[i + detail::PlanarWorld::kAhead], detail::PlanarWorld::kForceLine,
+                                     detail::PlanarWorld::kForceLines);
     }
     if (b.getInvMass() > 0) {
       if (sealed) b.clearForces();
