@@ -4,6 +4,8 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include "bullet.hpp"
+
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -42,6 +44,13 @@ namespace bfsim::detail {
 //    the body a few places ahead (prefetch): a body is 21 lines, of which a pass reads up to 16
 //    at scattered offsets, too many streams for the hardware's own prefetcher. No result depends
 //    on it.
+//  * The command's forces and the motion read back (World::step with p_W, v_W) ride on the
+//    integration's pass: each dynamic body gets its force (clearForces, the force, gravity, as
+//    World::step's own loop would) just before the solver's work on it reads the force, and its
+//    position and velocity are copied out once they are final. In a step with contact points
+//    Bullet's solver reads every force before the integration: they are applied in a pass of
+//    their own just before it. Nothing else in a step reads a force. Two passes over the bodies
+//    fewer per step.
 //  * Gravity is zero and applied by World::step with the command (same additions, same order);
 //    damping is zero (v * pow(1, dt) = v); no motion states to synchronise; DISABLE_DEACTIVATION
 //    bodies make updateActivationState a no-op.
@@ -160,6 +169,7 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
 
   void calculateSimulationIslands() override {
     free_step_ = sealed_ && m_predictiveManifolds.size() == 0 && no_contact_points();
+    if (!free_step_ && io_.force) apply_all_forces();  // the solver reads them next
     if (!free_step_) btDiscreteDynamicsWorld::calculateSimulationIslands();
   }
 
@@ -205,21 +215,34 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
       btRigidBody* b = m_nonStaticRigidBodies[i];
       if (prefetch_ && i + kAhead < n) prefetch(m_nonStaticRigidBodies[i + kAhead], 0, kIntegrateLines);
       const bool dynamic = !b->isStaticOrKinematicObject();
-      if (free_step_ && dynamic) write_back_free(*b, dt, zero);
-      b->setHitFraction(1.f);
-      if (!b->isActive() || !dynamic) continue;
-      const btTransform moved(identity(), b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
-      if (!upright(*b) || sweeps(*b, moved.getOrigin(), ccd)) {
-        integrateTransformsInternal(&b, 1, dt);
-      } else {
-        // proceedToTransform without updateInertiaTensor (the basis did not change).
-        b->setInterpolationWorldTransform(moved);
-        b->setInterpolationLinearVelocity(b->getLinearVelocity());
-        b->setInterpolationAngularVelocity(b->getAngularVelocity());
-        b->setWorldTransform(moved);
+      if (!dynamic) {
+        b->setHitFraction(1.f);
+        continue;
       }
-      if (fusable_) sweep_next = sweep_next || sweeps(*b, b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt, ccd);
+      if (io_.force && !forces_applied_) apply_force(*b);
+      if (free_step_) write_back_free(*b, dt, zero);
+      b->setHitFraction(1.f);
+      if (b->isActive()) {
+        const btTransform moved(identity(), b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
+        if (!upright(*b) || sweeps(*b, moved.getOrigin(), ccd)) {
+          integrateTransformsInternal(&b, 1, dt);
+        } else {
+          // proceedToTransform without updateInertiaTensor (the basis did not change).
+          b->setInterpolationWorldTransform(moved);
+          b->setInterpolationLinearVelocity(b->getLinearVelocity());
+          b->setInterpolationAngularVelocity(b->getAngularVelocity());
+          b->setWorldTransform(moved);
+        }
+        if (fusable_) sweep_next = sweep_next || sweeps(*b, b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt, ccd);
+      }
+      if (io_.p) {  // final for this step: nothing after the integration moves a body
+        const int r = b->getUserIndex();
+        io_.p[r] = eig(b->getWorldTransform().getOrigin());
+        io_.v[r] = eig(b->getLinearVelocity());
+      }
     }
+    forces_applied_ = io_.force != nullptr;
+    io_read_ = io_.p != nullptr;
     motion_known_ = true;
     sweep_next_ = sweep_next;
     known_ccd_ = ccd;
@@ -229,6 +252,27 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
  public:
   // Velocities or poses were set from outside: the next step predicts in two passes.
   void forget_motion() { motion_known_ = false; }
+
+  // The next stepSimulation applies `force[r]` to dynamic robot body r (user index r) and, if
+  // `p` is given, writes each dynamic body's position and velocity to p[r], v[r] (sealed worlds
+  // only; see the class comment). end_step() after it: whether the step wrote them (a step of a
+  // fuzzy-zero dt runs no integration; its forces are then applied there, as before).
+  struct StepIo {
+    const Vec3* force = nullptr;
+    Vec3* p = nullptr;
+    Vec3* v = nullptr;
+  };
+  void begin_step(const StepIo& io) {
+    io_ = io;
+    forces_applied_ = false;
+    io_read_ = false;
+  }
+  bool end_step() {
+    if (io_.force && !forces_applied_) apply_all_forces();
+    const bool read = io_read_;
+    io_ = {};
+    return read;
+  }
   bool prefetching() const { return prefetch_; }
   // Asks for `lines` cache lines of object `o` from line `first` on (64 bytes each).
   static void prefetch(const btCollisionObject* o, int first, int lines) {
@@ -339,6 +383,19 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     }
     return true;
   }
+  // World::step's loop on a dynamic body (gravity is zero but still added: +0 for a -0 force).
+  void apply_force(btRigidBody& b) const {
+    b.clearForces();
+    b.applyCentralForce(bt(io_.force[b.getUserIndex()]));
+    b.applyCentralForce(b.getGravity());
+  }
+  void apply_all_forces() {
+    for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) {
+      btRigidBody* b = m_nonStaticRigidBodies[i];
+      if (!b->isStaticOrKinematicObject()) apply_force(*b);
+    }
+    forces_applied_ = true;
+  }
   static void write_back_free(btRigidBody& b, btScalar dt, const btVector3& zero) {
     const btVector3 force_impulse = b.getTotalForce() * b.getInvMass() * dt;
     const btVector3 torque_impulse = b.getTotalTorque() * b.getInvInertiaTensorWorld() * dt;
@@ -416,6 +473,8 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   bool prefetch_ = false;
   bool sealed_ = false, free_step_ = false;
   std::vector<btRigidBody*> kinematic_;
+  StepIo io_;  // this step's forces and motion read-back, if World::step gave them
+  bool forces_applied_ = false, io_read_ = false;
 };
 
 }  // namespace bfsim::detail

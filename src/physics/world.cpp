@@ -74,6 +74,7 @@ struct World::Impl {
   // blocks cost cache misses), constructed in place and destroyed by ~Impl.
   void* block = nullptr;
   std::vector<btRigidBody*> bodies;
+  std::vector<int> still;  // robots that are not dynamic (kinematic, static)
   std::vector<std::unique_ptr<btRigidBody>> statics;  // obstacles, after the robots
   // Line of sight over the bodies (line_of_sight.hpp).
   detail::LineOfSight los{bodies};
@@ -149,6 +150,7 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     }
     w.world.addRigidBody(body);
     w.bodies.push_back(body);
+    if (!dynamic) w.still.push_back(i);
     if (const int in = i + 1; in >= kBalanceFrom && (in & (in - 1)) == 0) balance(w.broadphase);
     // Line of sight: a radius around the centre that holds everything Bullet's ray test can hit
     // (the bounding radius plus the collision margin, with slack).
@@ -178,27 +180,42 @@ World::~World() = default;
 World::World(World&&) noexcept = default;
 World& World::operator=(World&&) noexcept = default;
 
-void World::step(const std::vector<Vec3>& force_W, double dt) {
-  // PlanarWorld (sealed): the forces are cleared here, before the command, instead of after the
-  // previous step, and gravity is added right after it as stepSimulation's applyGravity would.
-  const bool sealed = impl_->world.sealed();
-  const bool prefetch = impl_->world.prefetching();
-  const std::size_t n = impl_->bodies.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    btRigidBody& b = *impl_->bodies[i];
-    if (prefetch && i + detail::PlanarWorld::kAhead < n) {
-      detail::PlanarWorld::prefetch(impl_->bodies[i + detail::PlanarWorld::kAhead], detail::PlanarWorld::kForceLine,
-                                     detail::PlanarWorld::kForceLines);
+void World::step(const std::vector<Vec3>& force_W, double dt) { step_io(force_W, dt, nullptr, nullptr); }
+
+void World::step(const std::vector<Vec3>& force_W, double dt, std::vector<Vec3>& p_W, std::vector<Vec3>& v_W) {
+  p_W.resize(impl_->bodies.size());
+  v_W.resize(impl_->bodies.size());
+  step_io(force_W, dt, &p_W, &v_W);
+}
+
+void World::step_io(const std::vector<Vec3>& force_W, double dt, std::vector<Vec3>* p_W, std::vector<Vec3>* v_W) {
+  Impl& w = *impl_;
+  const std::size_t n = w.bodies.size();
+  if (w.world.sealed()) {
+    // PlanarWorld applies the forces and reads the motion back inside the step's own passes
+    // (planar_world.hpp): the same operations per body as the loop below and motion(). The
+    // forces are cleared before the command rather than after the previous step, and gravity
+    // is added right after it as stepSimulation's applyGravity would.
+    w.world.begin_step({force_W.data(), p_W ? p_W->data() : nullptr, v_W ? v_W->data() : nullptr});
+    // maxSubSteps = 0: one step of exactly dt (no interpolation, no accumulator drift).
+    w.world.stepSimulation(dt, 0);
+    const bool read = w.world.end_step();
+    w.los.stepped();
+    if (!p_W) return;
+    if (!read) return motion(*p_W, *v_W);
+    for (int i : w.still) {  // kinematic and static robots: not in the integration's pass
+      (*p_W)[i] = eig(w.bodies[i]->getWorldTransform().getOrigin());
+      (*v_W)[i] = eig(w.bodies[i]->getLinearVelocity());
     }
-    if (b.getInvMass() > 0) {
-      if (sealed) b.clearForces();
-      b.applyCentralForce(bt(force_W[i]));
-      if (sealed) b.applyCentralForce(b.getGravity());  // btRigidBody::applyGravity of a dynamic body
-    }
+    return;
   }
-  // maxSubSteps = 0: one step of exactly dt (no interpolation, no accumulator drift).
-  impl_->world.stepSimulation(dt, 0);
-  impl_->los.stepped();
+  for (std::size_t i = 0; i < n; ++i) {
+    btRigidBody& b = *w.bodies[i];
+    if (b.getInvMass() > 0) b.applyCentralForce(bt(force_W[i]));
+  }
+  w.world.stepSimulation(dt, 0);
+  w.los.stepped();
+  if (p_W) motion(*p_W, *v_W);
 }
 
 void World::use_reference_stepping(bool on) { impl_->world.seal(!on); }

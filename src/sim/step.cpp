@@ -232,8 +232,7 @@ void detail::Stages::physics(const Model& m, State& s, long step, std::vector<Ve
     leader_positions(m.scenario, t_next, s.leader_p_);
     for (int i : m.formation.leaders) eng.world.set_kinematic_position(i, s.leader_p_[i]);
   }
-  eng.world.step(s.force_W_, dt);
-  eng.world.motion(p_W, v_W);
+  eng.world.step(s.force_W_, dt, p_W, v_W);
   for (int i : m.turning) {
     yaw[i] = eng.world.yaw(i);
     yaw_rate[i] = eng.world.yaw_rate(i);

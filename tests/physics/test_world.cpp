@@ -259,7 +259,8 @@ TEST_CASE("bfsim's stepping shortcuts give Bullet's own trajectory bit for bit, 
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(-1, 1);
     std::vector<Vec3> f_W(sc.robots.size(), Vec3::Zero());
-    long differing = 0, touching_steps = 0, free_steps = 0;
+    std::vector<Vec3> p_read, v_read;  // fast's motion as its step reads it back
+    long differing = 0, differing_read = 0, touching_steps = 0, free_steps = 0;
     for (int k = 0; k < 1500; ++k) {
       // Phases: inward push (contacts), free flight outward (no contacts), random shoving.
       for (std::size_t i = 2; i < sc.robots.size(); ++i) {
@@ -272,11 +273,20 @@ TEST_CASE("bfsim's stepping shortcuts give Bullet's own trajectory bit for bit, 
       if (k == 750) switched.use_reference_stepping(true);
       for (World* w : {&fast, &reference, &switched}) {
         w->set_kinematic_position(1, Vec3(-3 + 0.8 * t, 0.1, 0));
-        w->step(f_W, 0.005);
+        if (w == &fast) {
+          w->step(f_W, 0.005, p_read, v_read);
+        } else {
+          w->step(f_W, 0.005);
+        }
       }
       double closest = 1e9;
       for (std::size_t i = 0; i < sc.robots.size(); ++i) {
         const int ii = static_cast<int>(i);
+        // The read-back (forces applied and motion read inside the step's passes), the static
+        // post and the kinematic pusher included.
+        if (!same_bits(p_read[i], reference.position(ii)) || !same_bits(v_read[i], reference.velocity(ii))) {
+          ++differing_read;
+        }
         for (const World* w : {&fast, &switched}) {
           if (!same_bits(w->position(ii), reference.position(ii)) || !same_bits(w->velocity(ii), reference.velocity(ii))) {
             ++differing;
@@ -293,6 +303,11 @@ TEST_CASE("bfsim's stepping shortcuts give Bullet's own trajectory bit for bit, 
     }
     INFO("d = " << d << ": " << touching_steps << " steps with bodies touching, " << free_steps << " without");
     CHECK(differing == 0);
+    CHECK(differing_read == 0);
+    CHECK(p_read.size() == sc.robots.size());
+    // A step of dt = 0 runs no integration: the motion is read after it, unchanged.
+    fast.step(f_W, 0.0, p_read, v_read);
+    for (int i = 0; i < sc.n(); ++i) CHECK((same_bits(p_read[i], fast.position(i)) && same_bits(v_read[i], fast.velocity(i))));
     CHECK(touching_steps > 100);  // the contact path (Bullet's solver) was exercised
     CHECK(free_steps > 100);      // and the contact-free one
     CHECK(fast.position(1).x() > -2);  // the pusher did sweep through
@@ -674,7 +689,7 @@ TEST_CASE("a big team's one-pass prediction and AABB update give Bullet's own tr
   reference.use_reference_stepping(true);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<Vec3> f_W(n, Vec3::Zero());
+  std::vector<Vec3> f_W(n, Vec3::Zero()), p_read, v_read;
   long differing = 0, differing_boxes = 0;
   double fastest = 0;
   bool touched = false;
@@ -692,12 +707,13 @@ TEST_CASE("a big team's one-pass prediction and AABB update give Bullet's own tr
         f_W[i] = Vec3(0, (i / side) % 2 == 0 ? 10.0 : -10.0, 0) - 2.0 * v;  // rows 2k and 2k+1 meet
       }
     }
-    fast.step(f_W, dt);
+    fast.step(f_W, dt, p_read, v_read);
     reference.step(f_W, dt);
     for (int i = 0; i < n; ++i) {
       if (!same_bits(fast.position(i), reference.position(i)) || !same_bits(fast.velocity(i), reference.velocity(i))) {
         ++differing;
       }
+      if (!same_bits(p_read[i], reference.position(i)) || !same_bits(v_read[i], reference.velocity(i))) ++differing;
       const auto [lo, hi] = fast.broadphase_box(i);
       const auto [lo_ref, hi_ref] = reference.broadphase_box(i);
       if (!same_bits(lo, lo_ref) || !same_bits(hi, hi_ref)) ++differing_boxes;

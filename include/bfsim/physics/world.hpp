@@ -35,6 +35,9 @@ class World final : public WorldQuery {
 
   // Applies `force_W[i]` [N] to each dynamic robot for one step of `dt` [s], then steps Bullet.
   void step(const std::vector<Vec3>& force_W, double dt);
+  // The same step, then every robot's position and velocity as motion() gives them (resized to
+  // robots()); read within the step's own pass over the bodies where it can be.
+  void step(const std::vector<Vec3>& force_W, double dt, std::vector<Vec3>& p_W, std::vector<Vec3>& v_W);
 
   // Steps with Bullet's own per-body code instead of bfsim's shortcuts for bodies that never
   // rotate (the default): the results are the same bit for bit; tests compare the two.
@@ -103,6 +106,7 @@ class World final : public WorldQuery {
   std::pair<Vec3, Vec3> broadphase_box(int i) const;
 
  private:
+  void step_io(const std::vector<Vec3>& force_W, double dt, std::vector<Vec3>* p_W, std::vector<Vec3>* v_W);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
