@@ -39,7 +39,10 @@ namespace bfsim::detail {
 //    prediction and the AABB update of each object in one pass over the objects instead of two:
 //    without a sweep, a body's prediction reads nothing but itself, and the broadphase gets the
 //    same AABBs in the same order. At 100 000 robots a pass over the bodies (1 304 bytes each) is
-//    a pass over memory.
+//    a pass over memory. Better still, the integration, which has each body in the cache, makes
+//    the next step's prediction and box of each body it moves without a sweep (ready_next): that
+//    step's pass then hands the kept box to the broadphase without touching the body, so a step
+//    goes over the bodies' memory once.
 //  * In worlds of 4 096 bodies and more, the passes over the bodies ask for the cache lines of
 //    the body a few places ahead (prefetch): a body is 21 lines, of which a pass reads up to 16
 //    at scattered offsets, too many streams for the hardware's own prefetcher. No result depends
@@ -93,6 +96,11 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     if (ok) take_extents();
     fusable_ = ok && m_collisionObjects.size() >= kFuseFrom && same_order();
     prefetch_ = m_collisionObjects.size() >= kFuseFrom;
+    ready_at_.assign(fusable_ ? m_collisionObjects.size() : 0, -1);
+    next_lo_.resize(ready_at_.size());
+    next_hi_.resize(ready_at_.size());
+    handles_.resize(ready_at_.size());
+    for (std::size_t i = 0; i < handles_.size(); ++i) handles_[i] = m_collisionObjects[static_cast<int>(i)]->getBroadphaseHandle();
     // Sealed, World::step clears the forces before applying them rather than Bullet after the
     // step: either way none may be left over at the switch.
     for (int i = 0; i < m_nonStaticRigidBodies.size(); ++i) m_nonStaticRigidBodies[i]->clearForces();
@@ -126,13 +134,28 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
                        std::memcmp(&known_dt_, &dt, sizeof dt) == 0;
     motion_known_ = false;
     aabbs_done_ = fused;
+    ++step_id_;
     if (fused) {
       ++one_pass_steps_;
       const btVector3 margin = aabb_margin();
+      // Bodies the last integration already predicted for this step (ready_next): their box
+      // only goes to the broadphase, in the same order.
+      const bool ready = same(margin, ready_margin_) && m_forceUpdateAllAabbs;
       const int n = m_collisionObjects.size();
       for (int i = 0; i < n; ++i) {
+        if (prefetch_ && i + kAhead < n) {
+          if (ready && ready_at_[i + kAhead] == step_id_) {
+            __builtin_prefetch(handles_[i + kAhead]);
+          } else {
+            prefetch(m_collisionObjects[i + kAhead], 0, kPredictLines);
+          }
+        }
+        if (ready && ready_at_[i] == step_id_) {
+          getBroadphase()->setAabb(handles_[i], next_lo_[i], next_hi_[i], m_dispatcher1);
+          ++ready_bodies_;
+          continue;
+        }
         btCollisionObject* o = m_collisionObjects[i];
-        if (prefetch_ && i + kAhead < n) prefetch(m_collisionObjects[i + kAhead], 0, kPredictLines);
         if (!o->isStaticObject()) predict(*static_cast<btRigidBody*>(o), dt, ccd);
         update_aabb(i, o, margin, ccd);
       }
@@ -211,6 +234,8 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     const bool ccd = getDispatchInfo().m_useContinuous;
     bool sweep_next = false;
     const int n = m_nonStaticRigidBodies.size();
+    const btVector3 margin = aabb_margin();
+    ready_margin_ = margin;
     for (int i = 0; i < n; ++i) {
       btRigidBody* b = m_nonStaticRigidBodies[i];
       if (prefetch_ && i + kAhead < n) prefetch(m_nonStaticRigidBodies[i + kAhead], 0, kIntegrateLines);
@@ -224,7 +249,8 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
       b->setHitFraction(1.f);
       if (b->isActive()) {
         const btTransform moved(identity(), b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt);
-        if (!upright(*b) || sweeps(*b, moved.getOrigin(), ccd)) {
+        const bool shortcut = upright(*b) && !sweeps(*b, moved.getOrigin(), ccd);
+        if (!shortcut) {
           integrateTransformsInternal(&b, 1, dt);
         } else {
           // proceedToTransform without updateInertiaTensor (the basis did not change).
@@ -233,7 +259,12 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
           b->setInterpolationAngularVelocity(b->getAngularVelocity());
           b->setWorldTransform(moved);
         }
-        if (fusable_) sweep_next = sweep_next || sweeps(*b, b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt, ccd);
+        if (fusable_) {
+          const btVector3 next = b->getWorldTransform().getOrigin() + b->getLinearVelocity() * dt;
+          const bool sweeps_next = sweeps(*b, next, ccd);
+          sweep_next = sweep_next || sweeps_next;
+          if (shortcut && !sweeps_next) ready_next(*b, next, margin, ccd);
+        }
       }
       if (io_.p) {  // final for this step: nothing after the integration moves a body
         const int r = b->getUserIndex();
@@ -252,6 +283,12 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
  public:
   // Velocities or poses were set from outside: the next step predicts in two passes.
   void forget_motion() { motion_known_ = false; }
+  // Body `o`'s velocity was set from outside: the next step predicts it afresh.
+  void forget_body(const btCollisionObject& o) {
+    const int i = o.getWorldArrayIndex();
+    if (i >= 0 && static_cast<std::size_t>(i) < ready_at_.size()) ready_at_[i] = -1;
+  }
+  long ready_bodies() const { return ready_bodies_; }
 
   // The next stepSimulation applies `force[r]` to dynamic robot body r (user index r) and, if
   // `p` is given, writes each dynamic body's position and velocity to p[r], v[r] (sealed worlds
@@ -301,6 +338,32 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     const btVector3 margin = aabb_margin();
     const bool ccd = getDispatchInfo().m_useContinuous;
     for (int i = 0; i < m_collisionObjects.size(); ++i) update_aabb(i, m_collisionObjects[i], margin, ccd);
+  }
+
+  // The next step's prediction of a body the integration just moved by the shortcut, while it
+  // is in the cache: what predict() will compute for it (its interpolation transform: the origin
+  // moved by v dt, the identity basis; no sweep) and the box update_aabb() will give the
+  // broadphase, kept for the next step's pass (createPredictiveContacts). Between the steps
+  // nothing changes a body's origin, velocity or basis (set_yaw forgets all, set_yaw_rate the
+  // body); that step's dt, CCD setting and margin are checked there. Until then the body's
+  // interpolation transform holds the next step's prediction instead of this step's end pose,
+  // which nothing reads before the next step writes it.
+  void ready_next(btRigidBody& b, const btVector3& next, const btVector3& margin, bool ccd) {
+    const int i = b.getWorldArrayIndex();
+    btVector3 lo, hi, lo2, hi2;
+    if (!box_of(i, b.getWorldTransform(), margin, lo, hi)) return;
+    btTransform& interp = b.getInterpolationWorldTransform();
+    interp.setOrigin(next);
+    interp.setBasis(identity());
+    if (ccd) {
+      if (!box_of(i, interp, margin, lo2, hi2)) return;
+      lo.setMin(lo2);
+      hi.setMax(hi2);
+    }
+    if (!((hi - lo).length2() < btScalar(1e12))) return;  // a runaway body: Bullet's own path
+    next_lo_[i] = lo;
+    next_hi_[i] = hi;
+    ready_at_[i] = step_id_ + 1;
   }
 
   static btVector3 aabb_margin() {
@@ -474,6 +537,13 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   bool sealed_ = false, free_step_ = false;
   std::vector<btRigidBody*> kinematic_;
   StepIo io_;  // this step's forces and motion read-back, if World::step gave them
+  // The next step's predictions made by the integration (ready_next), per collision object: the
+  // step they are for (step_id_ counts the sealed steps), the box, the broadphase handle.
+  std::vector<long> ready_at_;
+  std::vector<btVector3> next_lo_, next_hi_;
+  std::vector<btBroadphaseProxy*> handles_;
+  btVector3 ready_margin_{-1, -1, -1};
+  long step_id_ = 0, ready_bodies_ = 0;
   bool forces_applied_ = false, io_read_ = false;
 };
 

@@ -268,6 +268,7 @@ void World::set_yaw_rate(int i, double rate) {
   btRigidBody& b = *impl_->bodies[i];
   const btVector3 w = b.getAngularVelocity();
   b.setAngularVelocity(btVector3(w.x(), w.y(), rate));  // the CCD test reads v and the origin only
+  impl_->world.forget_body(b);  // its next prediction: no longer upright
 }
 
 int World::robots() const { return static_cast<int>(impl_->bodies.size()); }
@@ -299,6 +300,7 @@ World::BroadphaseStats World::broadphase_stats() const {
     st.depth = std::max(st.depth, btDbvt::maxdepth(tree.m_root));
   }
   st.one_pass_steps = impl_->world.one_pass_steps();
+  st.predicted_ahead = impl_->world.ready_bodies();
   return st;
 }
 

@@ -681,7 +681,8 @@ TEST_CASE("a big team's one-pass prediction and AABB update give Bullet's own tr
           "[world][scale]") {
   // 4 096 robots (the size from which PlanarWorld fuses the passes), 1 m apart: random shoves,
   // then a few robots fast enough for CCD sweeps (each such step takes the two passes), then
-  // rows pushed into each other (contacts).
+  // rows pushed into each other (contacts). The forces and the motion go through the step's own
+  // passes (World::step with p_W, v_W), and one robot is turned from outside.
   const double radius = 0.1, dt = 0.005;  // CCD sweeps a body moving more than radius / 2 per step
   constexpr int side = 64, n = side * side;
   const Scenario sc = rows(side, radius);
@@ -707,6 +708,11 @@ TEST_CASE("a big team's one-pass prediction and AABB update give Bullet's own tr
         f_W[i] = Vec3(0, (i / side) % 2 == 0 ? 10.0 : -10.0, 0) - 2.0 * v;  // rows 2k and 2k+1 meet
       }
     }
+    if (k == 50) {
+      // A body turned from outside between two steps: its next prediction is no longer the
+      // upright one the integration made ahead (the boxes below would differ).
+      for (World* w : {&fast, &reference}) w->set_yaw_rate(777, 0.3);
+    }
     fast.step(f_W, dt, p_read, v_read);
     reference.step(f_W, dt);
     for (int i = 0; i < n; ++i) {
@@ -726,12 +732,17 @@ TEST_CASE("a big team's one-pass prediction and AABB update give Bullet's own tr
     }
   }
   const long one_pass = fast.broadphase_stats().one_pass_steps;
-  INFO(one_pass << " of " << steps << " steps in one pass; fastest " << fastest << " m/s");
+  const long ahead = fast.broadphase_stats().predicted_ahead;
+  INFO(one_pass << " of " << steps << " steps in one pass; fastest " << fastest << " m/s; " << ahead
+                << " body predictions made ahead");
   CHECK(differing == 0);
   CHECK(differing_boxes == 0);
   // Two passes in the first step (no motion known yet) and in the one step that sweeps the
   // kicked robots (at 15 m/s, 0.075 m a step); one pass in every other, contacts included.
   CHECK(one_pass == steps - 2);
+  // Every follower's prediction in every one-pass step came from the step before's integration,
+  // but robot 777's once it turned (steps 51 on: not upright any more).
+  CHECK(ahead == one_pass * (n - 3) - (steps - 51));
   CHECK(fastest * dt > radius / 2);  // some robot did move more than its CCD threshold in a step
   CHECK(touched);                   // the rows met
   CHECK(reference.broadphase_stats().one_pass_steps == 0);

@@ -95,10 +95,12 @@ class World final : public WorldQuery {
   LineOfSightStats line_of_sight_stats() const;
   // The broadphase's tree of fat boxes (physics/world.cpp): leaves and depth (the longest path
   // from the root to a leaf, the root alone being 1) of its dynamic and its fixed set; and the
-  // steps that predicted and updated the AABBs in one pass over the bodies (planar_world.hpp).
+  // steps that predicted and updated the AABBs in one pass over the bodies (planar_world.hpp),
+  // and in those, the body predictions the step before's integration had made (summed).
   struct BroadphaseStats {
     int leaves = 0, depth = 0;
     long one_pass_steps = 0;
+    long predicted_ahead = 0;
   };
   BroadphaseStats broadphase_stats() const;
   // The box the broadphase was last given for body i (its AABB grown by Bullet's contact
