@@ -35,6 +35,17 @@ const pb::Descriptor* build(pb::DescriptorPool& pool, const std::string& set_byt
   return pool.FindMessageTypeByName(name);
 }
 
+// Schema `name` of bfsim's set, built into `pool`: its message type, which must be there and be
+// declared by the set's last file, `proto_file` (the files before it are its imports, in `files`).
+const pb::Descriptor* schema(pb::DescriptorPool& pool, const std::string& name, const std::string& proto_file,
+                             std::vector<std::string>& files) {
+  const bfsim::foxglove::ProtobufSchemas schemas;
+  const pb::Descriptor* d = build(pool, schemas.descriptor_set(name), name, &files);
+  REQUIRE(d != nullptr);
+  CHECK(files.back() == proto_file);
+  return d;
+}
+
 int number(const pb::Descriptor* d, const char* field) {
   const pb::FieldDescriptor* f = d->FindFieldByName(field);
   return f ? f->number() : -1;
@@ -57,9 +68,7 @@ TEST_CASE("foxglove protobuf: descriptor sets stand alone with Foxglove's field 
   const bfsim::foxglove::ProtobufSchemas schemas;
   pb::DescriptorPool pool;
   std::vector<std::string> files;
-  const pb::Descriptor* update = build(pool, schemas.descriptor_set("foxglove.SceneUpdate"), "foxglove.SceneUpdate", &files);
-  REQUIRE(update != nullptr);
-  CHECK(files.back() == "foxglove/SceneUpdate.proto");
+  const pb::Descriptor* update = schema(pool, "foxglove.SceneUpdate", "foxglove/SceneUpdate.proto", files);
   CHECK(std::set<std::string>(files.begin(), files.end()).count("google/protobuf/timestamp.proto") == 1);
   CHECK(files.size() == std::set<std::string>(files.begin(), files.end()).size());  // each file once
   CHECK(number(update, "deletions") == 1);
@@ -134,9 +143,7 @@ TEST_CASE("foxglove protobuf: a point cloud with Foxglove's field numbers, its d
   const bfsim::foxglove::ProtobufSchemas schemas;
   pb::DescriptorPool pool;
   std::vector<std::string> files;
-  const pb::Descriptor* d = build(pool, schemas.descriptor_set("foxglove.PointCloud"), "foxglove.PointCloud", &files);
-  REQUIRE(d != nullptr);
-  CHECK(files.back() == "foxglove/PointCloud.proto");
+  const pb::Descriptor* d = schema(pool, "foxglove.PointCloud", "foxglove/PointCloud.proto", files);
   CHECK(number(d, "timestamp") == 1);
   CHECK(number(d, "frame_id") == 2);
   CHECK(number(d, "pose") == 3);
