@@ -157,7 +157,8 @@ double bullet_loop(const Scenario& sc, long ticks, long steps_per_tick) {
 double world_loop(const Scenario& sc, long ticks, long steps_per_tick) {
   World world(sc);
   const int n = sc.n();
-  std::vector<Vec3> force_W(n, Vec3::Zero());
+  std::vector<Vec3> force_W(n, Vec3::Zero()), p_W, v_W;
+  world.motion(p_W, v_W);
   std::vector<bool> dynamic(n);
   for (int i = 0; i < n; ++i) dynamic[i] = sc.body_of(i) == BodyKind::dynamic;
   const auto t0 = Clock::now();
@@ -165,10 +166,10 @@ double world_loop(const Scenario& sc, long ticks, long steps_per_tick) {
     for (int s = 0; s < steps_per_tick; ++s) {
       for (int i = 0; i < n; ++i) {
         if (!dynamic[i]) continue;
-        const Vec3 v_cmd = (sc.robots[i].target_W - world.position(i)) * 0.5;
-        force_W[i] = sc.robots[i].mass * (v_cmd - world.velocity(i)) / sc.physics.motor_tau;
+        const Vec3 v_cmd = (sc.robots[i].target_W - p_W[i]) * 0.5;
+        force_W[i] = sc.robots[i].mass * (v_cmd - v_W[i]) / sc.physics.motor_tau;
       }
-      world.step(force_W, sc.physics.step);
+      world.step(force_W, sc.physics.step, p_W, v_W);  // and the motion read back, as bfsim steps
     }
   }
   return std::chrono::duration<double>(Clock::now() - t0).count();
