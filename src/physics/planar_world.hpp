@@ -100,6 +100,7 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
     next_lo_.resize(ready_at_.size());
     next_hi_.resize(ready_at_.size());
     handles_.resize(ready_at_.size());
+    dbvt_ = dynamic_cast<btDbvtBroadphase*>(getBroadphase());
     for (std::size_t i = 0; i < handles_.size(); ++i) handles_[i] = m_collisionObjects[static_cast<int>(i)]->getBroadphaseHandle();
     // Sealed, World::step clears the forces before applying them rather than Bullet after the
     // step: either way none may be left over at the switch.
@@ -143,9 +144,14 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
       const bool ready = same(margin, ready_margin_) && m_forceUpdateAllAabbs;
       const int n = m_collisionObjects.size();
       for (int i = 0; i < n; ++i) {
+        // Ahead: a kept box's proxy two strides on, and one stride on its tree leaf (the proxy
+        // is in the cache by then), or the lines of a body to predict.
+        if (prefetch_ && i + 2 * kAhead < n && ready && ready_at_[i + 2 * kAhead] == step_id_) {
+          __builtin_prefetch(handles_[i + 2 * kAhead]);
+        }
         if (prefetch_ && i + kAhead < n) {
           if (ready && ready_at_[i + kAhead] == step_id_) {
-            __builtin_prefetch(handles_[i + kAhead]);
+            if (dbvt_) __builtin_prefetch(static_cast<const btDbvtProxy*>(handles_[i + kAhead])->leaf);
           } else {
             prefetch(m_collisionObjects[i + kAhead], 0, kPredictLines);
           }
@@ -542,6 +548,7 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   std::vector<long> ready_at_;
   std::vector<btVector3> next_lo_, next_hi_;
   std::vector<btBroadphaseProxy*> handles_;
+  const btDbvtBroadphase* dbvt_ = nullptr;  // the broadphase, if Bullet's tree (for prefetching its leaves)
   btVector3 ready_margin_{-1, -1, -1};
   long step_id_ = 0, ready_bodies_ = 0;
   bool forces_applied_ = false, io_read_ = false;
