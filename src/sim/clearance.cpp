@@ -78,7 +78,11 @@ struct ClearanceMonitor::Impl {
   std::vector<std::shared_ptr<fcl::Sphered>> halo_shapes;  // one per robot (general path)
   ClearanceHint own_hint;
   std::vector<std::unique_ptr<Obj>> body;  // real shapes, outside any manager
-  std::vector<std::unique_ptr<Obj>> halo;
+  // The halos in one block, in robot order: a candidate pair's robots are the offsets of its two
+  // objects, found without reading them (at 100 000 robots, reading each object's user data was
+  // a cache miss per object, a fifth of a tick's clearance), and the per-tick passes walk memory
+  // in order.
+  std::vector<Obj> halo;
   Manager halo_tree;
   std::vector<Vec3> p;  // positions of the current query
 
@@ -97,7 +101,7 @@ struct ClearanceMonitor::Impl {
     return mesh[i] ? std::max(contact_tolerance(bound[i]), 1e-3 * bound[i]) : contact_tolerance(bound[i]);
   }
 
-  static int id(const Obj* o) { return static_cast<int>(reinterpret_cast<std::intptr_t>(o->getUserData())); }
+  int id(const Obj* o) const { return static_cast<int>(o - halo.data()); }
 
   // Surface clearance between robots i and j from their FCL shapes, negative when they overlap.
   // Unsigned distance: FCL then uses its exact primitive routines where it has them; its signed
@@ -174,7 +178,7 @@ ClearanceMonitor::ClearanceMonitor(const Scenario& sc, const std::vector<Vec3>& 
   m.min_halo_radius = std::max(sc.collision.gamma, 2 * r + 2 * m.contact_tol) / 2 * (1 + 1e-9) + 1e-12;
   m.halo_radius = m.min_halo_radius;
   m.halo_shape = std::make_shared<fcl::Sphered>(m.halo_radius);
-  std::vector<Obj*> h;
+  m.halo.reserve(sc.n());  // never reallocated: the tree holds pointers into it
   std::map<std::string, std::shared_ptr<fcl::CollisionGeometryd>> meshes;  // one BVH per mesh file
   for (int i = 0; i < sc.n(); ++i) {
     std::shared_ptr<fcl::CollisionGeometryd> geom = shared;
@@ -189,13 +193,12 @@ ClearanceMonitor::ClearanceMonitor(const Scenario& sc, const std::vector<Vec3>& 
       hs = std::make_shared<fcl::Sphered>(m.bound[i] + std::max(sc.collision.gamma / 2, contact_tolerance(m.bound[i])));
       m.halo_shapes.push_back(hs);
     }
-    auto obj = std::make_unique<Obj>(hs);
-    obj->setTranslation(p_W[i]);
-    obj->computeAABB();
-    obj->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
-    h.push_back(obj.get());
-    m.halo.push_back(std::move(obj));
+    Obj& obj = m.halo.emplace_back(hs);
+    obj.setTranslation(p_W[i]);
+    obj.computeAABB();
   }
+  std::vector<Obj*> h;
+  for (Obj& obj : m.halo) h.push_back(&obj);
   m.halo_tree.registerObjects(h);
   m.halo_tree.setup();
 }
@@ -298,8 +301,8 @@ ClearanceReading ClearanceMonitor::Impl::measure_uniform(const std::vector<Vec3>
     m.halo_shape->computeLocalAABB();
   }
   for (std::size_t i = 0; i < p_W.size(); ++i) {
-    m.halo[i]->setTranslation(p_W[i]);
-    m.halo[i]->computeAABB();
+    m.halo[i].setTranslation(p_W[i]);
+    m.halo[i].computeAABB();
   }
   m.halo_tree.update();
 
@@ -313,7 +316,7 @@ ClearanceReading ClearanceMonitor::Impl::measure_uniform(const std::vector<Vec3>
   Impl::HaloData hd{&m, &out};
   m.halo_tree.collide(&hd, [](Obj* o1, Obj* o2, void* data) {
     auto* d = static_cast<Impl::HaloData*>(data);
-    const int a = Impl::id(o1), b = Impl::id(o2);
+    const int a = d->m->id(o1), b = d->m->id(o2);
     const RobotPair pr{std::min(a, b), std::max(a, b)};
     const double sep = (d->m->p[a] - d->m->p[b]).norm();
     if (sep < d->out->min_separation) {
@@ -347,7 +350,7 @@ std::pair<RobotPair, double> ClearanceMonitor::Impl::nearest_by_centre(double ha
   } nd{this, halo_min};
   halo_tree.distance(&nd, [](Obj* o1, Obj* o2, void* data, double& dist) {
     auto* d = static_cast<Data*>(data);
-    const int i = Impl::id(o1), j = Impl::id(o2);
+    const int i = d->m->id(o1), j = d->m->id(o2);
     const double sep = (d->m->p[i] - d->m->p[j]).norm();
     if (sep < d->best_sep) {
       d->best_sep = sep;
@@ -363,8 +366,8 @@ ClearanceReading ClearanceMonitor::Impl::measure_general(const std::vector<Vec3>
   p = p_W;
   const std::size_t n = p_W.size();
   for (std::size_t i = 0; i < n; ++i) {
-    halo[i]->setTranslation(p_W[i]);
-    halo[i]->computeAABB();
+    halo[i].setTranslation(p_W[i]);
+    halo[i].computeAABB();
   }
   ClearanceReading out;
   if (!hint.nearest || !hint.nearest_surface) {
@@ -387,7 +390,7 @@ ClearanceReading ClearanceMonitor::Impl::measure_general(const std::vector<Vec3>
     if (r != halo_shapes[i]->radius) {
       halo_shapes[i]->radius = r;
       halo_shapes[i]->computeLocalAABB();
-      halo[i]->computeAABB();
+      halo[i].computeAABB();
     }
   }
   halo_tree.update();
@@ -401,7 +404,7 @@ ClearanceReading ClearanceMonitor::Impl::measure_general(const std::vector<Vec3>
   halo_tree.collide(&hd, [](Obj* o1, Obj* o2, void* data) {
     auto* d = static_cast<Data*>(data);
     Impl& m = *d->m;
-    const int a = Impl::id(o1), b = Impl::id(o2);
+    const int a = d->m->id(o1), b = d->m->id(o2);
     const RobotPair pr{std::min(a, b), std::max(a, b)};
     const double sep = (m.p[a] - m.p[b]).norm();
     if (sep < d->out->min_separation) {
