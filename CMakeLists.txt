@@ -153,6 +153,7 @@ add_library(bfsim_core STATIC
   src/scenario/classes.cpp
   src/formation/formation.cpp
   src/formation/lanczos.cpp
+  src/formation/symmetric_product.cpp
   src/formation/motion.cpp
   src/formation/diagnose.cpp
   src/formation/linearised.cpp

@@ -16,6 +16,7 @@ add_executable(bfsim_tests
   formation/test_formation.cpp
   formation/test_eigen.cpp
   formation/test_lanczos.cpp
+  formation/test_symmetric_product.cpp
   formation/test_motion.cpp
   formation/test_diagnose.cpp
   model/test_model.cpp

@@ -306,6 +306,31 @@ std::optional<std::pair<double, std::pair<int, int>>> closest_pair_binned(
   return std::make_pair(best, std::make_pair(std::min(a, b), std::max(a, b)));
 }
 
+// B_ff as the follower rows and columns of B, for build_formation: the entries of
+// follower_block(f, f's edges) bit for bit (each is the same projections summed in edge order
+// by setFromTriplets; tests/formation/test_formation.cpp compares the two), without assembling
+// and sorting a second set of triplets (0.3 s at 100 000 robots). Followers are in index order,
+// so the rows of a column stay sorted.
+SpMat follower_part(const SpMat& B, const Formation& f) {
+  const int d = f.d;
+  const Eigen::Index nf = static_cast<Eigen::Index>(f.followers.size());
+  SpMat out(nf * d, nf * d);
+  out.reserve(B.nonZeros());
+  for (Eigen::Index s = 0; s < nf; ++s) {
+    for (int c = 0; c < d; ++c) {
+      const Eigen::Index col = s * d + c;
+      out.startVec(col);
+      for (SpMat::InnerIterator it(B, static_cast<Eigen::Index>(f.followers[s]) * d + c); it; ++it) {
+        const int slot = f.follower_slot[it.row() / d];
+        if (slot >= 0) out.insertBack(static_cast<Eigen::Index>(slot) * d + it.row() % d, col) = it.value();
+      }
+    }
+  }
+  out.finalize();
+  out.makeCompressed();
+  return out;
+}
+
 [[noreturn]] void fail(const char* what, Eigen::Index n, const std::vector<std::string>& trail) {
   std::ostringstream o;
   o << what << ": no method gave a verified eigenvalue for a " << n << "x" << n << " matrix";
@@ -647,11 +672,8 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   f.B.resize(f.n * d, f.n * d);
   f.B.setFromTriplets(tri.begin(), tri.end());
 
-  // Follower block B_ff, eq. (6), in the order of `followers`.
-  std::vector<std::pair<int, int>> pairs;
-  pairs.reserve(f.edges.size());
-  for (const Edge& e : f.edges) pairs.emplace_back(e.i, e.j);
-  f.B_ff = follower_block(f, pairs);
+  // Follower block B_ff, eq. (6), in the order of `followers`: B's follower rows and columns.
+  f.B_ff = follower_part(f.B, f);
 
   // Lemma 1. B depends on bearings only, so it is invariant to the formation's scale; the
   // singularity threshold is relative to ||B_ff|| (= lambda_max), i.e. to the graph's degree.

@@ -1,5 +1,6 @@
 // Unrestarted Lanczos for lambda_max (see lanczos.hpp).
 #include "formation/lanczos.hpp"
+#include "formation/symmetric_product.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -64,27 +65,62 @@ double tridiagonal_top(const std::vector<double>& alpha, const std::vector<doubl
 }
 
 
-// One step of the recurrence fused into the row loop of the product: next = ((R v - a v) -
-// b prev) / beta, row by row (the same operations, in the same order, as the separate vector
-// operations of the first pass, so the same vectors), written over prev; x += s next.
-void rebuild_step(const Eigen::SparseMatrix<double, Eigen::RowMajor>& R, const Eigen::VectorXd& v,
-                  Eigen::VectorXd& prev, double a, double b, double beta, double s,
-                  Eigen::VectorXd& x) {
-  const int* outer = R.outerIndexPtr();
-  const int* inner = R.innerIndexPtr();
-  const double* value = R.valuePtr();
-  const double* vv = v.data();
-  double* pv = prev.data();
-  double* xv = x.data();
-  const Eigen::Index n = R.rows();
-  for (Eigen::Index r = 0; r < n; ++r) {
-    double t = 0;
-    for (int k = outer[r]; k < outer[r + 1]; ++k) t += value[k] * vv[inner[k]];
-    const double next = ((t - a * vv[r]) - b * pv[r]) / beta;
-    pv[r] = next;
-    xv[r] += s * next;
+// The products of A: by the symmetric half (SymmetricProduct) when A is bitwise symmetric, else
+// by a row-major copy (each row a gather and a dot product). Both give Eigen's row-major sums.
+class Products {
+ public:
+  explicit Products(const Eigen::SparseMatrix<double>& A) : R_(A), S_(A, R_), acc_(Eigen::VectorXd::Zero(A.rows())) {
+    if (S_.usable()) R_ = {};  // not needed: half the memory
   }
-}
+
+  // w = A v.
+  void product(const Eigen::VectorXd& v, Eigen::VectorXd& w) {
+    if (!S_.usable()) {
+      w.noalias() = R_ * v;
+      return;
+    }
+    const int D = S_.block();
+    double* out = w.data();
+    S_.sweep(v.data(), acc_.data(), [&](Eigen::Index i, const double* t) {
+      for (int r = 0; r < D; ++r) out[i * D + r] = t[r];
+    });
+  }
+
+  // One step of the recurrence fused into the rows of the product: next = ((A v - a v) - b prev)
+  // / beta, row by row (the same operations, in the same order, as the separate vector operations
+  // of the first pass, so the same vectors), written over prev; x += s next.
+  void rebuild_step(const Eigen::VectorXd& v, Eigen::VectorXd& prev, double a, double b, double beta,
+                    double s, Eigen::VectorXd& x) {
+    const double* vv = v.data();
+    double* pv = prev.data();
+    double* xv = x.data();
+    const auto row = [&](Eigen::Index r, double t) {
+      const double next = ((t - a * vv[r]) - b * pv[r]) / beta;
+      pv[r] = next;
+      xv[r] += s * next;
+    };
+    if (S_.usable()) {
+      const int D = S_.block();
+      S_.sweep(vv, acc_.data(), [&](Eigen::Index i, const double* t) {
+        for (int r = 0; r < D; ++r) row(i * D + r, t[r]);
+      });
+      return;
+    }
+    const int* outer = R_.outerIndexPtr();
+    const int* inner = R_.innerIndexPtr();
+    const double* value = R_.valuePtr();
+    for (Eigen::Index r = 0; r < R_.rows(); ++r) {
+      double t = 0;
+      for (int k = outer[r]; k < outer[r + 1]; ++k) t += value[k] * vv[inner[k]];
+      row(r, t);
+    }
+  }
+
+ private:
+  Eigen::SparseMatrix<double, Eigen::RowMajor> R_;
+  SymmetricProduct S_;
+  Eigen::VectorXd acc_;  // the symmetric sweep's scratch
+};
 
 }  // namespace
 
@@ -116,18 +152,20 @@ std::optional<LanczosTop> lanczos_top(const Eigen::SparseMatrix<double>& A, cons
   const double nnz = static_cast<double>(A.nonZeros() + n);
   // Steps: at most n (the Krylov space is then all of R^n) and ~2e10 multiply-adds.
   const int max_steps = static_cast<int>(std::min<double>(static_cast<double>(n), std::max(200.0, 2e10 / nnz)));
-  // The products by a row-major copy: each row a gather and a dot product (no scatter).
-  const Eigen::SparseMatrix<double, Eigen::RowMajor> R(A);
+  Products products(A);
   std::vector<double> alpha, beta;
   Eigen::VectorXd v_prev = Eigen::VectorXd::Zero(n), v = v0, w(n), s;
   double theta = 0, est = 0;
   bool converged = false;
   int j = 0;
   for (j = 1; j <= max_steps; ++j) {
-    w.noalias() = R * v;
+    products.product(v, w);
     const double a = v.dot(w);
-    w -= a * v;
-    if (j > 1) w -= beta.back() * v_prev;
+    if (j > 1) {
+      w = (w - a * v) - beta.back() * v_prev;  // one pass, each entry rounded as in two
+    } else {
+      w -= a * v;
+    }
     alpha.push_back(a);
     const double b = w.norm();
     if (!std::isfinite(b)) break;
@@ -161,7 +199,7 @@ std::optional<LanczosTop> lanczos_top(const Eigen::SparseMatrix<double>& A, cons
   x = s[0] * v;
   for (int i = 1; i < j; ++i) {
     // v_{i+1} from v_i and v_{i-1}: alpha_i = alpha[i-1], beta_{i-1} = beta[i-2], beta_i = beta[i-1].
-    rebuild_step(R, v, v_prev, alpha[i - 1], i > 1 ? beta[i - 2] : 0.0, beta[i - 1], s[i], x);
+    products.rebuild_step(v, v_prev, alpha[i - 1], i > 1 ? beta[i - 2] : 0.0, beta[i - 1], s[i], x);
     v_prev.swap(v);
   }
   return out;

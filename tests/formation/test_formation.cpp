@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -348,4 +349,32 @@ TEST_CASE("a 5 000-robot generated lattice goes through the sparse path: verifie
   CHECK(f.H_norm * f.H_norm > 8.5);
   CHECK(f.H_norm * f.H_norm < 12);
   CHECK(std::abs(f.min_target_separation - 2.0) < 1e-5);
+}
+
+TEST_CASE("build_formation's B_ff (taken out of B) is follower_block's, bit for bit", "[formation]") {
+  for (int d : {2, 3}) {
+    GenerateOptions g;
+    g.robots = d == 2 ? 700 : 500;
+    g.dimension = d;
+    g.leaders = 6;
+    Scenario sc = parse_scenario(generate_scenario(g), "lattice.yaml");
+    // The two ends of an edge made leaders as well: an edge between leaders adds nothing to B_ff.
+    const Edge e0 = sc.edges[0];
+    sc.robots[e0.i].role = Role::leader;
+    sc.robots[e0.j].role = Role::leader;
+    const Formation f = build_formation(sc);
+    REQUIRE(f.leaders.size() >= 7);
+    std::vector<std::pair<int, int>> pairs;
+    for (const Edge& e : f.edges) pairs.emplace_back(e.i, e.j);
+    const Eigen::SparseMatrix<double> want = follower_block(f, pairs);
+    INFO("d = " << d);
+    REQUIRE(f.B_ff.rows() == want.rows());
+    REQUIRE(f.B_ff.cols() == want.cols());
+    REQUIRE(f.B_ff.isCompressed());
+    REQUIRE(f.B_ff.nonZeros() == want.nonZeros());
+    const auto n = static_cast<std::size_t>(want.cols()), nnz = static_cast<std::size_t>(want.nonZeros());
+    CHECK(std::memcmp(f.B_ff.outerIndexPtr(), want.outerIndexPtr(), (n + 1) * sizeof(int)) == 0);
+    CHECK(std::memcmp(f.B_ff.innerIndexPtr(), want.innerIndexPtr(), nnz * sizeof(int)) == 0);
+    CHECK(std::memcmp(f.B_ff.valuePtr(), want.valuePtr(), nnz * sizeof(double)) == 0);
+  }
 }
