@@ -139,6 +139,9 @@ class Products {
 // the steps grow with the team as the top gap shrinks: B_ff 680 at 10 000 robots, 1 264 at
 // 100 000.
 //
+// The products read only the symmetric half of A (Products, SymmetricProduct), with the sums of
+// Eigen's row-major product: 0.49 ms against 1.0 ms per product of the 100 000-robot B_ff.
+//
 // x needs every column of V_j, but s is known only at the end: x comes from a second run of the
 // recurrence, each step one pass over the rows (the product fused with the recurrence and the
 // sum into x), 13 % faster than the first run's separate vector operations at 100 000 robots.

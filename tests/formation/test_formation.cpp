@@ -353,10 +353,7 @@ TEST_CASE("a 5 000-robot generated lattice goes through the sparse path: verifie
 
 TEST_CASE("build_formation's B_ff (taken out of B) is follower_block's, bit for bit", "[formation]") {
   for (int d : {2, 3}) {
-    GenerateOptions g;
-    g.robots = d == 2 ? 700 : 500;
-    g.dimension = d;
-    g.leaders = 6;
+    const GenerateOptions g{.robots = d == 2 ? 700 : 500, .dimension = d, .leaders = 6};
     Scenario sc = parse_scenario(generate_scenario(g), "lattice.yaml");
     // The two ends of an edge made leaders as well: an edge between leaders adds nothing to B_ff.
     const Edge e0 = sc.edges[0];

@@ -2,7 +2,7 @@
 // for bit on the matrices the Lanczos solves take, and refused for matrices it cannot stand for.
 #include <catch2/catch.hpp>
 #include <cstring>
-#include <random>
+#include <cstdlib>
 #include <string>
 
 #include "bfsim/app/generate.hpp"
@@ -18,19 +18,13 @@ using SpMat = Eigen::SparseMatrix<double>;
 using RowMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
 Formation lattice(int robots, int d) {
-  GenerateOptions g;
-  g.robots = robots;
-  g.dimension = d;
-  g.leaders = 4;
+  const GenerateOptions g{.robots = robots, .dimension = d, .leaders = 4};
   return build_formation(parse_scenario(generate_scenario(g), "lattice.yaml"));
 }
 
 Eigen::VectorXd random_vector(Eigen::Index n, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-0.5, 0.5);
-  Eigen::VectorXd v(n);
-  for (Eigen::Index i = 0; i < n; ++i) v[i] = u(rng);
-  return v;
+  std::srand(seed);  // Eigen's Random draws from std::rand
+  return Eigen::VectorXd::Random(n);
 }
 
 bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {

@@ -111,8 +111,9 @@ struct FormationOptions {
 // B_ff of eq. (6) for the graph with these undirected edges (robot index pairs, orientation
 // irrelevant): the follower block of that graph's bearing Laplacian at the targets p*, rows and
 // columns in the order of f.followers (d per follower). Edges between two leaders add nothing;
-// an edge whose targets coincide is skipped. The one assembly of B_ff: build_formation (the
-// scenario's graph), the camera's sensed graph and the check diagnostics all use it.
+// an edge whose targets coincide is skipped. The one assembly of B_ff: the camera's sensed graph
+// and the check diagnostics use it, and build_formation takes the same entries, bit for bit, out
+// of the B it has built anyway (tests/formation/test_formation.cpp compares the two).
 // The graph Laplacian L = H^T H of f's graph (n x n; ||H|| = sqrt(lambda_max(L))).
 Eigen::SparseMatrix<double> graph_laplacian(const Formation& f);
 
