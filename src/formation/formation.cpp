@@ -306,6 +306,64 @@ std::optional<std::pair<double, std::pair<int, int>>> closest_pair_binned(
   return std::make_pair(best, std::make_pair(std::min(a, b), std::max(a, b)));
 }
 
+// B of eq. (5) written column by column: what setFromTriplets made of the triplets (i i +P,
+// j j +P, i j -P, j i -P) of each edge k = (i, j) in edge order, each entry's nonzero terms
+// summed in that order and rows ascending (tests/formation/test_formation.cpp compares), with
+// neither the ~4 million triplets nor their sort (0.28 s at 100 000 robots).
+SpMat bearing_laplacian(const Formation& f) {
+  const int d = f.d;
+  SpMat B(static_cast<Eigen::Index>(f.n) * d, static_cast<Eigen::Index>(f.n) * d);
+  B.reserve(static_cast<Eigen::Index>(f.n + 2 * f.m) * d * d);
+  std::vector<Mat3> P;        // the projections of robot i's edges, in edge order (f.neighbors)
+  std::vector<int> by_robot;  // those edges by neighbour index; a pair's edges in edge order
+  std::vector<int> in_order;  // 0, 1, ...: all of them, for the diagonal block
+  for (int i = 0; i < f.n; ++i) {
+    const std::vector<Neighbor>& nbs = f.neighbors[i];
+    P.clear();
+    for (const Neighbor& nb : nbs) P.push_back(f.g_star[nb.edge].projection());
+    in_order.resize(nbs.size());
+    std::iota(in_order.begin(), in_order.end(), 0);
+    by_robot = in_order;
+    std::stable_sort(by_robot.begin(), by_robot.end(), [&](int a, int b) { return nbs[a].j < nbs[b].j; });
+    for (int c = 0; c < d; ++c) {
+      const Eigen::Index col = static_cast<Eigen::Index>(i) * d + c;
+      B.startVec(col);
+      // Robot b's rows of this column from the edges `ks` (sign +1: the diagonal block), each
+      // entry the sum of its nonzero terms in order.
+      const auto rows = [&](int b, const int* ks, std::size_t count, double sign) {
+        for (int r = 0; r < d; ++r) {
+          double sum = 0;
+          bool any = false;
+          for (std::size_t q = 0; q < count; ++q) {
+            const double v = P[ks[q]](r, c);
+            if (v == 0.0) continue;
+            sum = any ? sum + sign * v : sign * v;
+            any = true;
+          }
+          if (any) B.insertBack(static_cast<Eigen::Index>(b) * d + r, col) = sum;
+        }
+      };
+      const auto diagonal = [&] { rows(i, in_order.data(), in_order.size(), 1.0); };
+      bool diagonal_done = false;
+      for (std::size_t q = 0; q < by_robot.size();) {
+        const int b = nbs[by_robot[q]].j;
+        std::size_t end = q;
+        while (end < by_robot.size() && nbs[by_robot[end]].j == b) ++end;
+        if (!diagonal_done && b > i) {
+          diagonal();
+          diagonal_done = true;
+        }
+        rows(b, by_robot.data() + q, end - q, -1.0);
+        q = end;
+      }
+      if (!diagonal_done) diagonal();
+    }
+  }
+  B.finalize();
+  B.makeCompressed();
+  return B;
+}
+
 // B_ff as the follower rows and columns of B, for build_formation: the entries of
 // follower_block(f, f's edges) bit for bit (each is the same projections summed in edge order
 // by setFromTriplets; tests/formation/test_formation.cpp compares the two), without assembling
@@ -652,25 +710,7 @@ Formation build_formation(const Scenario& sc, const FormationOptions& opt) {
   }
 
   // Bearing Laplacian, eq. (5): diagonal blocks sum P_g*, off-diagonal blocks -P_g*.
-  const int d = f.d;
-  std::vector<Eigen::Triplet<double>> tri;
-  tri.reserve(static_cast<std::size_t>(f.m) * 4 * d * d);
-  for (int k = 0; k < f.m; ++k) {
-    const Mat3 P = f.g_star[k].projection();
-    const int i = f.edges[k].i, j = f.edges[k].j;
-    for (int r = 0; r < d; ++r) {
-      for (int c = 0; c < d; ++c) {
-        const double v = P(r, c);
-        if (v == 0.0) continue;
-        tri.emplace_back(i * d + r, i * d + c, v);
-        tri.emplace_back(j * d + r, j * d + c, v);
-        tri.emplace_back(i * d + r, j * d + c, -v);
-        tri.emplace_back(j * d + r, i * d + c, -v);
-      }
-    }
-  }
-  f.B.resize(f.n * d, f.n * d);
-  f.B.setFromTriplets(tri.begin(), tri.end());
+  f.B = bearing_laplacian(f);
 
   // Follower block B_ff, eq. (6), in the order of `followers`: B's follower rows and columns.
   f.B_ff = follower_part(f.B, f);

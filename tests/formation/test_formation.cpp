@@ -375,3 +375,63 @@ TEST_CASE("build_formation's B_ff (taken out of B) is follower_block's, bit for 
     CHECK(std::memcmp(f.B_ff.valuePtr(), want.valuePtr(), nnz * sizeof(double)) == 0);
   }
 }
+
+TEST_CASE("build_formation's B is setFromTriplets' of the edges' projections, bit for bit", "[formation]") {
+  // The reference: the triplets of eq. (5), edge by edge, as B was assembled before.
+  const auto by_triplets = [](const Formation& f) {
+    const int d = f.d;
+    std::vector<Eigen::Triplet<double>> tri;
+    for (int k = 0; k < f.m; ++k) {
+      const Mat3 P = f.g_star[k].projection();
+      const int i = f.edges[k].i, j = f.edges[k].j;
+      for (int r = 0; r < d; ++r) {
+        for (int c = 0; c < d; ++c) {
+          const double v = P(r, c);
+          if (v == 0.0) continue;
+          tri.emplace_back(i * d + r, i * d + c, v);
+          tri.emplace_back(j * d + r, j * d + c, v);
+          tri.emplace_back(i * d + r, j * d + c, -v);
+          tri.emplace_back(j * d + r, i * d + c, -v);
+        }
+      }
+    }
+    Eigen::SparseMatrix<double> B(f.n * d, f.n * d);
+    B.setFromTriplets(tri.begin(), tri.end());
+    return B;
+  };
+  std::vector<Scenario> cases;
+  for (int d : {2, 3}) {
+    const GenerateOptions g{.robots = d == 2 ? 400 : 300, .dimension = d, .leaders = 5};
+    cases.push_back(parse_scenario(generate_scenario(g), "lattice.yaml"));
+  }
+  {
+    // A complete graph on points in general position in 3-D: every block full, edges listed in
+    // a scrambled order and orientation.
+    Scenario sc = base(3);
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(-5.0, 5.0);
+    for (int i = 0; i < 9; ++i) {
+      const Vec3 p(u(rng), u(rng), u(rng));
+      sc.robots.push_back(robot("r" + std::to_string(i), i < 2 ? Role::leader : Role::follower, p, p));
+    }
+    std::vector<std::pair<int, int>> edges;
+    for (int i = 0; i < 9; ++i) {
+      for (int j = i + 1; j < 9; ++j) edges.emplace_back((i + j) % 2 ? j : i, (i + j) % 2 ? i : j);
+    }
+    std::shuffle(edges.begin(), edges.end(), rng);
+    connect(sc, edges);
+    cases.push_back(sc);
+  }
+  for (const Scenario& sc : cases) {
+    const Formation f = build_formation(sc);
+    const Eigen::SparseMatrix<double> want = by_triplets(f);
+    INFO(sc.n() << " robots, d = " << sc.dimension);
+    REQUIRE(f.B.isCompressed());
+    REQUIRE(f.B.rows() == want.rows());
+    REQUIRE(f.B.nonZeros() == want.nonZeros());
+    const auto n = static_cast<std::size_t>(want.cols()), nnz = static_cast<std::size_t>(want.nonZeros());
+    CHECK(std::memcmp(f.B.outerIndexPtr(), want.outerIndexPtr(), (n + 1) * sizeof(int)) == 0);
+    CHECK(std::memcmp(f.B.innerIndexPtr(), want.innerIndexPtr(), nnz * sizeof(int)) == 0);
+    CHECK(std::memcmp(f.B.valuePtr(), want.valuePtr(), nnz * sizeof(double)) == 0);
+  }
+}
