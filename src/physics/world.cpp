@@ -48,6 +48,23 @@ void balance(btDbvtBroadphase& bp) {
   }
 }
 
+// A leaf enters Bullet's tree as the body's box itself, and gets its fat margin only when the body
+// first leaves that box: in the first step of a run in which every body moves, so at 100 000
+// robots that step put back every leaf and queried the tree for each (a quarter of a second,
+// in the run's first tick). Big worlds do this as they are built, beside the eigen-checks: each
+// moving body's box is given to the broadphase again, grown by a nanometre, and Bullet's own
+// setAabb puts the leaf back with its margin and finds its pairs, as the first step would have.
+// Then the first step's boxes are inside their leaves. (The margins start from the start
+// positions instead of the first step's, which only shifts when each body is next put back.)
+void fatten(btDbvtBroadphase& bp, const std::vector<btRigidBody*>& bodies, btDispatcher& dispatcher) {
+  const btVector3 nm(1e-9, 1e-9, 1e-9);
+  for (btRigidBody* b : bodies) {
+    if (b->isStaticObject() && !b->isKinematicObject()) continue;  // never moves
+    btBroadphaseProxy* proxy = b->getBroadphaseHandle();
+    bp.setAabb(proxy, proxy->m_aabbMin - nm, proxy->m_aabbMax + nm, &dispatcher);
+  }
+}
+
 // Bullet's pools of contact manifolds and collision algorithms (4096 of each by default, ~3 MB
 // written at construction) sized to the team: a small team's world is built per run, and in a
 // sweep of paper-sized runs filling those pools was the largest single cost of a run (page
@@ -172,7 +189,10 @@ World::World(const Scenario& sc, const std::vector<Vec3>& p_W, const std::vector
     w.world.addRigidBody(body);
     w.los.add_static(body);
   }
-  if (sc.n() + static_cast<int>(obstacles.size()) >= kBalanceFrom) balance(w.broadphase);
+  if (sc.n() + static_cast<int>(obstacles.size()) >= kBalanceFrom) {
+    fatten(w.broadphase, w.bodies, w.dispatcher);
+    balance(w.broadphase);
+  }
   w.world.seal(true);
 }
 
@@ -291,6 +311,11 @@ World::LineOfSightStats World::line_of_sight_stats() const { return impl_->los.s
 std::pair<Vec3, Vec3> World::broadphase_box(int i) const {
   const btBroadphaseProxy* proxy = impl_->bodies[i]->getBroadphaseHandle();
   return {eig(proxy->m_aabbMin), eig(proxy->m_aabbMax)};
+}
+
+std::pair<Vec3, Vec3> World::broadphase_leaf(int i) const {
+  const auto* proxy = static_cast<const btDbvtProxy*>(impl_->bodies[i]->getBroadphaseHandle());
+  return {eig(proxy->leaf->volume.Mins()), eig(proxy->leaf->volume.Maxs())};
 }
 
 World::BroadphaseStats World::broadphase_stats() const {

@@ -677,6 +677,35 @@ TEST_CASE("a big team's broadphase tree is balanced when built and stays so as t
   CHECK((w.position(n - 1) - Vec3(side - 1, side - 1, 0)).norm() > 0.3);  // the corner robot did move
 }
 
+TEST_CASE("a big world's leaves start fat: the first steps of a moving team put none back", "[world][scale]") {
+  // Bullet gives a leaf its margin only when the body first leaves its box, which in a run's
+  // first steps is every body at once (physics/world.cpp, fatten). Small worlds keep that.
+  for (const int side : {64, 16}) {
+    const int n = side * side;
+    const Scenario sc = rows(side, 0.1);
+    World w(sc);
+    std::vector<std::pair<Vec3, Vec3>> leaf0(n);
+    double least_margin = 1e9;
+    for (int i = 0; i < n; ++i) leaf0[i] = w.broadphase_leaf(i);
+    for (int i = 3; i < n; ++i) {  // the followers (the three leaders are static)
+      const auto [lo, hi] = w.broadphase_box(i);
+      least_margin = std::min({least_margin, (lo - leaf0[i].first).minCoeff(), (leaf0[i].second - hi).minCoeff()});
+    }
+    std::vector<Vec3> f_W(n, Vec3(2, 1, 0));  // 1 kg robots: 2.5 mm in two steps
+    for (int k = 0; k < 2; ++k) w.step(f_W, 0.005);
+    int put_back = 0;
+    for (int i = 3; i < n; ++i) put_back += w.broadphase_leaf(i) != leaf0[i];
+    INFO(n << " robots: least margin " << least_margin);
+    if (n >= 4096) {
+      CHECK(least_margin > 0.049);  // Bullet's 0.05, less the nanometre
+      CHECK(put_back == 0);
+    } else {
+      CHECK(least_margin == 0);
+      CHECK(put_back == n - 3);  // every follower, in the second step
+    }
+  }
+}
+
 TEST_CASE("a big team's one-pass prediction and AABB update give Bullet's own trajectory bit for bit",
           "[world][scale]") {
   // 4 096 robots (the size from which PlanarWorld fuses the passes), 1 m apart: random shoves,

@@ -106,6 +106,9 @@ class World final : public WorldQuery {
   // The box the broadphase was last given for body i (its AABB grown by Bullet's contact
   // threshold and joined with its predicted pose's), as (min, max).
   std::pair<Vec3, Vec3> broadphase_box(int i) const;
+  // The fat box of body i's leaf in the broadphase's tree (its box plus Bullet's margin, as of
+  // the last time the leaf was put back), as (min, max).
+  std::pair<Vec3, Vec3> broadphase_leaf(int i) const;
 
  private:
   void step_io(const std::vector<Vec3>& force_W, double dt, std::vector<Vec3>* p_W, std::vector<Vec3>* v_W);
