@@ -50,8 +50,9 @@ void balance(btDbvtBroadphase& bp) {
 
 // A leaf enters Bullet's tree as the body's box itself, and gets its fat margin only when the body
 // first leaves that box: in the first step of a run in which every body moves, so at 100 000
-// robots that step put back every leaf and queried the tree for each (a quarter of a second,
-// in the run's first tick). Big worlds do this as they are built, beside the eigen-checks: each
+// robots that step put back every leaf and queried the tree for each (with those re-insertions
+// the run's first tick took 197-226 ms, with the leaves fat from the start 117-136 ms, on the
+// idle machine; docs/scale.md). Big worlds do this as they are built, beside the eigen-checks: each
 // moving body's box is given to the broadphase again, grown by a nanometre, and Bullet's own
 // setAabb puts the leaf back with its margin and finds its pairs, as the first step would have.
 // Then the first step's boxes are inside their leaves. (The margins start from the start
