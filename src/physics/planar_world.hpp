@@ -324,10 +324,10 @@ class PlanarWorld final : public btDiscreteDynamicsWorld {
   }
   // How far ahead, and which lines of a btRigidBody (double precision, 1 304 bytes): the
   // prediction and AABB pass reads the transforms, the collision object's flags and the
-  // velocities (lines 0-11), the integration also the inertia and the forces (to line 15),
-  // World::step's forces lines 11-15. Measured at 100 000 robots (bench_sim world loop): 4 to 8
-  // bodies ahead gave the same, 1 or 2 less.
-  static constexpr int kAhead = 6, kPredictLines = 12, kIntegrateLines = 16, kForceLine = 11, kForceLines = 5;
+  // velocities (lines 0-11), the integration also the inertia and the forces (to line 15; it
+  // applies the forces too). Measured at 100 000 robots (bench_sim world loop): 4 to 8 bodies
+  // ahead gave the same, 1 or 2 less.
+  static constexpr int kAhead = 6, kPredictLines = 12, kIntegrateLines = 16;
   long one_pass_steps() const { return one_pass_steps_; }
 
  protected:
